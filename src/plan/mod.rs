@@ -1,0 +1,94 @@
+//! Planners.
+//!
+//! Grid search, one file each: [`bfs`], [`dijkstra`], [`astar`],
+//! [`adaptive_astar`], [`dstar_lite`]. Sampling: [`rrt`] and [`rrt_star`],
+//! written against the [`space::Space`] trait; [`grid_space::GridSpace`] is
+//! the discrete space (cells, supercover edge checks).
+//!
+//! Every planner implements [`GridPlanner`] and returns one result type,
+//! [`Plan`]: the cells from start to goal, the path cost in cells, the number
+//! of expansions (search nodes closed, or tree nodes for sampling planners)
+//! and the planning time measured inside the call.
+
+pub mod adaptive_astar;
+pub mod algorithm;
+pub mod astar;
+mod best_first;
+pub mod bfs;
+pub mod dijkstra;
+pub mod dstar_lite;
+pub mod grid_space;
+mod nearest;
+pub mod rrt;
+pub mod rrt_star;
+pub mod space;
+
+pub use algorithm::Algorithm;
+
+use crate::grid::{Cell, OccupancyGrid};
+use serde::Serialize;
+use std::time::Duration;
+
+/// The result of one planning query.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Plan {
+    /// Cells from start to goal inclusive. Grid search returns adjacent
+    /// cells; sampling planners return the tree's waypoints, joined by
+    /// straight segments whose supercover cells are all free.
+    pub cells: Vec<Cell>,
+    /// Path cost in cells: the sum of move costs (1 and √2) for grid search,
+    /// the Euclidean length of the polyline for sampling planners.
+    pub cost: f64,
+    /// Nodes expanded (closed) by grid search; tree nodes for sampling planners.
+    pub expansions: usize,
+    /// Wall time spent inside the planner for this query.
+    #[serde(serialize_with = "serialize_ms")]
+    pub time: Duration,
+}
+
+fn serialize_ms<S: serde::Serializer>(d: &Duration, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_f64(d.as_secs_f64() * 1e3)
+}
+
+/// Why a query has no plan.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum PlanError {
+    #[error("{which} {cell} is outside the {width}×{height} grid")]
+    OutOfBounds {
+        which: &'static str,
+        cell: Cell,
+        width: usize,
+        height: usize,
+    },
+    #[error("{which} {cell} is on a blocked cell")]
+    Blocked { which: &'static str, cell: Cell },
+    #[error("no path from {start} to {goal}")]
+    NoPath { start: Cell, goal: Cell },
+}
+
+/// A planner over an occupancy grid.
+pub trait GridPlanner {
+    /// The algorithm's command-line name (`astar`, `rrt-star`, …).
+    fn name(&self) -> &'static str;
+
+    /// Plans from `start` to `goal` on `grid`.
+    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError>;
+}
+
+/// Checks that start and goal are inside the grid and free.
+pub fn check_endpoints(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<(), PlanError> {
+    for (which, cell) in [("start", start), ("goal", goal)] {
+        if !grid.contains(cell) {
+            return Err(PlanError::OutOfBounds {
+                which,
+                cell,
+                width: grid.width(),
+                height: grid.height(),
+            });
+        }
+        if grid.is_blocked(cell) {
+            return Err(PlanError::Blocked { which, cell });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,203 @@
+//! RRT* (S. Karaman & E. Frazzoli, "Sampling-based Algorithms for Optimal
+//! Motion Planning", IJRR 30(7), 2011): RRT that picks the cheapest parent
+//! among the nodes near each new state and rewires those nodes through it
+//! when that is cheaper, so the path cost converges toward the optimum.
+//!
+//! Near radius: `r(n) = min(γ·(ln n / n)^(1/d), step)` with `d = 2` and
+//! `γ = γ_factor · 2·(1 + 1/d)^(1/d)·(μ(X_free)/ζ_d)^(1/d)`, `ζ_2 = π`, the
+//! bound of Karaman & Frazzoli (Theorem 38) times a factor > 1. All
+//! `max_samples` iterations run; the best goal connection found is returned.
+//!
+//! Invariants: every tree edge passed [`Space::edge_free`]; a node's `cost`
+//! is always its parent's cost plus the edge length (rewiring propagates the
+//! change to the whole subtree).
+//!
+//! ```
+//! use gundamq::grid::{Cell, OccupancyGrid};
+//! use gundamq::plan::{rrt_star::{RrtStar, RrtStarConfig}, GridPlanner};
+//!
+//! let grid = OccupancyGrid::new(20, 20, 1.0).unwrap();
+//! let mut planner = RrtStar::new(RrtStarConfig { max_samples: 3000, ..RrtStarConfig::default() });
+//! let plan = planner.plan(&grid, Cell::new(0, 0), Cell::new(19, 0)).unwrap();
+//! // On an empty grid the straight line is optimal; RRT* gets close to it.
+//! assert!(plan.cost < 19.0 * 1.1);
+//! ```
+
+use super::grid_space::GridSpace;
+use super::rrt::{index_for, trace, Node, RrtConfig, TreePath};
+use super::space::Space;
+use super::{check_endpoints, GridPlanner, Plan, PlanError};
+use crate::grid::{Cell, OccupancyGrid};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::time::Instant;
+
+/// RRT* parameters: the RRT ones plus the radius factor.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RrtStarConfig {
+    pub max_samples: usize,
+    pub step: f64,
+    pub goal_bias: f64,
+    pub seed: u64,
+    /// Multiplies the Karaman–Frazzoli lower bound on γ; must exceed 1 for
+    /// asymptotic optimality.
+    pub gamma_factor: f64,
+}
+
+impl Default for RrtStarConfig {
+    fn default() -> Self {
+        let base = RrtConfig::default();
+        RrtStarConfig {
+            max_samples: 4_000,
+            step: base.step,
+            goal_bias: base.goal_bias,
+            seed: base.seed,
+            gamma_factor: 1.1,
+        }
+    }
+}
+
+/// The near-neighbour radius for a tree of `n` nodes.
+pub fn near_radius(free_measure: f64, n: usize, step: f64, gamma_factor: f64) -> f64 {
+    const D: f64 = 2.0;
+    if n < 2 {
+        return step;
+    }
+    let gamma =
+        gamma_factor * 2.0 * (1.0 + 1.0 / D).powf(1.0 / D) * (free_measure / std::f64::consts::PI).powf(1.0 / D);
+    let n = n as f64;
+    (gamma * (n.ln() / n).powf(1.0 / D)).min(step)
+}
+
+/// Runs RRT* in any space. Returns `None` when no goal connection was found.
+pub fn rrt_star<S: Space>(
+    space: &S,
+    start: S::State,
+    goal: S::State,
+    config: &RrtStarConfig,
+) -> Option<TreePath<S::State>> {
+    let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let mut nodes = vec![Node {
+        state: start,
+        parent: u32::MAX,
+        cost: 0.0,
+    }];
+    let mut children: Vec<Vec<u32>> = vec![Vec::new()];
+    let mut index = index_for(space, config.step);
+    index.insert(space.point(&start));
+    let mut goal_links: Vec<usize> = Vec::new();
+    if start == goal {
+        goal_links.push(0);
+    } else if space.distance(&start, &goal) <= config.step && space.edge_free(&start, &goal) {
+        goal_links.push(0);
+    }
+    let mut near = Vec::new();
+    let mut stack = Vec::new();
+    let measure = space.free_measure();
+    for _ in 0..config.max_samples {
+        let target = if rng.random::<f64>() < config.goal_bias {
+            goal
+        } else {
+            space.sample(&mut rng)
+        };
+        let nearest = index.nearest(space.point(&target)).expect("tree is never empty");
+        let new = space.steer(&nodes[nearest].state, &target, config.step);
+        if !space.is_free(&new) || !space.edge_free(&nodes[nearest].state, &new) {
+            continue;
+        }
+        let p = space.point(&new);
+        index.within(p, 0.0, &mut near);
+        if near.iter().any(|&i| nodes[i].state == new) {
+            continue; // already in the tree (discrete spaces revisit states)
+        }
+        let radius = near_radius(measure, nodes.len() + 1, config.step, config.gamma_factor);
+        index.within(p, radius, &mut near);
+        // Choose the cheapest collision-free parent.
+        let mut parent = nearest;
+        let mut cost = nodes[nearest].cost + space.distance(&nodes[nearest].state, &new);
+        for &i in &near {
+            let c = nodes[i].cost + space.distance(&nodes[i].state, &new);
+            if c < cost && space.edge_free(&nodes[i].state, &new) {
+                parent = i;
+                cost = c;
+            }
+        }
+        let id = nodes.len();
+        nodes.push(Node {
+            state: new,
+            parent: parent as u32,
+            cost,
+        });
+        children.push(Vec::new());
+        children[parent].push(id as u32);
+        index.insert(p);
+        // Rewire neighbours through the new node where that is cheaper.
+        for &i in &near {
+            if i == parent {
+                continue;
+            }
+            let c = cost + space.distance(&new, &nodes[i].state);
+            if c < nodes[i].cost && space.edge_free(&new, &nodes[i].state) {
+                let old = nodes[i].parent as usize;
+                children[old].retain(|&k| k as usize != i);
+                children[id].push(i as u32);
+                nodes[i].parent = id as u32;
+                let delta = c - nodes[i].cost;
+                stack.clear();
+                stack.push(i);
+                while let Some(k) = stack.pop() {
+                    nodes[k].cost += delta;
+                    stack.extend(children[k].iter().map(|&c| c as usize));
+                }
+            }
+        }
+        if new == goal || (space.distance(&new, &goal) <= config.step && space.edge_free(&new, &goal)) {
+            goal_links.push(id);
+        }
+    }
+    let best = goal_links
+        .iter()
+        .map(|&i| (nodes[i].cost + space.distance(&nodes[i].state, &goal), i))
+        .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))?;
+    let mut states = trace(&nodes, best.1);
+    if *states.last().expect("trace is never empty") != goal {
+        states.push(goal);
+    }
+    Some(TreePath {
+        states,
+        cost: best.0,
+        tree_size: nodes.len(),
+        samples: config.max_samples,
+    })
+}
+
+/// RRT* on an occupancy grid through [`GridSpace`].
+#[derive(Clone, Debug, Default)]
+pub struct RrtStar {
+    pub config: RrtStarConfig,
+}
+
+impl RrtStar {
+    pub fn new(config: RrtStarConfig) -> Self {
+        RrtStar { config }
+    }
+}
+
+impl GridPlanner for RrtStar {
+    fn name(&self) -> &'static str {
+        "rrt-star"
+    }
+
+    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let t0 = Instant::now();
+        check_endpoints(grid, start, goal)?;
+        let space = GridSpace::new(grid);
+        let path = rrt_star(&space, start, goal, &self.config).ok_or(PlanError::NoPath { start, goal })?;
+        Ok(Plan {
+            cells: path.states,
+            cost: path.cost,
+            expansions: path.tree_size,
+            time: t0.elapsed(),
+        })
+    }
+}
