@@ -21,6 +21,7 @@
 
 pub mod error;
 pub mod grid;
+pub mod metrics;
 pub mod plan;
 pub mod scenario;
 

@@ -78,11 +78,6 @@ impl SearchBuffers {
         self.closed_list.clear();
     }
 
-    #[inline]
-    pub fn was_seen(&self, index: usize) -> bool {
-        self.seen[index] == self.generation
-    }
-
     /// Best-first search from `start` to `goal` with heuristic `h` (which
     /// must be consistent for the result to be optimal). Returns `None` when
     /// the goal is unreachable. Start and goal must be valid free indices.

@@ -39,10 +39,6 @@ impl NearestIndex {
         )
     }
 
-    pub fn len(&self) -> usize {
-        self.points.len()
-    }
-
     pub fn insert(&mut self, p: [f64; 2]) -> usize {
         let (cx, cy) = self.coords(p);
         let id = self.points.len();
@@ -109,5 +105,33 @@ impl NearestIndex {
             }
         }
         out.sort_unstable();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn nearest_and_within_match_brute_force() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut index = NearestIndex::new([0.0, 0.0], [30.0, 20.0], 3.0);
+        let mut points = Vec::new();
+        for _ in 0..500 {
+            let p = [rng.random_range(0.0..30.0), rng.random_range(0.0..20.0)];
+            index.insert(p);
+            points.push(p);
+            let q = [rng.random_range(-5.0..35.0), rng.random_range(-5.0..25.0)];
+            let d = |a: [f64; 2]| (a[0] - q[0]).hypot(a[1] - q[1]);
+            let best = points.iter().map(|&p| d(p)).fold(f64::INFINITY, f64::min);
+            assert_eq!(d(points[index.nearest(q).unwrap()]), best);
+            let r = rng.random_range(0.0..6.0);
+            let mut got = Vec::new();
+            index.within(q, r, &mut got);
+            got.sort();
+            let expected: Vec<usize> = (0..points.len()).filter(|&i| d(points[i]) <= r).collect();
+            assert_eq!(got.iter().map(|&i| i as usize).collect::<Vec<_>>(), expected);
+        }
     }
 }

@@ -1,0 +1,122 @@
+//! D* Lite and Adaptive A* after random cell changes, with the robot moving
+//! along its path, must cost exactly what A* from scratch costs.
+
+mod common;
+
+use common::{assert_valid_path, random_problem};
+use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
+use gundamq::plan::adaptive_astar::AdaptiveAStar;
+use gundamq::plan::astar::AStar;
+use gundamq::plan::dstar_lite::DStarLite;
+use gundamq::plan::{GridPlanner, PlanError};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Flips `count` random cells other than `keep`, returning those flipped.
+fn flip_random(grid: &mut OccupancyGrid, rng: &mut ChaCha8Rng, count: usize, keep: [Cell; 2]) -> Vec<Cell> {
+    let mut changed = Vec::new();
+    for _ in 0..count {
+        let c = Cell::new(rng.random_range(0..grid.width()), rng.random_range(0..grid.height()));
+        if keep.contains(&c) || changed.contains(&c) {
+            continue;
+        }
+        let now = grid.is_blocked(c);
+        grid.set_blocked(c, !now);
+        changed.push(c);
+    }
+    changed
+}
+
+fn same_outcome(
+    label: &str,
+    ours: &Result<gundamq::plan::Plan, PlanError>,
+    truth: &Result<gundamq::plan::Plan, PlanError>,
+) {
+    match (ours, truth) {
+        (Ok(a), Ok(b)) => assert!((a.cost - b.cost).abs() < 1e-9, "{label}: {} vs A* {}", a.cost, b.cost),
+        (Err(PlanError::NoPath { .. }), Err(PlanError::NoPath { .. })) => {}
+        (a, b) => panic!("{label}: {a:?} vs A* {b:?}"),
+    }
+}
+
+#[test]
+fn dstar_lite_replans_like_astar_from_scratch() {
+    for conn in [Connectivity::Eight, Connectivity::Four] {
+        let mut replans = 0;
+        for seed in 0..150u64 {
+            let (mut grid, start, goal) = random_problem(seed);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xD5);
+            let mut dstar = DStarLite::new(&grid, start, goal, conn).unwrap();
+            let mut astar = AStar::new(conn);
+            let mut here = start;
+            for round in 0..8 {
+                let ours = dstar.replan(&grid);
+                let truth = astar.plan(&grid, here, goal);
+                same_outcome(&format!("{conn:?} seed {seed} round {round}"), &ours, &truth);
+                replans += 1;
+                let Ok(plan) = ours else { break };
+                assert_valid_path(&grid, &plan.cells, here, goal, conn, plan.cost);
+                // Walk up to two cells, then change the world around us.
+                here = plan.cells[plan.cells.len().min(3) - 1];
+                dstar.move_start(here);
+                let n = rng.random_range(1..=6);
+                let changed = flip_random(&mut grid, &mut rng, n, [here, goal]);
+                dstar.update(&grid, &changed);
+            }
+        }
+        assert!(replans > 600, "{replans}");
+    }
+}
+
+#[test]
+fn adaptive_astar_stays_optimal_as_cells_block_and_free() {
+    for conn in [Connectivity::Eight, Connectivity::Four] {
+        for seed in 0..150u64 {
+            let (mut grid, start, goal) = random_problem(seed);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xAA);
+            let mut adaptive = AdaptiveAStar::new(conn);
+            let mut astar = AStar::new(conn);
+            let mut here = start;
+            for round in 0..8 {
+                let ours = adaptive.plan(&grid, here, goal);
+                let truth = astar.plan(&grid, here, goal);
+                same_outcome(&format!("{conn:?} seed {seed} round {round}"), &ours, &truth);
+                if let Ok(plan) = &ours {
+                    assert_valid_path(&grid, &plan.cells, here, goal, conn, plan.cost);
+                    here = plan.cells[plan.cells.len().min(3) - 1];
+                }
+                let n = rng.random_range(1..=6);
+                let changed = flip_random(&mut grid, &mut rng, n, [here, goal]);
+                adaptive.update(&grid, &changed);
+            }
+        }
+    }
+}
+
+#[test]
+fn adaptive_astar_learns_fewer_expansions_on_repeated_queries() {
+    // A cup open to the west with the goal east of it: octile h pulls A*
+    // into the cup's bottom. After one search the learned h knows the cup is
+    // a dead end, so the next search from a nearby cell closes fewer
+    // cells than plain A* from that cell (a third fewer at least), for the
+    // same optimal cost.
+    let mut grid = OccupancyGrid::new(60, 60, 1.0).unwrap();
+    for t in 10..=50 {
+        grid.set_blocked(Cell::new(40, t), true); // bottom of the cup
+        grid.set_blocked(Cell::new(t.min(40), 10), true);
+        grid.set_blocked(Cell::new(t.min(40), 50), true);
+    }
+    let goal = Cell::new(55, 30);
+    let (first_start, next_start) = (Cell::new(30, 30), Cell::new(29, 30));
+    let mut adaptive = AdaptiveAStar::new(Connectivity::Eight);
+    adaptive.plan(&grid, first_start, goal).unwrap();
+    let learned = adaptive.plan(&grid, next_start, goal).unwrap();
+    let plain = AStar::new(Connectivity::Eight).plan(&grid, next_start, goal).unwrap();
+    assert!((learned.cost - plain.cost).abs() < 1e-9);
+    assert!(
+        learned.expansions * 3 < plain.expansions * 2,
+        "adaptive {} vs A* {}",
+        learned.expansions,
+        plain.expansions
+    );
+}

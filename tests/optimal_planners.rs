@@ -1,0 +1,135 @@
+//! Optimal grid planners against independent references: a Bellman–Ford
+//! brute force over an explicitly built graph, and the `pathfinding` crate.
+
+mod common;
+
+use common::{assert_valid_path, brute_force_distances, random_problem};
+use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
+use gundamq::plan::{Algorithm, GridPlanner, PlanError};
+
+const OPTIMAL: [Algorithm; 4] = [
+    Algorithm::Dijkstra,
+    Algorithm::Astar,
+    Algorithm::AdaptiveAstar,
+    Algorithm::DstarLite,
+];
+
+fn check_against_brute_force(
+    algo: Algorithm,
+    planner: &mut dyn GridPlanner,
+    conn: Connectivity,
+    seeds: std::ops::Range<u64>,
+) {
+    let mut solved = 0;
+    for seed in seeds.clone() {
+        let (grid, start, goal) = random_problem(seed);
+        let truth = brute_force_distances(&grid, start, conn)[goal.y * grid.width() + goal.x];
+        match planner.plan(&grid, start, goal) {
+            Ok(plan) => {
+                assert!(
+                    (plan.cost - truth).abs() < 1e-9,
+                    "{algo} seed {seed}: cost {} vs brute force {truth}",
+                    plan.cost
+                );
+                assert_valid_path(&grid, &plan.cells, start, goal, conn, plan.cost);
+                solved += 1;
+            }
+            Err(PlanError::NoPath { .. }) => {
+                assert!(truth.is_infinite(), "{algo} seed {seed}: missed a path of {truth}")
+            }
+            Err(e) => panic!("{algo} seed {seed}: {e}"),
+        }
+    }
+    // The generator must exercise both outcomes, or this test proves little.
+    assert!(solved > seeds.count() / 3, "{algo}: only {solved} solvable problems");
+}
+
+#[test]
+fn optimal_planners_match_brute_force_on_400_random_maps() {
+    for conn in [Connectivity::Eight, Connectivity::Four] {
+        for algo in OPTIMAL {
+            // One planner reused across queries: buffers and learned values
+            // carried between searches must not leak into results.
+            let mut planner = algo.planner(conn, 0);
+            check_against_brute_force(algo, planner.as_mut(), conn, 0..400);
+        }
+    }
+}
+
+#[test]
+fn bfs_is_optimal_with_four_connectivity() {
+    let mut bfs = Algorithm::Bfs.planner(Connectivity::Four, 0);
+    check_against_brute_force(Algorithm::Bfs, bfs.as_mut(), Connectivity::Four, 1000..1400);
+}
+
+#[test]
+fn bfs_with_eight_connectivity_is_valid_and_never_shorter_than_optimal() {
+    let mut bfs = Algorithm::Bfs.planner(Connectivity::Eight, 0);
+    for seed in 0..200 {
+        let (grid, start, goal) = random_problem(seed);
+        let truth = brute_force_distances(&grid, start, Connectivity::Eight)[goal.y * grid.width() + goal.x];
+        if let Ok(plan) = bfs.plan(&grid, start, goal) {
+            assert_valid_path(&grid, &plan.cells, start, goal, Connectivity::Eight, plan.cost);
+            assert!(plan.cost >= truth - 1e-9);
+        } else {
+            assert!(truth.is_infinite());
+        }
+    }
+}
+
+/// `pathfinding`'s Dijkstra in fixed-point costs (1 and √2 scaled by 1e9) on
+/// larger maps than the brute force can handle quickly.
+#[test]
+fn astar_matches_the_pathfinding_crate_on_larger_maps() {
+    use rand::{Rng, SeedableRng};
+    const SCALE: f64 = 1e9;
+    for seed in 0..40u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let n = 64;
+        let blocked: Vec<bool> = (0..n * n).map(|_| rng.random_bool(0.3)).collect();
+        let mut grid = OccupancyGrid::from_blocked(n, n, 1.0, blocked).unwrap();
+        let (start, goal) = (Cell::new(0, 0), Cell::new(n - 1, rng.random_range(0..n)));
+        grid.set_blocked(start, false);
+        grid.set_blocked(goal, false);
+        let edges = common::explicit_edges(&grid, Connectivity::Eight);
+        let mut adjacency = vec![Vec::new(); grid.len()];
+        for (a, b, c) in edges {
+            adjacency[a].push((b, (c * SCALE).round() as u64));
+        }
+        let reference = pathfinding::prelude::dijkstra(
+            &grid.index(start),
+            |&i| adjacency[i].clone(),
+            |&i| i == grid.index(goal),
+        );
+        let ours = Algorithm::Astar
+            .planner(Connectivity::Eight, 0)
+            .plan(&grid, start, goal);
+        match (reference, ours) {
+            (Some((_, cost)), Ok(plan)) => assert!((plan.cost - cost as f64 / SCALE).abs() < 1e-6, "seed {seed}"),
+            (None, Err(PlanError::NoPath { .. })) => {}
+            (r, o) => panic!("seed {seed}: pathfinding {r:?} vs ours {o:?}"),
+        }
+    }
+}
+
+#[test]
+fn blocked_or_outside_endpoints_are_reported_not_planned() {
+    let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
+    grid.set_blocked(Cell::new(2, 2), true);
+    for algo in Algorithm::ALL {
+        let mut p = algo.planner(Connectivity::Eight, 0);
+        let err = p.plan(&grid, Cell::new(2, 2), Cell::new(4, 4)).unwrap_err();
+        assert!(
+            matches!(err, PlanError::Blocked { which: "start", .. }),
+            "{algo}: {err}"
+        );
+        let err = p.plan(&grid, Cell::new(0, 0), Cell::new(5, 1)).unwrap_err();
+        assert!(
+            matches!(err, PlanError::OutOfBounds { which: "goal", .. }),
+            "{algo}: {err}"
+        );
+        assert!(err.to_string().contains("outside the 5×5 grid"), "{err}");
+        let trivial = p.plan(&grid, Cell::new(1, 1), Cell::new(1, 1)).unwrap();
+        assert_eq!((trivial.cells.len(), trivial.cost), (1, 0.0), "{algo}");
+    }
+}
