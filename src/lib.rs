@@ -20,9 +20,11 @@
 //! ```
 
 pub mod error;
+pub mod experiment;
 pub mod grid;
 pub mod metrics;
 pub mod plan;
+pub mod render;
 pub mod scenario;
 
 pub use error::{Error, Result};

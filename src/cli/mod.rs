@@ -1,0 +1,32 @@
+//! Subcommands: parse arguments, call the library, print.
+
+mod plan;
+mod scen;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "gundamq",
+    version,
+    about = "Navigation simulator and planner suite for mobile robots"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Plan one path on a grid map and print its metrics and a drawing.
+    Plan(plan::PlanArgs),
+    /// Run a MovingAI `.scen` benchmark file and compare with its optimal lengths.
+    Scen(scen::ScenArgs),
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Plan(args) => plan::run(args),
+        Command::Scen(args) => scen::run(args),
+    }
+}
