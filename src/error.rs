@@ -10,12 +10,10 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A file could not be opened or read.
-    #[error("{}: cannot read file: {source}", path.display())]
-    Io {
-        path: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
+    /// (The I/O error is part of the message, not a `source`, so that
+    /// error-chain printers do not repeat it.)
+    #[error("{}: {cause}", path.display())]
+    Io { path: PathBuf, cause: std::io::Error },
     /// A file was read but its content is malformed.
     #[error("{}:{line}: {field}: {reason}", path.display())]
     Format {
@@ -28,6 +26,14 @@ pub enum Error {
     /// An argument or value given through the API or the command line is invalid.
     #[error("{field}: {reason}")]
     Invalid { field: String, reason: String },
+}
+
+/// Reads a whole text file, naming it in the error.
+pub fn read_text(path: &std::path::Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(|cause| Error::Io {
+        path: path.to_path_buf(),
+        cause,
+    })
 }
 
 impl Error {

@@ -178,10 +178,7 @@ impl Default for ScenConfig {
 
 /// Runs a `.scen` file. `progress(done, total)` is called after each problem.
 pub fn run_scen(path: &Path, config: &ScenConfig, mut progress: impl FnMut(usize, usize)) -> Result<Vec<ScenResult>> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::error::read_text(path)?;
     let mut problems = parse_scen(&text, path)?;
     if let Some(n) = config.limit {
         problems.truncate(n);

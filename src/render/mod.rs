@@ -12,9 +12,9 @@ use std::path::Path;
 /// Writes `bytes` to `path` through a temporary file in the same folder and
 /// a rename, so a failure never leaves a half-written output file.
 pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    let io = |source| Error::Io {
+    let io = |cause| Error::Io {
         path: path.to_path_buf(),
-        source,
+        cause,
     };
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,

@@ -34,10 +34,7 @@ pub fn movingai_to_cell(x: usize, y: usize, height: usize) -> Cell {
 
 /// Reads a MovingAI or ASCII map file.
 pub fn load_map(path: &Path) -> Result<GridMap> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::error::read_text(path)?;
     if text.trim_start().starts_with("type") {
         parse_movingai(&text, path)
     } else {
@@ -91,7 +88,9 @@ pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
     if !rest.is_empty() {
         return Err(Error::format(path, no, "map", "the `map` line takes no value"));
     }
-    let mut blocked = vec![false; width * height];
+    // Rows are collected as read (top first) rather than allocated from the
+    // header, so a header declaring an absurd size cannot exhaust memory.
+    let mut top_first: Vec<bool> = Vec::new();
     let mut rows = 0;
     for (no, line) in lines {
         if rows == height {
@@ -118,9 +117,8 @@ pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
                 ),
             ));
         }
-        let y = height - 1 - rows;
         for (x, ch) in row.into_iter().enumerate() {
-            blocked[y * width + x] = match ch {
+            top_first.push(match ch {
                 '.' | 'G' => false,
                 '@' | 'O' | 'T' | 'S' | 'W' => true,
                 other => {
@@ -134,7 +132,7 @@ pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
                         ),
                     ))
                 }
-            };
+            });
         }
         rows += 1;
     }
@@ -146,6 +144,7 @@ pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
             format!("found {rows} rows, the header says height {height}"),
         ));
     }
+    let blocked: Vec<bool> = top_first.chunks(width).rev().flatten().copied().collect();
     let grid = OccupancyGrid::from_blocked(width, height, 1.0, blocked)
         .map_err(|e| Error::format(path, 0, "map", e.to_string()))?;
     Ok(GridMap {

@@ -1,0 +1,241 @@
+//! The real `gundamq` binary: outputs, exit codes and error messages.
+
+mod common;
+
+use std::process::{Command, Output};
+
+fn gundamq(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn fails_with(args: &[&str], needle: &str) {
+    let o = gundamq(args);
+    assert!(!o.status.success(), "{args:?} should fail");
+    assert!(
+        stderr(&o).contains(needle),
+        "{args:?}: stderr `{}` lacks `{needle}`",
+        stderr(&o)
+    );
+}
+
+#[test]
+fn plan_json_on_every_generated_map_and_algorithm() {
+    for map in ["maze", "simple", "complex", "spiral", "random"] {
+        for algo in [
+            "bfs",
+            "dijkstra",
+            "astar",
+            "adaptive-astar",
+            "dstar-lite",
+            "rrt",
+            "rrt-star",
+        ] {
+            let o = gundamq(&["plan", "--map", map, "--algo", algo, "--json"]);
+            assert!(o.status.success(), "{map} {algo}: {}", stderr(&o));
+            let v: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+            let m = &v["metrics"];
+            let ratio = m["ratio_to_optimal"].as_f64().unwrap();
+            if ["dijkstra", "astar", "adaptive-astar", "dstar-lite"].contains(&algo) {
+                assert!((ratio - 1.0).abs() < 1e-12, "{map} {algo}: ratio {ratio}");
+            }
+            // 8-connected optimum in the paper's 20–30 cell range (±).
+            let optimal = m["optimal"].as_f64().unwrap();
+            assert!((18.0..=36.0).contains(&optimal), "{map}: optimal {optimal}");
+            assert_eq!(v["path"][0], v["start"]);
+        }
+    }
+}
+
+#[test]
+fn plan_text_draws_the_map_and_svg_is_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let svg = dir.path().join("p.svg");
+    let o = gundamq(&[
+        "plan",
+        "--map",
+        "maze",
+        "--seed",
+        "2",
+        "--algo",
+        "astar",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("ratio 1.000") && text.contains('S') && text.contains('G') && text.contains('*'),
+        "{text}"
+    );
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(picture.starts_with("<svg") && picture.contains("<polyline"));
+}
+
+#[test]
+fn plan_on_a_file_with_explicit_endpoints() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = dir.path().join("m.map");
+    std::fs::write(&map, "type octile\nheight 3\nwidth 4\nmap\n....\n.@@.\n....\n").unwrap();
+    let m = map.to_str().unwrap();
+    let o = gundamq(&["plan", "--map", m, "--start", "0,1", "--goal", "3,1", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
+    // Round the two-cell wall: no corner cutting forbids every diagonal
+    // past its ends, so 5 straight moves (corner cutting would give 1 + 2√2).
+    let len = v["metrics"]["length"].as_f64().unwrap();
+    assert!((len - 5.0).abs() < 1e-9, "{len}");
+    fails_with(&["plan", "--map", m], "marks no start; pass --start X,Y");
+    fails_with(
+        &["plan", "--map", m, "--start", "9,1", "--goal", "3,1"],
+        "start (9, 1) is outside the 4×3 grid",
+    );
+    fails_with(
+        &["plan", "--map", m, "--start", "1,1", "--goal", "3,1"],
+        "start (1, 1) is on a blocked cell",
+    );
+    fails_with(&["plan", "--map", m, "--start", "1;1", "--goal", "3,1"], "expected X,Y");
+}
+
+#[test]
+fn plan_rejects_bad_input_clearly() {
+    fails_with(&["plan", "--map", "/no/such.map"], "/no/such.map");
+    fails_with(
+        &["plan", "--map", "random", "--density", "1.0"],
+        "density: must be in [0, 1)",
+    );
+    fails_with(
+        &["plan", "--map", "simple", "--algo", "a-star"],
+        "unknown algorithm `a-star`",
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.map");
+    std::fs::write(&bad, "type octile\nheight 2\nwidth 3\nmap\n...\n..\n").unwrap();
+    fails_with(
+        &["plan", "--map", bad.to_str().unwrap()],
+        "row 2 has 2 characters, the header says width 3",
+    );
+    // No path: walled-off goal.
+    let walled = dir.path().join("walled.txt");
+    std::fs::write(&walled, "S.#.\n..#G\n").unwrap();
+    fails_with(&["plan", "--map", walled.to_str().unwrap()], "no path from");
+    // A failed run leaves no picture behind.
+    let svg = dir.path().join("never.svg");
+    let o = gundamq(&[
+        "plan",
+        "--map",
+        walled.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(!o.status.success() && !svg.exists());
+}
+
+/// A generated benchmark: our own map and `.scen` whose optimal lengths come
+/// from the brute-force reference, plus one deliberately wrong line.
+#[test]
+fn scen_json_summary_is_exactly_the_documented_object() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = gundamq::scenario::random_map(&gundamq::scenario::RandomMapConfig {
+        width: 30,
+        height: 20,
+        density: 0.2,
+        seed: 4,
+        ..Default::default()
+    })
+    .unwrap();
+    let g = &map.grid;
+    let mut text = String::from("version 1\n");
+    let dist = common::brute_force_distances(g, map.start, gundamq::grid::Connectivity::Eight);
+    let mut lines = 0;
+    for (i, d) in dist.iter().enumerate() {
+        if d.is_finite() && i % 7 == 0 {
+            let c = g.cell(i);
+            // MovingAI y counts down from the top row.
+            let (sy, gy) = (g.height() - 1 - map.start.y, g.height() - 1 - c.y);
+            text += &format!("0\tgen.map\t30\t20\t{}\t{sy}\t{}\t{gy}\t{d:.8}\n", map.start.x, c.x);
+            lines += 1;
+        }
+    }
+    let mut movingai = String::from("type octile\nheight 20\nwidth 30\nmap\n");
+    for line in gundamq::scenario::map_io::to_ascii(g, None, None).lines() {
+        movingai += &line.replace('#', "@");
+        movingai.push('\n');
+    }
+    std::fs::write(dir.path().join("gen.map"), movingai).unwrap();
+    let scen = dir.path().join("gen.scen");
+    std::fs::write(&scen, &text).unwrap();
+    let o = gundamq(&["scen", scen.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("exactly one JSON object");
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    let mut sorted = keys.clone();
+    sorted.sort();
+    assert_eq!(
+        sorted,
+        [
+            "max_abs_error",
+            "mean_ms",
+            "median_ms",
+            "problems",
+            "solved",
+            "total_expansions"
+        ]
+    );
+    assert_eq!(v["problems"], lines);
+    assert_eq!(v["solved"], lines);
+    assert!(v["max_abs_error"].as_f64().unwrap() < 1e-6);
+    // --limit, and a wrong optimal: exit 0, the numbers say so.
+    let wrong = dir.path().join("wrong.scen");
+    std::fs::write(&wrong, text.replacen(&format!("{:.8}\n", 0.0), "5.00000000\n", 1)).unwrap();
+    let o = gundamq(&["scen", wrong.to_str().unwrap(), "--json", "--limit", "1"]);
+    assert!(o.status.success());
+    let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).unwrap();
+    assert_eq!(v["problems"], 1);
+    assert!((v["max_abs_error"].as_f64().unwrap() - 5.0).abs() < 1e-9, "{v}");
+    // Maps elsewhere need --map-dir.
+    let moved = tempfile::tempdir().unwrap();
+    let lonely = moved.path().join("gen.scen");
+    std::fs::write(&lonely, &text).unwrap();
+    fails_with(&["scen", lonely.to_str().unwrap()], "pass --map-dir");
+    let o = gundamq(&[
+        "scen",
+        lonely.to_str().unwrap(),
+        "--map-dir",
+        dir.path().to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+}
+
+#[test]
+fn scen_rejects_unreadable_input() {
+    fails_with(&["scen", "/no/such.scen"], "/no/such.scen");
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.scen");
+    std::fs::write(&bad, "version 1\n0 m.map 4 4 0 0\n").unwrap();
+    fails_with(
+        &["scen", bad.to_str().unwrap()],
+        "bad.scen:2: problem: expected 9 fields",
+    );
+    std::fs::write(
+        dir.path().join("m.map"),
+        "type octile\nheight 4\nwidth 3\nmap\n...\n...\n...\n...\n",
+    )
+    .unwrap();
+    std::fs::write(&bad, "0 m.map 4 4 0 0 1 1 1.41421356\n").unwrap();
+    fails_with(
+        &["scen", bad.to_str().unwrap()],
+        "the problem says 4×4, map `m.map` is 3×4",
+    );
+}
