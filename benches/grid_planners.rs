@@ -1,1 +1,228 @@
-fn main() {}
+//! Grid planners on 64², 256² and the 512² MovingAI map, with the
+//! `pathfinding` crate's A* on the same queries in the same run.
+//!
+//! `cargo bench --bench grid_planners` (add a filter such as `512` to run
+//! one map). Each benchmark plans a whole batch of queries; the reference's
+//! costs are checked equal to ours before timing. The 512² map is read from
+//! `../shared/data/movingai/` (its published queries, every 20th); without
+//! it a seeded random 512² map at 10 % stands in, with a message.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use gundamq::grid::{Cell, Connectivity, OccupancyGrid, SQRT_2};
+use gundamq::plan::astar::AStar;
+use gundamq::plan::bfs::Bfs;
+use gundamq::plan::dijkstra::Dijkstra;
+use gundamq::plan::dstar_lite::DStarLite;
+use gundamq::plan::GridPlanner;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::hint::black_box;
+use std::path::Path;
+
+/// Fixed-point scale of the reference's integer costs (1 and √2).
+const SCALE: f64 = 1e9;
+
+struct Bench {
+    name: String,
+    grid: OccupancyGrid,
+    queries: Vec<(Cell, Cell)>,
+}
+
+fn random_grid(n: usize, density: f64, seed: u64) -> OccupancyGrid {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let blocked = (0..n * n).map(|_| rng.random_bool(density)).collect();
+    OccupancyGrid::from_blocked(n, n, 1.0, blocked).unwrap()
+}
+
+fn random_queries(grid: &OccupancyGrid, count: usize, seed: u64) -> Vec<(Cell, Cell)> {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut out = Vec::new();
+    while out.len() < count {
+        let mut pick = || Cell::new(rng.random_range(0..grid.width()), rng.random_range(0..grid.height()));
+        let (a, b) = (pick(), pick());
+        if grid.connected(a, b, Connectivity::Eight) {
+            out.push((a, b));
+        }
+    }
+    out
+}
+
+fn benches() -> Vec<Bench> {
+    let mut out = Vec::new();
+    for (n, seed) in [(64, 1), (256, 2)] {
+        let grid = random_grid(n, 0.2, seed);
+        let queries = random_queries(&grid, 20, seed);
+        out.push(Bench {
+            name: format!("{n}x{n}"),
+            grid,
+            queries,
+        });
+    }
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/movingai");
+    let scen = dir.join("random512-10-0.map.scen");
+    if scen.is_file() {
+        let grid = gundamq::scenario::load_map(&dir.join("random512-10-0.map"))
+            .unwrap()
+            .grid;
+        let text = std::fs::read_to_string(&scen).unwrap();
+        let problems = gundamq::experiment::parse_scen(&text, &scen).unwrap();
+        let queries = problems.iter().step_by(20).map(|p| (p.start, p.goal)).collect();
+        out.push(Bench {
+            name: "512x512-movingai".into(),
+            grid,
+            queries,
+        });
+    } else {
+        eprintln!(
+            "{} not found: using a seeded random 512² map at 10 % instead",
+            scen.display()
+        );
+        let grid = random_grid(512, 0.1, 3);
+        let queries = random_queries(&grid, 89, 3);
+        out.push(Bench {
+            name: "512x512-random".into(),
+            grid,
+            queries,
+        });
+    }
+    out
+}
+
+/// `pathfinding::prelude::astar` over the same grid, nodes as flat indices.
+fn reference_astar(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Option<u64> {
+    let w = grid.width();
+    let goal_i = grid.index(goal);
+    let h = |i: &usize| {
+        let (dx, dy) = ((i % w).abs_diff(goal.x) as f64, (i / w).abs_diff(goal.y) as f64);
+        let (lo, hi) = (dx.min(dy), dx.max(dy));
+        // The same rounded diagonal cost as the edges: exact octile in fixed
+        // point, so the heuristic stays consistent.
+        ((hi - lo) * SCALE + lo * (SQRT_2 * SCALE).round()) as u64
+    };
+    let successors = |&i: &usize| {
+        let mut next = Vec::with_capacity(8);
+        grid.for_each_neighbour(i, Connectivity::Eight, |j, c| {
+            next.push((j, (c * SCALE).round() as u64))
+        });
+        next
+    };
+    pathfinding::prelude::astar(&grid.index(start), successors, h, |&i| i == goal_i).map(|(_, c)| c)
+}
+
+fn check_identical_costs(b: &Bench) {
+    let mut ours = AStar::new(Connectivity::Eight);
+    for &(s, g) in &b.queries {
+        let a = ours.plan(&b.grid, s, g).unwrap().cost;
+        let r = reference_astar(&b.grid, s, g).unwrap() as f64 / SCALE;
+        assert!(
+            (a - r).abs() < 1e-6,
+            "{}: {s} -> {g}: ours {a}, pathfinding {r}",
+            b.name
+        );
+    }
+}
+
+fn run_batch(planner: &mut dyn GridPlanner, b: &Bench) -> f64 {
+    b.queries
+        .iter()
+        .map(|&(s, g)| planner.plan(&b.grid, s, g).map(|p| p.cost).unwrap_or(0.0))
+        .sum()
+}
+
+fn grid_planners(c: &mut Criterion) {
+    for b in benches() {
+        check_identical_costs(&b);
+        let mut group = c.benchmark_group(format!("{} ({} queries)", b.name, b.queries.len()));
+        group.sample_size(10);
+        let mut astar = AStar::new(Connectivity::Eight);
+        group.bench_function("astar/gundamq", |bench| {
+            bench.iter(|| black_box(run_batch(&mut astar, &b)))
+        });
+        group.bench_function("astar/pathfinding", |bench| {
+            bench.iter(|| {
+                black_box(
+                    b.queries
+                        .iter()
+                        .filter_map(|&(s, g)| reference_astar(&b.grid, s, g))
+                        .sum::<u64>(),
+                )
+            })
+        });
+        let mut dijkstra = Dijkstra::new(Connectivity::Eight);
+        group.bench_function("dijkstra/gundamq", |bench| {
+            bench.iter(|| black_box(run_batch(&mut dijkstra, &b)))
+        });
+        let mut bfs = Bfs::new(Connectivity::Eight);
+        group.bench_function("bfs/gundamq", |bench| bench.iter(|| black_box(run_batch(&mut bfs, &b))));
+        bench_replanning(&mut group, &b);
+        group.finish();
+    }
+}
+
+/// One replanning step per query: the robot has walked two cells, then the
+/// next three cells of its path get blocked. D* Lite repairs its search;
+/// A* replans from scratch on the same changed grid.
+fn bench_replanning(group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>, b: &Bench) {
+    struct Case {
+        planner: DStarLite,
+        grid: OccupancyGrid,
+        here: Cell,
+        goal: Cell,
+        changed: Vec<Cell>,
+    }
+    let make_cases = || -> Vec<Case> {
+        b.queries
+            .iter()
+            .filter_map(|&(s, g)| {
+                let mut planner = DStarLite::new(&b.grid, s, g, Connectivity::Eight).ok()?;
+                let first = planner.replan(&b.grid).ok()?;
+                if first.cells.len() < 8 {
+                    return None;
+                }
+                let here = first.cells[2];
+                planner.move_start(here);
+                let mut grid = b.grid.clone();
+                let changed: Vec<Cell> = first.cells[3..6].to_vec();
+                for &c in &changed {
+                    grid.set_blocked(c, true);
+                }
+                Some(Case {
+                    planner,
+                    grid,
+                    here,
+                    goal: g,
+                    changed,
+                })
+            })
+            .collect()
+    };
+    group.bench_function("replan/dstar-lite", |bench| {
+        bench.iter_batched(
+            make_cases,
+            |mut cases| {
+                let mut total = 0.0;
+                for case in &mut cases {
+                    case.planner.update(&case.grid, &case.changed);
+                    total += case.planner.replan(&case.grid).map(|p| p.cost).unwrap_or(0.0);
+                }
+                black_box(total)
+            },
+            BatchSize::LargeInput,
+        )
+    });
+    let cases = make_cases();
+    let mut astar = AStar::new(Connectivity::Eight);
+    group.bench_function("replan/astar-from-scratch", |bench| {
+        bench.iter(|| {
+            black_box(
+                cases
+                    .iter()
+                    .map(|c| astar.plan(&c.grid, c.here, c.goal).map(|p| p.cost).unwrap_or(0.0))
+                    .sum::<f64>(),
+            )
+        })
+    });
+}
+
+criterion_group!(planners, grid_planners);
+criterion_main!(planners);

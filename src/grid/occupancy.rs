@@ -181,57 +181,55 @@ impl OccupancyGrid {
     /// Neighbours come in the fixed order of [`Connectivity::moves`].
     #[inline]
     pub fn for_each_neighbour(&self, index: usize, connectivity: Connectivity, mut f: impl FnMut(usize, f64)) {
+        let (x, y) = (index % self.width, index / self.width);
+        self.for_each_neighbour_xy(x, y, connectivity, |i, _, _, diagonal| {
+            f(i, if diagonal { super::SQRT_2 } else { 1.0 })
+        });
+    }
+
+    /// [`Self::for_each_neighbour`] for the cell `(x, y)`, calling
+    /// `f(index, nx, ny, diagonal)`: search loops get the neighbour's
+    /// coordinates without a division.
+    #[inline]
+    pub fn for_each_neighbour_xy(
+        &self,
+        x: usize,
+        y: usize,
+        connectivity: Connectivity,
+        mut f: impl FnMut(usize, usize, usize, bool),
+    ) {
         let w = self.width;
-        let x = index % w;
-        let y = index / w;
+        let index = y * w + x;
         let (east, north, west, south) = (x + 1 < w, y + 1 < self.height, x > 0, y > 0);
         let free = |i: usize| !self.blocked[i];
         let e = east && free(index + 1);
         let n = north && free(index + w);
         let wf = west && free(index - 1);
         let s = south && free(index - w);
-        match connectivity {
-            Connectivity::Four => {
-                if e {
-                    f(index + 1, 1.0);
-                }
-                if n {
-                    f(index + w, 1.0);
-                }
-                if wf {
-                    f(index - 1, 1.0);
-                }
-                if s {
-                    f(index - w, 1.0);
-                }
-            }
-            Connectivity::Eight => {
-                const D: f64 = super::SQRT_2;
-                if e {
-                    f(index + 1, 1.0);
-                }
-                if e && n && free(index + w + 1) {
-                    f(index + w + 1, D);
-                }
-                if n {
-                    f(index + w, 1.0);
-                }
-                if wf && n && free(index + w - 1) {
-                    f(index + w - 1, D);
-                }
-                if wf {
-                    f(index - 1, 1.0);
-                }
-                if wf && s && free(index - w - 1) {
-                    f(index - w - 1, D);
-                }
-                if s {
-                    f(index - w, 1.0);
-                }
-                if e && s && free(index - w + 1) {
-                    f(index - w + 1, D);
-                }
-            }
+        let eight = connectivity == Connectivity::Eight;
+        if e {
+            f(index + 1, x + 1, y, false);
+        }
+        if eight && e && n && free(index + w + 1) {
+            f(index + w + 1, x + 1, y + 1, true);
+        }
+        if n {
+            f(index + w, x, y + 1, false);
+        }
+        if eight && wf && n && free(index + w - 1) {
+            f(index + w - 1, x - 1, y + 1, true);
+        }
+        if wf {
+            f(index - 1, x - 1, y, false);
+        }
+        if eight && wf && s && free(index - w - 1) {
+            f(index - w - 1, x - 1, y - 1, true);
+        }
+        if s {
+            f(index - w, x, y - 1, false);
+        }
+        if eight && e && s && free(index - w + 1) {
+            f(index - w + 1, x + 1, y - 1, true);
         }
     }
 

@@ -29,7 +29,8 @@
 //! ```
 
 use super::best_first::SearchBuffers;
-use super::{astar::heuristic, check_endpoints, GridPlanner, Plan, PlanError};
+use super::fixed_cost::{heuristic, of_move, path_cost, Fixed};
+use super::{check_endpoints, GridPlanner, Plan, PlanError};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -40,8 +41,9 @@ use std::time::Instant;
 pub struct AdaptiveAStar {
     pub connectivity: Connectivity,
     buffers: SearchBuffers,
-    /// Learned h per cell, valid where `learned_stamp == stamp`.
-    learned: Vec<f64>,
+    /// Learned h per cell (fixed point, so learning is exact), valid where
+    /// `learned_stamp == stamp`.
+    learned: Vec<Fixed>,
     learned_stamp: Vec<u32>,
     stamp: u32,
     goal: Option<Cell>,
@@ -58,7 +60,7 @@ impl AdaptiveAStar {
 
     fn reset(&mut self, grid: &OccupancyGrid, goal: Cell) {
         if self.learned.len() != grid.len() || self.stamp == u32::MAX {
-            self.learned = vec![0.0; grid.len()];
+            self.learned = vec![0; grid.len()];
             self.learned_stamp = vec![0; grid.len()];
             self.stamp = 0;
         }
@@ -68,7 +70,7 @@ impl AdaptiveAStar {
     }
 
     #[inline]
-    fn h(&self, index: usize, goal: Cell) -> f64 {
+    fn h(&self, index: usize, goal: Cell) -> Fixed {
         if self.learned_stamp[index] == self.stamp {
             self.learned[index]
         } else {
@@ -80,7 +82,7 @@ impl AdaptiveAStar {
         }
     }
 
-    fn set_h(&mut self, index: usize, value: f64) {
+    fn set_h(&mut self, index: usize, value: Fixed) {
         self.learned[index] = value;
         self.learned_stamp[index] = self.stamp;
     }
@@ -94,7 +96,7 @@ impl AdaptiveAStar {
             return;
         }
         let conn = self.connectivity;
-        let mut queue: BinaryHeap<(Reverse<u64>, u32)> = BinaryHeap::new();
+        let mut queue: BinaryHeap<(Reverse<Fixed>, u32)> = BinaryHeap::new();
         // Every edge whose cost fell touches a freed cell or joins two of its
         // neighbours (a diagonal it no longer blocks), so only those cells'
         // h can violate consistency.
@@ -109,29 +111,28 @@ impl AdaptiveAStar {
                     }
                     let si = grid.index(s);
                     let mut best = self.h(si, goal);
-                    grid.for_each_neighbour(si, conn, |n, cost| best = best.min(cost + self.h(n, goal)));
+                    grid.for_each_neighbour(si, conn, |n, cost| best = best.min(of_move(cost) + self.h(n, goal)));
                     if best < self.h(si, goal) {
                         self.set_h(si, best);
-                        queue.push((Reverse(best.to_bits()), si as u32));
+                        queue.push((Reverse(best), si as u32));
                     }
                 }
             }
         }
-        // Non-negative f64 bit patterns order like the values themselves.
-        while let Some((Reverse(bits), s)) = queue.pop() {
-            let (s, hs) = (s as usize, f64::from_bits(bits));
+        while let Some((Reverse(hs), s)) = queue.pop() {
+            let s = s as usize;
             if hs > self.h(s, goal) {
                 continue;
             }
             let mut lowered = Vec::new();
             grid.for_each_neighbour(s, conn, |p, cost| {
-                if self.h(p, goal) > cost + hs {
-                    lowered.push((p, cost + hs));
+                if self.h(p, goal) > of_move(cost) + hs {
+                    lowered.push((p, of_move(cost) + hs));
                 }
             });
             for (p, value) in lowered {
                 self.set_h(p, value);
-                queue.push((Reverse(value.to_bits()), p as u32));
+                queue.push((Reverse(value), p as u32));
             }
         }
     }
@@ -152,22 +153,22 @@ impl GridPlanner for AdaptiveAStar {
         let mut buffers = std::mem::take(&mut self.buffers);
         let found = {
             let this = &*self;
-            buffers.search(grid, s, g, this.connectivity, |i| this.h(i, goal))
+            buffers.search(grid, s, g, this.connectivity, |i, _, _| this.h(i, goal))
         };
         let result = match found {
             Some(outcome) => {
                 // Learn: h(s) = g(goal) − g(s) for every closed cell.
                 for &i in &buffers.closed_list {
                     let i = i as usize;
-                    let learned = outcome.cost - buffers.g[i];
+                    let learned = outcome.cost - buffers.nodes[i].g;
                     if learned > self.h(i, goal) {
                         self.set_h(i, learned);
                     }
                 }
-                let cells = buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
+                let cells: Vec<Cell> = buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
                 Ok(Plan {
+                    cost: path_cost(&cells),
                     cells,
-                    cost: outcome.cost,
                     expansions: outcome.expansions,
                     time: t0.elapsed(),
                 })

@@ -18,6 +18,7 @@
 //! ```
 
 use super::best_first::SearchBuffers;
+use super::fixed_cost::{self, path_cost};
 use super::{check_endpoints, GridPlanner, Plan, PlanError};
 use crate::grid::{manhattan, octile, Cell, Connectivity, OccupancyGrid};
 use std::time::Instant;
@@ -56,16 +57,15 @@ impl GridPlanner for AStar {
         check_endpoints(grid, start, goal)?;
         let (s, g) = (grid.index(start), grid.index(goal));
         let conn = self.connectivity;
-        let w = grid.width();
-        let h = move |i: usize| heuristic(conn, Cell::new(i % w, i / w), goal);
+        let h = move |_, x, y| fixed_cost::heuristic(conn, Cell::new(x, y), goal);
         let outcome = self
             .buffers
             .search(grid, s, g, conn, h)
             .ok_or(PlanError::NoPath { start, goal })?;
-        let cells = self.buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
+        let cells: Vec<Cell> = self.buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
         Ok(Plan {
+            cost: path_cost(&cells),
             cells,
-            cost: outcome.cost,
             expansions: outcome.expansions,
             time: t0.elapsed(),
         })

@@ -15,6 +15,7 @@
 //! ```
 
 use super::best_first::SearchBuffers;
+use super::fixed_cost::path_cost;
 use super::{check_endpoints, GridPlanner, Plan, PlanError};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
 use std::time::Instant;
@@ -46,12 +47,12 @@ impl GridPlanner for Dijkstra {
         let (s, g) = (grid.index(start), grid.index(goal));
         let outcome = self
             .buffers
-            .search(grid, s, g, self.connectivity, |_| 0.0)
+            .search(grid, s, g, self.connectivity, |_, _, _| 0)
             .ok_or(PlanError::NoPath { start, goal })?;
-        let cells = self.buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
+        let cells: Vec<Cell> = self.buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
         Ok(Plan {
+            cost: path_cost(&cells),
             cells,
-            cost: outcome.cost,
             expansions: outcome.expansions,
             time: t0.elapsed(),
         })
