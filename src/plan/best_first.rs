@@ -88,9 +88,7 @@ impl SearchBuffers {
         self.heap.push(h(start, start % w, start / w), start as u32);
         let mut expansions = 0;
         loop {
-            let Some((f, index)) = self.ties.pop().or_else(|| self.heap.pop()) else {
-                return None;
-            };
+            let (f, index) = self.ties.pop().or_else(|| self.heap.pop())?;
             let u = index as usize;
             let node = &mut self.nodes[u];
             // An improved cell was queued again with a lower f, which pops

@@ -69,9 +69,9 @@ mod tests {
     fn fixed_point_equal_lengths_compare_equal() {
         // Two straight then one diagonal vs one diagonal then two straight.
         assert_eq!(STRAIGHT + STRAIGHT + DIAGONAL, DIAGONAL + STRAIGHT + STRAIGHT);
-        assert_eq!((DIAGONAL as f64 / 1e9 - SQRT_2).abs() < 5e-10, true);
+        assert!((DIAGONAL as f64 / 1e9 - SQRT_2).abs() < 5e-10);
         // The largest classic near-tie below the exactness bound is still ordered:
         // 19601 straight vs 13860 diagonal moves (19601 − 13860·√2 ≈ 2.6e-5).
-        assert!(19_601 * STRAIGHT > 13_860 * DIAGONAL);
+        const { assert!(19_601 * STRAIGHT > 13_860 * DIAGONAL) };
     }
 }

@@ -131,7 +131,7 @@ mod tests {
             index.within(q, r, &mut got);
             got.sort();
             let expected: Vec<usize> = (0..points.len()).filter(|&i| d(points[i]) <= r).collect();
-            assert_eq!(got.iter().map(|&i| i as usize).collect::<Vec<_>>(), expected);
+            assert_eq!(got, expected);
         }
     }
 }

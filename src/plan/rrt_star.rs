@@ -86,9 +86,7 @@ pub fn rrt_star<S: Space>(
     let mut index = index_for(space, config.step);
     index.insert(space.point(&start));
     let mut goal_links: Vec<usize> = Vec::new();
-    if start == goal {
-        goal_links.push(0);
-    } else if space.distance(&start, &goal) <= config.step && space.edge_free(&start, &goal) {
+    if start == goal || (space.distance(&start, &goal) <= config.step && space.edge_free(&start, &goal)) {
         goal_links.push(0);
     }
     let mut near = Vec::new();

@@ -171,7 +171,7 @@ fn maze(rng: &mut ChaCha8Rng) -> Layout {
     let mut g = blank(n, n);
     fill(&mut g, 0, 0, n - 1, n - 1);
     let room = |r: usize| 2 * r + 1;
-    let mut visited = vec![false; ROOMS * ROOMS];
+    let mut visited = [false; ROOMS * ROOMS];
     let mut stack = vec![(0usize, 0usize)];
     visited[0] = true;
     g.set_blocked(Cell::new(room(0), room(0)), false);
