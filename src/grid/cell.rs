@@ -52,73 +52,31 @@ impl Move {
 }
 
 /// The 4-connected moves in action order E, N, W, S.
-pub const MOVES_4: [Move; 4] = [
-    Move {
-        dx: 1,
-        dy: 0,
-        cost: 1.0,
-    },
-    Move {
-        dx: 0,
-        dy: 1,
-        cost: 1.0,
-    },
-    Move {
-        dx: -1,
-        dy: 0,
-        cost: 1.0,
-    },
-    Move {
-        dx: 0,
-        dy: -1,
-        cost: 1.0,
-    },
-];
+pub const MOVES_4: [Move; 4] = [Move::step(1, 0), Move::step(0, 1), Move::step(-1, 0), Move::step(0, -1)];
 
 /// The 8-connected moves in the action order of DESIGN.md:
 /// E, NE, N, NW, W, SW, S, SE.
 pub const MOVES_8: [Move; 8] = [
-    Move {
-        dx: 1,
-        dy: 0,
-        cost: 1.0,
-    },
-    Move {
-        dx: 1,
-        dy: 1,
-        cost: SQRT_2,
-    },
-    Move {
-        dx: 0,
-        dy: 1,
-        cost: 1.0,
-    },
-    Move {
-        dx: -1,
-        dy: 1,
-        cost: SQRT_2,
-    },
-    Move {
-        dx: -1,
-        dy: 0,
-        cost: 1.0,
-    },
-    Move {
-        dx: -1,
-        dy: -1,
-        cost: SQRT_2,
-    },
-    Move {
-        dx: 0,
-        dy: -1,
-        cost: 1.0,
-    },
-    Move {
-        dx: 1,
-        dy: -1,
-        cost: SQRT_2,
-    },
+    Move::step(1, 0),
+    Move::step(1, 1),
+    Move::step(0, 1),
+    Move::step(-1, 1),
+    Move::step(-1, 0),
+    Move::step(-1, -1),
+    Move::step(0, -1),
+    Move::step(1, -1),
 ];
+
+impl Move {
+    /// The move by `(dx, dy)`, each in −1..=1, with its cost (√2 diagonal).
+    pub const fn step(dx: i8, dy: i8) -> Move {
+        Move {
+            dx,
+            dy,
+            cost: if dx != 0 && dy != 0 { SQRT_2 } else { 1.0 },
+        }
+    }
+}
 
 impl Connectivity {
     /// The moves of this neighbourhood.

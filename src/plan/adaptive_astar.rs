@@ -29,7 +29,7 @@
 //! ```
 
 use super::best_first::SearchBuffers;
-use super::fixed_cost::{heuristic, of_move, path_cost, Fixed};
+use super::fixed_cost::{heuristic, of_move, Fixed};
 use super::{check_endpoints, GridPlanner, Plan, PlanError};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
 use std::cmp::Reverse;
@@ -165,13 +165,7 @@ impl GridPlanner for AdaptiveAStar {
                         self.set_h(i, learned);
                     }
                 }
-                let cells: Vec<Cell> = buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
-                Ok(Plan {
-                    cost: path_cost(&cells),
-                    cells,
-                    expansions: outcome.expansions,
-                    time: t0.elapsed(),
-                })
+                Ok(buffers.plan_from(grid, goal, outcome.expansions, t0))
             }
             None => Err(PlanError::NoPath { start, goal }),
         };

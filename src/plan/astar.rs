@@ -18,10 +18,9 @@
 //! ```
 
 use super::best_first::SearchBuffers;
-use super::fixed_cost::{self, path_cost};
-use super::{check_endpoints, GridPlanner, Plan, PlanError};
+use super::fixed_cost;
+use super::{GridPlanner, Plan, PlanError};
 use crate::grid::{manhattan, octile, Cell, Connectivity, OccupancyGrid};
-use std::time::Instant;
 
 /// A* with reusable buffers: keep one instance for many queries.
 #[derive(Clone, Debug, Default)]
@@ -53,21 +52,9 @@ impl GridPlanner for AStar {
     }
 
     fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
-        let t0 = Instant::now();
-        check_endpoints(grid, start, goal)?;
-        let (s, g) = (grid.index(start), grid.index(goal));
         let conn = self.connectivity;
-        let h = move |_, x, y| fixed_cost::heuristic(conn, Cell::new(x, y), goal);
-        let outcome = self
-            .buffers
-            .search(grid, s, g, conn, h)
-            .ok_or(PlanError::NoPath { start, goal })?;
-        let cells: Vec<Cell> = self.buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
-        Ok(Plan {
-            cost: path_cost(&cells),
-            cells,
-            expansions: outcome.expansions,
-            time: t0.elapsed(),
+        self.buffers.plan(grid, start, goal, conn, |x, y| {
+            fixed_cost::heuristic(conn, Cell::new(x, y), goal)
         })
     }
 }

@@ -6,9 +6,12 @@
 //! Costs are fixed-point integers ([`super::fixed_cost`]) so that equal
 //! lengths tie exactly.
 
-use super::fixed_cost::{Fixed, DIAGONAL, STRAIGHT};
+use super::fixed_cost::{path_cost, Fixed, DIAGONAL, STRAIGHT};
 use super::radix_heap::RadixHeap;
+use super::{check_endpoints, Plan, PlanError};
+use crate::grid::Cell;
 use crate::grid::{Connectivity, OccupancyGrid};
+use std::time::Instant;
 
 /// Per-cell search state, kept together so one cache line serves a visit.
 #[derive(Clone, Copy, Debug)]
@@ -123,6 +126,41 @@ impl SearchBuffers {
                     }
                 }
             });
+        }
+    }
+
+    /// A whole query for a planner without learning (A*, Dijkstra): checks
+    /// the endpoints, searches with `h(x, y)`, and returns the [`Plan`].
+    pub fn plan(
+        &mut self,
+        grid: &OccupancyGrid,
+        start: Cell,
+        goal: Cell,
+        connectivity: Connectivity,
+        h: impl Fn(usize, usize) -> Fixed,
+    ) -> Result<Plan, PlanError> {
+        let t0 = Instant::now();
+        check_endpoints(grid, start, goal)?;
+        let outcome = self
+            .search(grid, grid.index(start), grid.index(goal), connectivity, |_, x, y| {
+                h(x, y)
+            })
+            .ok_or(PlanError::NoPath { start, goal })?;
+        Ok(self.plan_from(grid, goal, outcome.expansions, t0))
+    }
+
+    /// The [`Plan`] to `goal` after a successful search begun at `t0`.
+    pub fn plan_from(&self, grid: &OccupancyGrid, goal: Cell, expansions: usize, t0: Instant) -> Plan {
+        let cells: Vec<Cell> = self
+            .path_to(grid.index(goal))
+            .into_iter()
+            .map(|i| grid.cell(i))
+            .collect();
+        Plan {
+            cost: path_cost(&cells),
+            cells,
+            expansions,
+            time: t0.elapsed(),
         }
     }
 

@@ -15,10 +15,8 @@
 //! ```
 
 use super::best_first::SearchBuffers;
-use super::fixed_cost::path_cost;
-use super::{check_endpoints, GridPlanner, Plan, PlanError};
+use super::{GridPlanner, Plan, PlanError};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
-use std::time::Instant;
 
 /// Dijkstra with reusable buffers.
 #[derive(Clone, Debug, Default)]
@@ -42,19 +40,6 @@ impl GridPlanner for Dijkstra {
     }
 
     fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
-        let t0 = Instant::now();
-        check_endpoints(grid, start, goal)?;
-        let (s, g) = (grid.index(start), grid.index(goal));
-        let outcome = self
-            .buffers
-            .search(grid, s, g, self.connectivity, |_, _, _| 0)
-            .ok_or(PlanError::NoPath { start, goal })?;
-        let cells: Vec<Cell> = self.buffers.path_to(g).into_iter().map(|i| grid.cell(i)).collect();
-        Ok(Plan {
-            cost: path_cost(&cells),
-            cells,
-            expansions: outcome.expansions,
-            time: t0.elapsed(),
-        })
+        self.buffers.plan(grid, start, goal, self.connectivity, |_, _| 0)
     }
 }
