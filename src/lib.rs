@@ -25,6 +25,7 @@ pub mod grid;
 pub mod metrics;
 pub mod plan;
 pub mod render;
+pub mod robot;
 pub mod scenario;
 
 pub use error::{Error, Result};

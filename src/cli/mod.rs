@@ -1,6 +1,7 @@
 //! Subcommands: parse arguments, call the library, print.
 
 mod plan;
+mod robot;
 mod scen;
 
 use clap::{Parser, Subcommand};
@@ -22,11 +23,14 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Run a MovingAI `.scen` benchmark file and compare with its optimal lengths.
     Scen(scen::ScenArgs),
+    /// Print the differential-drive spec gundamq derives from a URDF.
+    Robot(robot::RobotArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Plan(args) => plan::run(args),
         Command::Scen(args) => scen::run(args),
+        Command::Robot(args) => robot::run(args),
     }
 }
