@@ -15,7 +15,7 @@ pub enum Error {
     #[error("{}: {cause}", path.display())]
     Io { path: PathBuf, cause: std::io::Error },
     /// A file was read but its content is malformed.
-    #[error("{}:{line}: {field}: {reason}", path.display())]
+    #[error("{}{}: {field}: {reason}", path.display(), line_suffix(*line))]
     Format {
         path: PathBuf,
         /// 1-based line number, 0 when the problem is not tied to one line.
@@ -26,6 +26,14 @@ pub enum Error {
     /// An argument or value given through the API or the command line is invalid.
     #[error("{field}: {reason}")]
     Invalid { field: String, reason: String },
+}
+
+fn line_suffix(line: usize) -> String {
+    if line == 0 {
+        String::new()
+    } else {
+        format!(":{line}")
+    }
 }
 
 /// Reads a whole text file, naming it in the error.

@@ -19,6 +19,8 @@
 //! assert_eq!(plan.cells.last(), Some(&map.goal));
 //! ```
 
+pub mod control;
+pub mod episode;
 pub mod error;
 pub mod experiment;
 pub mod grid;
@@ -27,5 +29,6 @@ pub mod plan;
 pub mod render;
 pub mod robot;
 pub mod scenario;
+pub mod sim;
 
 pub use error::{Error, Result};

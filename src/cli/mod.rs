@@ -2,6 +2,7 @@
 
 mod plan;
 mod robot;
+mod run;
 mod scen;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +26,8 @@ pub enum Command {
     Scen(scen::ScenArgs),
     /// Print the differential-drive spec gundamq derives from a URDF.
     Robot(robot::RobotArgs),
+    /// Run one episode in a physics world (no planner): goal-seek or constant wheels.
+    Run(run::RunArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -32,5 +35,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Plan(args) => plan::run(args),
         Command::Scen(args) => scen::run(args),
         Command::Robot(args) => robot::run(args),
+        Command::Run(args) => run::run(args),
     }
 }

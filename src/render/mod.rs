@@ -2,6 +2,7 @@
 
 pub mod ascii;
 pub mod svg;
+pub mod world_svg;
 
 pub use ascii::draw_ascii;
 pub use svg::draw_svg;

@@ -1,7 +1,15 @@
-//! Where worlds come from: grid-map files and the seeded map generators.
+//! Where worlds come from: scenario files (`worlds/*.toml`), obstacle
+//! shapes and scripts, grid-map files and the seeded map generators.
 
 pub mod generators;
 pub mod map_io;
+pub mod rect_merge;
+pub mod script;
+pub mod shapes;
+pub mod world_file;
 
 pub use generators::{random_map, static_map, RandomMapConfig, StaticMap};
 pub use map_io::{load_map, parse_ascii, parse_movingai, GridMap};
+pub use script::{Script, ScriptState, WaypointMode};
+pub use shapes::{PlacedShape, Shape};
+pub use world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};

@@ -1,0 +1,119 @@
+//! `gundamq run`: one episode in the physics world, without a planner.
+
+use anyhow::Context;
+use clap::Args;
+use gundamq::control::parse_controller;
+use gundamq::episode::{check_finite, run_episode, trace_csv};
+use gundamq::render::world_svg::{draw_world_svg, WorldPicture};
+use gundamq::render::write_file_atomic;
+use gundamq::robot::DiffDrive;
+use gundamq::scenario::{PlacedShape, Scenario};
+use gundamq::sim::PhysicsWorld;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    /// The scenario, e.g. worlds/simple.toml.
+    pub world: PathBuf,
+    /// Use this URDF instead of the scenario's robot.
+    #[arg(long, value_name = "FILE.urdf")]
+    pub robot: Option<PathBuf>,
+    /// Seed of the random-walk scripts (default: the scenario's seed).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// `goal-seek` or `wheels:LEFT,RIGHT` (constant wheel speeds, rad/s).
+    #[arg(long, default_value = "goal-seek")]
+    pub controller: String,
+    /// Write the measured trace, one CSV row per control step.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
+    /// Write an SVG picture of the world and the driven path.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Print exactly one JSON object with the summary.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    let scenario = Scenario::load(&args.world)?;
+    let urdf = args.robot.clone().unwrap_or_else(|| scenario.robot.urdf.clone());
+    let robot = DiffDrive::from_urdf_with(&urdf, &scenario.robot.options)?;
+    let mut controller = parse_controller(&args.controller)?;
+    let seed = args.seed.unwrap_or(scenario.seed);
+    let mut world = PhysicsWorld::new(&scenario, &robot, seed)?;
+    let episode = run_episode(&mut world, controller.as_mut());
+    check_finite(&episode)?;
+    if let Some(path) = &args.trace {
+        write_file_atomic(path, trace_csv(&episode.states).as_bytes()).context("writing the trace")?;
+    }
+    let s = &episode.summary;
+    if let Some(path) = &args.svg {
+        let trail: Vec<[f64; 2]> = episode.states.iter().map(|st| [st.x, st.y]).collect();
+        let moving: Vec<PlacedShape> = world
+            .obstacles()
+            .filter(|o| o.active)
+            .map(|o| PlacedShape {
+                shape: o.shape.clone(),
+                position: o.position,
+                angle: o.angle,
+            })
+            .collect();
+        let title = format!(
+            "{} · {} · {} · {}",
+            scenario.name,
+            robot.name,
+            controller.name(),
+            if s.reached { "reached" } else { "not reached" }
+        );
+        let svg = draw_world_svg(&WorldPicture {
+            scenario: &scenario,
+            path: &trail,
+            moving: &moving,
+            title: &title,
+        });
+        write_file_atomic(path, svg.as_bytes())?;
+    }
+    if args.json {
+        let mut v = serde_json::to_value(s)?;
+        v["world"] = scenario.name.clone().into();
+        v["robot"] = robot.name.clone().into();
+        v["controller"] = controller.name().into();
+        v["seed"] = seed.into();
+        println!("{v}");
+        return Ok(());
+    }
+    println!(
+        "world       {} ({} m × {} m, {} moving obstacles)",
+        scenario.name,
+        scenario.size[0],
+        scenario.size[1],
+        scenario.moving.len()
+    );
+    println!("robot       {} ({})", robot.name, urdf.display());
+    println!("controller  {} (seed {seed})", controller.name());
+    println!(
+        "outcome     {} after {:.1} s, {} control steps; {:.2} m from the goal",
+        if s.success {
+            "success"
+        } else if s.reached {
+            "reached with collisions"
+        } else {
+            "not reached"
+        },
+        s.sim_time,
+        s.steps,
+        s.final_distance
+    );
+    println!("path        {:.2} m", s.path_length);
+    println!(
+        "collisions  {} contact starts, {} steps in contact",
+        s.collisions, s.collision_steps
+    );
+    println!("smoothness  mean |Δ²a| = {:.4} m/s² (measured)", s.mean_jerk);
+    println!(
+        "speed       {:.1} ms wall, {:.0}× real time",
+        s.wall_ms, s.real_time_factor
+    );
+    Ok(())
+}

@@ -1,0 +1,54 @@
+//! Controllers: what turns the robot's measured state into wheel commands.
+
+mod goal_seek;
+
+pub use goal_seek::GoalSeek;
+
+use crate::robot::{DiffDrive, WheelSpeeds};
+use crate::sim::RobotState;
+use crate::{Error, Result};
+
+/// A feedback controller for a differential-drive robot.
+pub trait Controller {
+    fn name(&self) -> String;
+    /// The wheel speeds to hold for the next control period.
+    fn command(&mut self, state: &RobotState, goal: [f64; 2], robot: &DiffDrive) -> WheelSpeeds;
+}
+
+/// Holds constant wheel speeds (rad/s), for checking kinematics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConstantWheels(pub WheelSpeeds);
+
+impl Controller for ConstantWheels {
+    fn name(&self) -> String {
+        format!("wheels:{},{}", self.0.left, self.0.right)
+    }
+    fn command(&mut self, _: &RobotState, _: [f64; 2], _: &DiffDrive) -> WheelSpeeds {
+        self.0
+    }
+}
+
+/// Parses `goal-seek` or `wheels:LEFT,RIGHT`.
+pub fn parse_controller(s: &str) -> Result<Box<dyn Controller>> {
+    if s == "goal-seek" {
+        return Ok(Box::new(GoalSeek::default()));
+    }
+    if let Some(rest) = s.strip_prefix("wheels:") {
+        let parts: Vec<&str> = rest.split(',').map(str::trim).collect();
+        if let [l, r] = parts.as_slice() {
+            if let (Ok(left), Ok(right)) = (l.parse::<f64>(), r.parse::<f64>()) {
+                if left.is_finite() && right.is_finite() {
+                    return Ok(Box::new(ConstantWheels(WheelSpeeds { left, right })));
+                }
+            }
+        }
+        return Err(Error::invalid(
+            "--controller",
+            format!("`{s}`: expected wheels:LEFT,RIGHT in rad/s, e.g. wheels:5,6"),
+        ));
+    }
+    Err(Error::invalid(
+        "--controller",
+        format!("unknown controller `{s}`; expected goal-seek or wheels:LEFT,RIGHT"),
+    ))
+}

@@ -1,0 +1,115 @@
+//! A continuous world as an SVG picture: static obstacles, the moving
+//! obstacles where they ended, the robot's driven path, start and goal.
+
+use crate::scenario::{PlacedShape, Scenario, Shape};
+use crate::sim::physics::border_walls;
+use std::fmt::Write;
+
+/// What to draw besides the scenario.
+pub struct WorldPicture<'a> {
+    pub scenario: &'a Scenario,
+    /// Robot positions over time.
+    pub path: &'a [[f64; 2]],
+    /// Moving obstacles as placed shapes (where they are at the end).
+    pub moving: &'a [PlacedShape],
+    pub title: &'a str,
+}
+
+fn shape_svg(out: &mut String, s: &PlacedShape, k: f64, h: f64, style: &str) {
+    let to = |x: f64, y: f64| (x * k, (h - y) * k);
+    match &s.shape {
+        Shape::Circle { radius } => {
+            let (cx, cy) = to(s.position[0], s.position[1]);
+            let _ = writeln!(
+                out,
+                r#"<circle cx="{cx:.2}" cy="{cy:.2}" r="{:.2}" {style}/>"#,
+                radius * k
+            );
+        }
+        Shape::Box { half } => {
+            let pts = [
+                [-half[0], -half[1]],
+                [half[0], -half[1]],
+                [half[0], half[1]],
+                [-half[0], half[1]],
+            ];
+            polygon(out, s, &pts, k, h, style);
+        }
+        Shape::Polygon { points } => polygon(out, s, points, k, h, style),
+    }
+}
+
+fn polygon(out: &mut String, s: &PlacedShape, pts: &[[f64; 2]], k: f64, h: f64, style: &str) {
+    let (sn, cs) = s.angle.sin_cos();
+    let list: Vec<String> = pts
+        .iter()
+        .map(|p| {
+            let (x, y) = (
+                s.position[0] + cs * p[0] - sn * p[1],
+                s.position[1] + sn * p[0] + cs * p[1],
+            );
+            format!("{:.2},{:.2}", x * k, (h - y) * k)
+        })
+        .collect();
+    let _ = writeln!(out, r#"<polygon points="{}" {style}/>"#, list.join(" "));
+}
+
+/// The SVG document.
+pub fn draw_world_svg(p: &WorldPicture) -> String {
+    let [w, h] = p.scenario.size;
+    let k = (900.0 / w.max(h)).clamp(1.0, 200.0);
+    let caption = 22.0;
+    let mut out = String::new();
+    let (pw, ph) = (w * k, h * k);
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{pw:.0}" height="{:.0}" viewBox="0 0 {pw:.2} {:.2}">"#,
+        ph + caption,
+        ph + caption
+    );
+    let _ = writeln!(
+        out,
+        r#"<rect width="{pw:.2}" height="{ph:.2}" fill="white" stroke="black"/>"#
+    );
+    for s in p.scenario.statics.iter().chain(border_walls(p.scenario.size).iter()) {
+        shape_svg(&mut out, s, k, h, r##"fill="#444""##);
+    }
+    for s in p.moving {
+        shape_svg(&mut out, s, k, h, r##"fill="#ff7f0e" fill-opacity="0.7""##);
+    }
+    if p.path.len() > 1 {
+        let pts: Vec<String> = p
+            .path
+            .iter()
+            .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
+            .collect();
+        let _ = writeln!(
+            out,
+            r##"<polyline points="{}" fill="none" stroke="#d62728" stroke-width="2" stroke-linejoin="round"/>"##,
+            pts.join(" ")
+        );
+    }
+    let start = p.scenario.robot.start;
+    let g = p.scenario.goal;
+    let _ = writeln!(
+        out,
+        r##"<circle cx="{:.2}" cy="{:.2}" r="5" fill="#2ca02c"/>"##,
+        start[0] * k,
+        (h - start[1]) * k
+    );
+    let _ = writeln!(
+        out,
+        r##"<circle cx="{:.2}" cy="{:.2}" r="{:.2}" fill="none" stroke="#1f77b4" stroke-width="2"/>"##,
+        g.position[0] * k,
+        (h - g.position[1]) * k,
+        (g.tolerance * k).max(4.0)
+    );
+    let title = p.title.replace('&', "&amp;").replace('<', "&lt;");
+    let _ = writeln!(
+        out,
+        r#"<text x="4" y="{:.1}" font-family="sans-serif" font-size="14">{title}</text>"#,
+        ph + 16.0
+    );
+    out.push_str("</svg>\n");
+    out
+}

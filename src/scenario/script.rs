@@ -1,0 +1,234 @@
+//! Obstacle scripts: where a moving obstacle should be at time `t`.
+//!
+//! Pure and deterministic; the physics world (and grid mode) only supply a
+//! `blocked(position)` test for the scripts that bounce.
+//!
+//! - **waypoints** at a constant `speed` along the polyline, mode `once`
+//!   (stop at the last point), `loop` (back to the first point and again)
+//!   or `yoyo` (back and forth). Position is a closed-form function of `t`.
+//! - **bounce**: constant velocity; when the next position is blocked (world
+//!   border or static obstacle) the x, then the y, then both velocity
+//!   components are reversed, whichever frees the move.
+//! - **random-walk**: every `turn_every` seconds a new heading drawn from a
+//!   ChaCha8 stream seeded by the scenario seed and the obstacle's index;
+//!   moves and bounces like `bounce` at `speed`.
+//! - **still**: stays put (a parked or pushable obstacle).
+//!
+//! Appear/disappear times wrap any script: the obstacle exists for
+//! `appear ≤ t < disappear`.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// How a waypoint script runs past its last point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WaypointMode {
+    Once,
+    Loop,
+    Yoyo,
+}
+
+/// A validated obstacle script.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Script {
+    Waypoints {
+        points: Vec<[f64; 2]>,
+        speed: f64,
+        mode: WaypointMode,
+    },
+    Bounce {
+        start: [f64; 2],
+        velocity: [f64; 2],
+    },
+    RandomWalk {
+        start: [f64; 2],
+        speed: f64,
+        turn_every: f64,
+    },
+    Still {
+        position: [f64; 2],
+    },
+}
+
+impl Script {
+    /// Where the obstacle starts.
+    pub fn start(&self) -> [f64; 2] {
+        match self {
+            Script::Waypoints { points, .. } => points[0],
+            Script::Bounce { start, .. } | Script::RandomWalk { start, .. } => *start,
+            Script::Still { position } => *position,
+        }
+    }
+
+    /// The largest speed the script asks for, m/s.
+    pub fn max_speed(&self) -> f64 {
+        match self {
+            Script::Waypoints { speed, .. } | Script::RandomWalk { speed, .. } => *speed,
+            Script::Bounce { velocity, .. } => velocity[0].hypot(velocity[1]),
+            Script::Still { .. } => 0.0,
+        }
+    }
+}
+
+/// The closed-form position of a waypoint script at time `t ≥ 0`.
+pub fn waypoint_position(points: &[[f64; 2]], speed: f64, mode: WaypointMode, t: f64) -> [f64; 2] {
+    let mut path: Vec<[f64; 2]> = points.to_vec();
+    if mode == WaypointMode::Loop {
+        path.push(points[0]);
+    }
+    let seg: Vec<f64> = path
+        .windows(2)
+        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .collect();
+    let total: f64 = seg.iter().sum();
+    if total == 0.0 || speed == 0.0 {
+        return points[0];
+    }
+    let travelled = speed * t.max(0.0);
+    let s = match mode {
+        WaypointMode::Once => travelled.min(total),
+        WaypointMode::Loop => travelled.rem_euclid(total),
+        WaypointMode::Yoyo => {
+            let r = travelled.rem_euclid(2.0 * total);
+            if r <= total {
+                r
+            } else {
+                2.0 * total - r
+            }
+        }
+    };
+    let mut left = s;
+    for (i, &len) in seg.iter().enumerate() {
+        if left <= len || i + 1 == seg.len() {
+            let f = if len > 0.0 { (left / len).min(1.0) } else { 0.0 };
+            let (a, b) = (path[i], path[i + 1]);
+            return [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+        }
+        left -= len;
+    }
+    *path.last().expect("at least one point")
+}
+
+/// The running state of one script.
+#[derive(Clone, Debug)]
+pub struct ScriptState {
+    pub time: f64,
+    pub position: [f64; 2],
+    pub velocity: [f64; 2],
+    next_turn: f64,
+    rng: ChaCha8Rng,
+}
+
+impl ScriptState {
+    /// A fresh state; `seed` feeds the random walk.
+    pub fn new(script: &Script, seed: u64) -> Self {
+        let mut state = ScriptState {
+            time: 0.0,
+            position: script.start(),
+            velocity: [0.0, 0.0],
+            next_turn: 0.0,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+        };
+        if let Script::Bounce { velocity, .. } = script {
+            state.velocity = *velocity;
+        }
+        state
+    }
+
+    /// Advances by `dt`; `blocked(p)` tells whether the obstacle may not be
+    /// centred at `p`. Returns the new position.
+    pub fn advance(&mut self, script: &Script, dt: f64, blocked: &mut dyn FnMut([f64; 2]) -> bool) -> [f64; 2] {
+        let t1 = self.time + dt;
+        match script {
+            Script::Waypoints { points, speed, mode } => {
+                let p = waypoint_position(points, *speed, *mode, t1);
+                self.velocity = [(p[0] - self.position[0]) / dt, (p[1] - self.position[1]) / dt];
+                self.position = p;
+            }
+            Script::Still { position } => {
+                self.position = *position;
+                self.velocity = [0.0, 0.0];
+            }
+            Script::RandomWalk { speed, turn_every, .. } => {
+                while self.time >= self.next_turn {
+                    let heading = self.rng.random_range(0.0..std::f64::consts::TAU);
+                    self.velocity = [speed * heading.cos(), speed * heading.sin()];
+                    self.next_turn += turn_every;
+                }
+                self.bounce_step(dt, blocked);
+            }
+            Script::Bounce { .. } => self.bounce_step(dt, blocked),
+        }
+        self.time = t1;
+        self.position
+    }
+
+    fn bounce_step(&mut self, dt: f64, blocked: &mut dyn FnMut([f64; 2]) -> bool) {
+        let [vx, vy] = self.velocity;
+        for v in [[vx, vy], [-vx, vy], [vx, -vy], [-vx, -vy]] {
+            let p = [self.position[0] + v[0] * dt, self.position[1] + v[1] * dt];
+            if !blocked(p) {
+                self.velocity = v;
+                self.position = p;
+                return;
+            }
+        }
+        // Boxed in: stay, and try the reversed direction next time.
+        self.velocity = [-vx, -vy];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn waypoints_once_loop_and_yoyo() {
+        let pts = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]];
+        let at = |mode, t| waypoint_position(&pts, 1.0, mode, t);
+        assert_eq!(at(WaypointMode::Once, 1.0), [1.0, 0.0]);
+        assert_eq!(at(WaypointMode::Once, 3.0), [2.0, 1.0]);
+        assert_eq!(at(WaypointMode::Once, 99.0), [2.0, 2.0]);
+        assert_eq!(at(WaypointMode::Yoyo, 5.0), [2.0, 1.0]); // 4 out, 1 back
+                                                             // Loop closes the triangle: perimeter 4 + 2√2.
+        let p = at(WaypointMode::Loop, 4.0 + 8f64.sqrt() + 1.0);
+        assert!((p[0] - 1.0).abs() < 1e-12 && p[1].abs() < 1e-12, "{p:?}");
+    }
+
+    #[test]
+    fn bounce_reflects_off_a_wall() {
+        let script = Script::Bounce {
+            start: [0.5, 0.5],
+            velocity: [1.0, 0.5],
+        };
+        let mut s = ScriptState::new(&script, 0);
+        let mut wall = |p: [f64; 2]| p[0] > 1.0;
+        for _ in 0..10 {
+            s.advance(&script, 0.1, &mut wall);
+        }
+        assert!(s.velocity[0] < 0.0 && s.velocity[1] > 0.0);
+        assert!(s.position[0] <= 1.0);
+    }
+
+    #[test]
+    fn random_walk_is_seeded() {
+        let script = Script::RandomWalk {
+            start: [0.0, 0.0],
+            speed: 1.0,
+            turn_every: 0.5,
+        };
+        let run = |seed| {
+            let mut s = ScriptState::new(&script, seed);
+            (0..50)
+                .map(|_| s.advance(&script, 0.1, &mut |_| false))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(run(3), run(3));
+        assert_ne!(run(3), run(4));
+        let last = *run(3).last().unwrap();
+        assert!(last[0].hypot(last[1]) <= 5.0 + 1e-9);
+    }
+}

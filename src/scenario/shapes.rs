@@ -1,0 +1,172 @@
+//! Plain 2D shapes with a pose, as scenarios describe obstacles: pure data
+//! and geometry (area, bounding box, point containment). The physics and
+//! the rasterizer turn them into parry shapes.
+
+use serde::Serialize;
+
+/// A shape in its own frame (centred on the origin).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum Shape {
+    Circle {
+        radius: f64,
+    },
+    /// `half` extents along the local x and y axes.
+    Box {
+        half: [f64; 2],
+    },
+    /// A convex polygon, counter-clockwise, around the local origin.
+    Polygon {
+        points: Vec<[f64; 2]>,
+    },
+}
+
+/// A shape placed in the world: centre `(x, y)`, rotation `angle` (rad).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PlacedShape {
+    pub shape: Shape,
+    pub position: [f64; 2],
+    pub angle: f64,
+}
+
+impl Shape {
+    /// Area, m².
+    pub fn area(&self) -> f64 {
+        match self {
+            Shape::Circle { radius } => std::f64::consts::PI * radius * radius,
+            Shape::Box { half } => 4.0 * half[0] * half[1],
+            Shape::Polygon { points } => polygon_area(points),
+        }
+    }
+
+    /// Perimeter, m.
+    pub fn perimeter(&self) -> f64 {
+        match self {
+            Shape::Circle { radius } => std::f64::consts::TAU * radius,
+            Shape::Box { half } => 4.0 * (half[0] + half[1]),
+            Shape::Polygon { points } => (0..points.len())
+                .map(|i| dist(points[i], points[(i + 1) % points.len()]))
+                .sum(),
+        }
+    }
+
+    /// Largest distance from the local origin to the shape.
+    pub fn bounding_radius(&self) -> f64 {
+        match self {
+            Shape::Circle { radius } => *radius,
+            Shape::Box { half } => half[0].hypot(half[1]),
+            Shape::Polygon { points } => points.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max),
+        }
+    }
+
+    /// True when the local point lies inside or on the shape.
+    pub fn contains_local(&self, p: [f64; 2]) -> bool {
+        match self {
+            Shape::Circle { radius } => p[0].hypot(p[1]) <= *radius,
+            Shape::Box { half } => p[0].abs() <= half[0] && p[1].abs() <= half[1],
+            Shape::Polygon { points } => (0..points.len()).all(|i| {
+                let (a, b) = (points[i], points[(i + 1) % points.len()]);
+                (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) >= -1e-12
+            }),
+        }
+    }
+}
+
+impl PlacedShape {
+    /// World point → the shape's local frame.
+    pub fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.angle.sin_cos();
+        let (dx, dy) = (p[0] - self.position[0], p[1] - self.position[1]);
+        [c * dx + s * dy, -s * dx + c * dy]
+    }
+
+    pub fn contains(&self, p: [f64; 2]) -> bool {
+        self.shape.contains_local(self.to_local(p))
+    }
+
+    /// Axis-aligned bounding box `(min, max)` in world coordinates.
+    pub fn aabb(&self) -> ([f64; 2], [f64; 2]) {
+        let (s, c) = self.angle.sin_cos();
+        let corners: Vec<[f64; 2]> = match &self.shape {
+            Shape::Circle { radius } => {
+                let r = *radius;
+                return (
+                    [self.position[0] - r, self.position[1] - r],
+                    [self.position[0] + r, self.position[1] + r],
+                );
+            }
+            Shape::Box { half } => {
+                vec![
+                    [-half[0], -half[1]],
+                    [half[0], -half[1]],
+                    [half[0], half[1]],
+                    [-half[0], half[1]],
+                ]
+            }
+            Shape::Polygon { points } => points.clone(),
+        };
+        let mut lo = [f64::INFINITY; 2];
+        let mut hi = [f64::NEG_INFINITY; 2];
+        for q in corners {
+            let w = [
+                self.position[0] + c * q[0] - s * q[1],
+                self.position[1] + s * q[0] + c * q[1],
+            ];
+            for k in 0..2 {
+                lo[k] = lo[k].min(w[k]);
+                hi[k] = hi[k].max(w[k]);
+            }
+        }
+        (lo, hi)
+    }
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// Signed shoelace area (positive counter-clockwise).
+pub fn polygon_area(points: &[[f64; 2]]) -> f64 {
+    let n = points.len();
+    (0..n)
+        .map(|i| points[i][0] * points[(i + 1) % n][1] - points[(i + 1) % n][0] * points[i][1])
+        .sum::<f64>()
+        / 2.0
+}
+
+/// True when the polygon is convex and counter-clockwise with ≥ 3 vertices
+/// and no two consecutive vertices equal.
+pub fn is_convex_ccw(points: &[[f64; 2]]) -> bool {
+    let n = points.len();
+    n >= 3
+        && (0..n).all(|i| {
+            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+            (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn areas_perimeters_and_containment() {
+        let sq = Shape::Polygon {
+            points: vec![[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]],
+        };
+        assert_eq!(sq.area(), 4.0);
+        assert_eq!(sq.perimeter(), 8.0);
+        assert!(is_convex_ccw(match &sq {
+            Shape::Polygon { points } => points,
+            _ => unreachable!(),
+        }));
+        let b = PlacedShape {
+            shape: Shape::Box { half: [2.0, 0.5] },
+            position: [1.0, 1.0],
+            angle: std::f64::consts::FRAC_PI_2,
+        };
+        assert!(b.contains([1.0, 2.9]) && !b.contains([2.9, 1.0]));
+        let (lo, hi) = b.aabb();
+        assert!((lo[0] - 0.5).abs() < 1e-12 && (hi[1] - 3.0).abs() < 1e-12);
+    }
+}
