@@ -51,9 +51,10 @@ pub struct RobotState {
     pub y: f64,
     /// Heading, rad, in (−π, π].
     pub theta: f64,
-    /// Forward speed along the heading (signed), m/s.
+    /// Forward speed (signed), m/s: the body velocity along the last
+    /// step's mid-step heading `θ − ω·dt/2`, the direction it moved in.
     pub v: f64,
-    /// Sideways speed (0 unless a contact shoves the robot), m/s.
+    /// Sideways speed in the same frame (0 unless a contact shoves the robot), m/s.
     pub v_lateral: f64,
     /// Turn rate, rad/s.
     pub omega: f64,
@@ -122,6 +123,8 @@ pub struct PhysicsWorld {
     statics: Vec<(SharedShape, rapier2d::math::Pose, ([f64; 2], [f64; 2]))>,
     obstacles: Vec<Obstacle>,
     time: f64,
+    /// Physics steps taken; time is `steps · dt`, not a running sum.
+    steps: u64,
     command: WheelSpeeds,
     /// The drive's current forward speed and turn rate.
     drive: (f64, f64),
@@ -220,6 +223,7 @@ impl PhysicsWorld {
             statics,
             obstacles,
             time: 0.0,
+            steps: 0,
             command: WheelSpeeds::default(),
             drive: (0.0, 0.0),
             last: RobotState::default(),
@@ -259,7 +263,8 @@ impl PhysicsWorld {
         self.drive_robot(dt);
         self.move_obstacles(dt);
         self.rapier.step_with_events(&(), &self.contacts);
-        self.time += dt;
+        self.steps += 1;
+        self.time = self.steps as f64 * dt;
         self.rapier
             .narrow_phase
             .contact_pairs_with(self.robot_collider)
@@ -287,7 +292,10 @@ impl PhysicsWorld {
         self.drive.0 = ramp(self.drive.0, vt, lim.max_linear_acceleration * dt);
         self.drive.1 = ramp(self.drive.1, wt, lim.max_angular_acceleration * dt);
         let body = &mut self.rapier.bodies[self.robot_body];
-        let theta = body.rotation().angle() as f64;
+        // Over one step the body turns by ω·dt; the chord of that arc points
+        // along the mid-step heading, so driving along it keeps the robot on
+        // the no-slip arc to third order in dt.
+        let theta = body.rotation().angle() as f64 + self.drive.1 * dt / 2.0;
         let (s, c) = theta.sin_cos();
         let u = body.linvel();
         let desired = [self.drive.0 * c, self.drive.0 * s];
@@ -363,10 +371,12 @@ impl PhysicsWorld {
         let body = &self.rapier.bodies[self.robot_body];
         let p = body.translation();
         let theta = body.rotation().angle() as f64;
-        let (s, c) = theta.sin_cos();
         let u = body.linvel();
         let (ux, uy) = (u.x as f64, u.y as f64);
         let omega = body.angvel() as f64;
+        // The last step moved along its mid-step heading (see drive_robot):
+        // resolve the velocity in that frame so free motion shows no slip.
+        let (s, c) = (theta - omega * self.scenario.timing.dt / 2.0).sin_cos();
         let mut state = RobotState {
             t: self.time,
             x: p.x as f64,
@@ -380,7 +390,8 @@ impl PhysicsWorld {
         if let Some((prev, touched)) = previous {
             let period = state.t - prev.t;
             if period > 0.0 {
-                let (pc, ps) = (prev.theta.cos(), prev.theta.sin());
+                let prev_heading = prev.theta - prev.omega * self.scenario.timing.dt / 2.0;
+                let (pc, ps) = (prev_heading.cos(), prev_heading.sin());
                 let prev_u = [prev.v * pc - prev.v_lateral * ps, prev.v * ps + prev.v_lateral * pc];
                 state.accel = [(ux - prev_u[0]) / period, (uy - prev_u[1]) / period];
                 state.a = (state.v - prev.v) / period;

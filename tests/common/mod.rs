@@ -9,6 +9,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
+pub mod worlds;
+
 /// Every allowed move of the grid as an explicit edge list, written from the
 /// rule (inside, target free, diagonal needs both side cells free).
 pub fn explicit_edges(grid: &OccupancyGrid, conn: Connectivity) -> Vec<(usize, usize, f64)> {

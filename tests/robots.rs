@@ -1,0 +1,126 @@
+//! The shipped URDFs give their stated numbers; bad URDFs get clear errors.
+
+use gundamq::robot::DiffDrive;
+use std::path::{Path, PathBuf};
+
+fn robot(name: &str) -> DiffDrive {
+    DiffDrive::from_urdf(&Path::new(env!("CARGO_MANIFEST_DIR")).join("robots").join(name)).unwrap()
+}
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() < 1e-9
+}
+
+#[test]
+fn turtlebot3_burger_sized() {
+    let r = robot("turtlebot3_burger.urdf");
+    assert!(close(r.wheel_radius, 0.033) && close(r.wheel_separation, 0.160));
+    assert!(close(r.limits.max_linear_speed, 0.22) && close(r.limits.max_angular_speed, 2.84));
+    assert_eq!((r.left_wheels.len(), r.right_wheels.len()), (1, 1));
+    // 0.14 m box offset 0.032 m back from the axle: far corner at (-0.102, ±0.07).
+    assert!(
+        close(r.footprint_radius, 0.102f64.hypot(0.07)),
+        "{}",
+        r.footprint_radius
+    );
+    assert!(close(r.mass, 0.825 + 2.0 * 0.0285 + 0.005));
+}
+
+#[test]
+fn kobuki_sized() {
+    let r = robot("kobuki.urdf");
+    assert!(close(r.wheel_radius, 0.035) && close(r.wheel_separation, 0.230));
+    assert!(close(r.limits.max_linear_speed, 0.70) && (r.limits.max_angular_speed - std::f64::consts::PI).abs() < 1e-7);
+    // A vertical cylinder of radius 0.176 m becomes a 32-gon of that circumradius.
+    assert!((r.footprint_radius - 0.176).abs() < 1e-9);
+    assert_eq!(r.footprint.len(), 32);
+}
+
+#[test]
+fn wide_skid_steer_platform_limits_from_wheel_joints() {
+    let r = robot("platform_600.urdf");
+    assert_eq!((r.left_wheels.len(), r.right_wheels.len()), (2, 2));
+    assert!(close(r.wheel_radius, 0.10) && close(r.wheel_separation, 0.50));
+    let width = r.footprint.iter().map(|p| p[1]).fold(f64::MIN, f64::max)
+        - r.footprint.iter().map(|p| p[1]).fold(f64::MAX, f64::min);
+    assert!(close(width, 0.6), "{width}");
+    let l = r.limits;
+    assert!(close(l.max_linear_speed, 1.0) && close(l.max_angular_speed, 4.0));
+    assert!(close(l.max_linear_acceleration, 1.0) && close(l.max_angular_acceleration, 4.0));
+    assert!(close(r.mass, 46.0));
+}
+
+fn write_urdf(text: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("r.urdf");
+    std::fs::write(&p, text).unwrap();
+    (dir, p)
+}
+
+const WHEEL: &str = r#"<link name="LINK"><collision><geometry><cylinder radius="0.05" length="0.02"/></geometry></collision>
+<inertial><mass value="0.1"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>
+<joint name="JOINT" type="continuous"><parent link="base"/><child link="LINK"/><origin xyz="0 Y 0" rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>"#;
+
+fn urdf_with(wheels: &[(&str, f64)], extra: &str) -> String {
+    let mut s = String::from(
+        r#"<robot name="t"><link name="base"><collision><geometry><box size="0.3 0.2 0.1"/></geometry></collision>
+<inertial><mass value="2"/><inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/></inertial></link>"#,
+    );
+    for (name, y) in wheels {
+        s += &WHEEL
+            .replace("LINK", &format!("{name}_link"))
+            .replace("JOINT", name)
+            .replace("Y", &y.to_string());
+    }
+    s += extra;
+    s += "</robot>";
+    s
+}
+
+fn err_of(text: &str) -> String {
+    let (_d, p) = write_urdf(text);
+    DiffDrive::from_urdf(&p).unwrap_err().to_string()
+}
+
+#[test]
+fn a_minimal_urdf_is_read() {
+    let (_d, p) = write_urdf(&urdf_with(&[("l", 0.1), ("r", -0.1)], ""));
+    let r = DiffDrive::from_urdf(&p).unwrap();
+    assert!(close(r.wheel_separation, 0.2) && close(r.wheel_radius, 0.05));
+    assert_eq!(r.limits, gundamq::robot::Limits::default());
+}
+
+#[test]
+fn bad_urdfs_are_rejected_with_reasons() {
+    let e = DiffDrive::from_urdf(Path::new("/no/robot.urdf"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("/no/robot.urdf"), "{e}");
+    let e = err_of(&urdf_with(&[("l", 0.1)], ""));
+    assert!(e.contains("found 1 left and 0 right driven wheel(s)"), "{e}");
+    let e = err_of(&urdf_with(
+        &[("l", 0.1), ("r", -0.1)],
+        r#"<xacro:property name="w" value="1"/>"#,
+    ));
+    assert!(e.contains("xacro") && e.contains("expand it first"), "{e}");
+    let e = err_of(&urdf_with(&[("l", 0.1), ("r", -0.1)], "").replace("0.3 0.2 0.1", "${size}"));
+    assert!(e.contains("xacro"), "{e}");
+    let e = err_of("<robot name='x'><link name='a'></robot>");
+    assert!(e.contains("urdf"), "{e}");
+    let e = err_of(
+        &urdf_with(&[("l", 0.1), ("r", -0.1)], "")
+            .replace(r#"<box size="0.3 0.2 0.1"/>"#, r#"<mesh filename="b.stl"/>"#),
+    );
+    assert!(e.contains("mesh `b.stl` cannot be projected"), "{e}");
+    let e = err_of(&urdf_with(
+        &[("l", 0.1), ("r", -0.1)],
+        r#"<gundamq><limit name="linear.x.top_speed" value="1"/></gundamq>"#,
+    ));
+    assert!(e.contains("unknown limit `linear.x.top_speed`"), "{e}");
+    let e = err_of(
+        &urdf_with(&[("l", 0.1), ("r", -0.1)], "")
+            .replace(r#"<mass value="2"/>"#, r#"<mass value="0"/>"#)
+            .replace(r#"<mass value="0.1"/>"#, r#"<mass value="0"/>"#),
+    );
+    assert!(e.contains("masses sum to 0"), "{e}");
+}
