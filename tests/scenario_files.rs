@@ -1,0 +1,143 @@
+//! Scenario files: every shipped world loads and runs; bad files get errors
+//! naming the file, the field and the reason.
+
+mod common;
+
+use common::worlds::robot_path;
+use gundamq::robot::DiffDrive;
+use gundamq::scenario::Scenario;
+use gundamq::sim::PhysicsWorld;
+use std::path::Path;
+
+const WORLDS: [&str; 9] = [
+    "maze",
+    "simple",
+    "complex",
+    "spiral",
+    "empty",
+    "crossing",
+    "door",
+    "warehouse",
+    "dynamic-15",
+];
+
+#[test]
+fn every_shipped_world_loads_builds_and_steps() {
+    for name in WORLDS {
+        let path = common::worlds::repo().join("worlds").join(format!("{name}.toml"));
+        let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(s.name, name);
+        let r = DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options).unwrap();
+        let mut w = PhysicsWorld::new(&s, &r, s.seed).unwrap();
+        for _ in 0..20 {
+            w.control_step();
+        }
+        assert!(w.state().x.is_finite());
+    }
+    let dynamic = Scenario::load(&common::worlds::repo().join("worlds/dynamic-15.toml")).unwrap();
+    assert!(
+        dynamic.moving.iter().any(|m| m.appear > 0.0),
+        "dynamic-15 must spawn obstacles during the run"
+    );
+}
+
+fn base(extra: &str) -> String {
+    format!(
+        "[world]\nsize = [10.0, 10.0]\nresolution = 0.1\n[robot]\nurdf = {:?}\nstart = [1.0, 1.0, 0.0]\n[goal]\nposition = [9.0, 9.0]\n{extra}",
+        robot_path("kobuki.urdf").display().to_string()
+    )
+}
+
+fn error(text: &str) -> String {
+    let e = Scenario::from_toml(text, Path::new("w.toml")).unwrap_err().to_string();
+    assert!(e.starts_with("w.toml"), "error does not name the file: {e}");
+    e
+}
+
+#[test]
+fn syntax_and_unknown_fields() {
+    let e = error("[world\nsize = 1");
+    assert!(e.starts_with("w.toml:1: toml:"), "{e}");
+    let e = error(&base("colour = \"red\"\n"));
+    assert!(e.contains("unknown field `colour`"), "{e}");
+    let e = error(&base("[[moving]]\nshape = { kind = \"circle\", radius = 0.3, colour = 1 }\nscript = { kind = \"still\", position = [5.0, 5.0] }\n"));
+    assert!(e.contains("unknown field `colour`"), "{e}");
+    let e = error(&base("[[obstacles]]\nkind = \"triangle\"\n"));
+    assert!(e.contains("unknown variant `triangle`"), "{e}");
+    let e = error(&base("").replace("[goal]\nposition = [9.0, 9.0]\n", ""));
+    assert!(e.contains("missing field `goal`"), "{e}");
+    let e = error(&base("[robot.limits]\nlinear.x.max_speed = 1.0\n"));
+    assert!(e.contains("unknown field `max_speed`"), "{e}");
+}
+
+#[test]
+fn negative_nan_and_out_of_world_values() {
+    let e = error(&base("").replace("size = [10.0, 10.0]", "size = [-10.0, 10.0]"));
+    assert!(
+        e.contains("world.size[0]: must be a finite positive number, got -10"),
+        "{e}"
+    );
+    let e = error(&base("").replace("resolution = 0.1", "resolution = nan"));
+    assert!(
+        e.contains("world.resolution: must be a finite positive number, got NaN"),
+        "{e}"
+    );
+    let e = error(&base(
+        "[[obstacles]]\nkind = \"circle\"\ncenter = [5.0, 5.0]\nradius = -1.0\n",
+    ));
+    assert!(e.contains("obstacles[0].radius"), "{e}");
+    let e = error(&base("").replace("position = [9.0, 9.0]", "position = [12.0, 9.0]"));
+    assert!(
+        e.contains("goal.position: (12, 9) is outside the 10 m × 10 m world"),
+        "{e}"
+    );
+    let e = error(&base("[timing]\ndt = 0.03\ncontrol_period = 0.1\n"));
+    assert!(
+        e.contains("timing.control_period: must be a whole number of physics steps"),
+        "{e}"
+    );
+    let e = error(&base("[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\nscript = { kind = \"waypoints\", points = [[1.0, 1.0]], speed = 1.0 }\n"));
+    assert!(e.contains("moving[0].script.points: needs at least 2 points"), "{e}");
+    let e = error(&base("[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\nscript = { kind = \"still\", position = [5.0, 5.0] }\nappear = 5.0\ndisappear = 2.0\n"));
+    assert!(e.contains("moving[0].disappear: must be later than appear = 5"), "{e}");
+    let e = error(&base("[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\nscript = { kind = \"still\", position = [5.0, 5.0] }\nmass = 3.0\n"));
+    assert!(e.contains("only dynamic bodies have a mass"), "{e}");
+    let e = error(&base(
+        "[[obstacles]]\nkind = \"polygon\"\npoints = [[1.0, 1.0], [2.0, 2.0], [3.0, 1.0]]\n",
+    ));
+    assert!(e.contains("convex polygon, counter-clockwise"), "{e}");
+    let e = error(&base("[robot.limits]\nlinear.x.max_velocity = -0.5\n"));
+    assert!(e.contains("robot.limits.linear.x.max_velocity"), "{e}");
+    let e = error(&base("[map]\nsource = \"random\"\ndensity = 1.5\n"));
+    assert!(e.contains("map.density") && e.contains("[0, 1)"), "{e}");
+    let e = error(&base("[map]\nsource = \"simple\"\ncell_size = 1.0\n"));
+    assert!(e.contains("outside the 10 m × 10 m world"), "{e}");
+    let e = error(&base("[map]\nsource = \"no-such.map\"\n"));
+    assert!(e.contains("map.source") && e.contains("no-such.map"), "{e}");
+}
+
+#[test]
+fn start_inside_an_obstacle() {
+    let e = error(&base(
+        "[[obstacles]]\nkind = \"box\"\ncenter = [1.0, 1.0]\nsize = [1.0, 1.0]\n",
+    ));
+    assert!(e.contains("robot.start: (1, 1) is inside a static obstacle"), "{e}");
+    // Centre free but the footprint overlaps: caught when the world is built.
+    let text = base("[[obstacles]]\nkind = \"box\"\ncenter = [1.25, 1.0]\nsize = [0.2, 1.0]\n");
+    let s = Scenario::from_toml(&text, Path::new("w.toml")).unwrap();
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let e = PhysicsWorld::new(&s, &r, 0).err().expect("an error").to_string();
+    assert!(
+        e.contains("robot.start: the robot's footprint at (1, 1) overlaps static obstacle 0"),
+        "{e}"
+    );
+}
+
+#[test]
+fn footprint_through_the_border_is_an_error() {
+    let text = base("").replace("start = [1.0, 1.0, 0.0]", "start = [0.1, 5.0, 0.0]");
+    let s = Scenario::from_toml(&text, Path::new("w.toml")).unwrap();
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let e = PhysicsWorld::new(&s, &r, 0).err().expect("an error").to_string();
+    assert!(e.contains("overlaps the world's border"), "{e}");
+}
