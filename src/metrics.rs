@@ -115,6 +115,27 @@ impl PathMetrics {
     }
 }
 
+/// Mean ‖Δ²a‖ over a sequence of acceleration vectors,
+/// `Δ²a_t = a_t − 2a_{t−1} + a_{t−2}` (the reward's smoothness term); 0
+/// with fewer than three samples.
+///
+/// ```
+/// use gundamq::metrics::mean_second_difference;
+/// // A linear ramp has no second difference.
+/// assert_eq!(mean_second_difference(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]), 0.0);
+/// assert_eq!(mean_second_difference(&[[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]), 2.0);
+/// ```
+pub fn mean_second_difference(a: &[[f64; 2]]) -> f64 {
+    if a.len() < 3 {
+        return 0.0;
+    }
+    let sum: f64 = a
+        .windows(3)
+        .map(|w| (w[2][0] - 2.0 * w[1][0] + w[0][0]).hypot(w[2][1] - 2.0 * w[1][1] + w[0][1]))
+        .sum();
+    sum / (a.len() - 2) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -150,25 +171,4 @@ mod tests {
         assert_eq!(m.ratio_to_optimal, Some(2.0));
         assert_eq!(m.planning_ms, 3.0);
     }
-}
-
-/// Mean ‖Δ²a‖ over a sequence of acceleration vectors,
-/// `Δ²a_t = a_t − 2a_{t−1} + a_{t−2}` (the reward's smoothness term); 0
-/// with fewer than three samples.
-///
-/// ```
-/// use gundamq::metrics::mean_second_difference;
-/// // A linear ramp has no second difference.
-/// assert_eq!(mean_second_difference(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]), 0.0);
-/// assert_eq!(mean_second_difference(&[[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]]), 2.0);
-/// ```
-pub fn mean_second_difference(a: &[[f64; 2]]) -> f64 {
-    if a.len() < 3 {
-        return 0.0;
-    }
-    let sum: f64 = a
-        .windows(3)
-        .map(|w| (w[2][0] - 2.0 * w[1][0] + w[0][0]).hypot(w[2][1] - 2.0 * w[1][1] + w[0][1]))
-        .sum();
-    sum / (a.len() - 2) as f64
 }

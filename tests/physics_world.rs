@@ -15,6 +15,7 @@ fn drive(w: &mut gundamq::sim::PhysicsWorld, wheels: WheelSpeeds, seconds: f64) 
 }
 
 /// Least-squares circle through points (Kåsa fit): centre and radius.
+#[allow(clippy::needless_range_loop)] // Gauss–Jordan reads best with indices.
 fn fit_circle(p: &[[f64; 2]]) -> ([f64; 2], f64) {
     // Solve [Σxx Σxy Σx; Σxy Σyy Σy; Σx Σy n] [a b c]ᵀ = [−Σx(x²+y²); −Σy(x²+y²); −Σ(x²+y²)].
     let mut m = [[0.0f64; 4]; 3];

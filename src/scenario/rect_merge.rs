@@ -68,8 +68,8 @@ mod tests {
                     }
                 }
             }
-            for i in 0..w * h {
-                assert_eq!(count[i], g.is_blocked_index(i) as i32);
+            for (i, &n) in count.iter().enumerate() {
+                assert_eq!(n, g.is_blocked_index(i) as i32);
             }
             assert!(rects.len() <= g.blocked_count());
         }

@@ -102,10 +102,15 @@ struct Obstacle {
     active: bool,
 }
 
+/// A static shape, its pose and world bounding box, for script bounce tests.
+type StaticCollider = (SharedShape, rapier2d::math::Pose, ([f64; 2], [f64; 2]));
+
 /// Where an obstacle is now, for rasterizing and drawing.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct ObstacleView<'a> {
     pub shape: &'a Shape,
+    /// The same shape as parry sees it.
+    pub collider_shape: &'a SharedShape,
     pub position: [f64; 2],
     pub angle: f64,
     pub velocity: [f64; 2],
@@ -120,7 +125,7 @@ pub struct PhysicsWorld {
     robot_body: RigidBodyHandle,
     robot_collider: ColliderHandle,
     contacts: RobotContacts,
-    statics: Vec<(SharedShape, rapier2d::math::Pose, ([f64; 2], [f64; 2]))>,
+    statics: Vec<StaticCollider>,
     obstacles: Vec<Obstacle>,
     time: f64,
     /// Physics steps taken; time is `steps · dt`, not a running sum.
@@ -135,8 +140,10 @@ impl PhysicsWorld {
     /// Builds the world. `seed` drives the random-walk scripts (the
     /// scenario's own seed is the usual choice).
     pub fn new(scenario: &Scenario, robot: &DiffDrive, seed: u64) -> Result<Self> {
-        let mut rapier = RapierWorld::default();
-        rapier.gravity = Vector::ZERO;
+        let mut rapier = RapierWorld {
+            gravity: Vector::ZERO,
+            ..RapierWorld::default()
+        };
         rapier.integration_parameters.dt = scenario.timing.dt as f32;
 
         let mut statics = Vec::new();
@@ -414,6 +421,7 @@ impl PhysicsWorld {
             };
             ObstacleView {
                 shape: &m.shape,
+                collider_shape: &o.shape,
                 position: [p.x as f64, p.y as f64],
                 angle: b.rotation().angle() as f64,
                 velocity,
