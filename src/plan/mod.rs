@@ -15,6 +15,7 @@ pub mod algorithm;
 pub mod astar;
 mod best_first;
 pub mod bfs;
+pub mod continuous_space;
 pub mod dijkstra;
 pub mod dstar_lite;
 pub mod fixed_cost;

@@ -1,109 +1,46 @@
-//! Nearest-neighbour index for tree planners: a uniform bucket grid over
-//! the plane. Exact for `nearest` (rings are searched until no closer point
-//! can exist) and for `within` (all buckets overlapping the query disc).
+//! Nearest-neighbour index for tree planners: an R-tree (the `rstar`
+//! crate, maintained incrementally as the tree grows) over the plane, with
+//! points numbered in insertion order. `nearest` and `within` are exact.
+
+use rstar::primitives::GeomWithData;
+use rstar::RTree;
 
 /// Points in the plane, indexed by insertion order.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 pub(crate) struct NearestIndex {
-    origin: [f64; 2],
-    bucket: f64,
-    cols: usize,
-    rows: usize,
-    buckets: Vec<Vec<u32>>,
-    points: Vec<[f64; 2]>,
+    tree: RTree<GeomWithData<[f64; 2], u32>>,
+    len: usize,
 }
 
 impl NearestIndex {
-    /// An index over the box `[min, max]` with buckets of side `bucket`;
-    /// points outside the box are clamped into the border buckets.
-    pub fn new(min: [f64; 2], max: [f64; 2], bucket: f64) -> Self {
-        let bucket = bucket.max(1e-9);
-        let cols = (((max[0] - min[0]) / bucket).ceil() as usize).clamp(1, 4096);
-        let rows = (((max[1] - min[1]) / bucket).ceil() as usize).clamp(1, 4096);
-        NearestIndex {
-            origin: min,
-            bucket,
-            cols,
-            rows,
-            buckets: vec![Vec::new(); cols * rows],
-            points: Vec::new(),
-        }
+    /// An empty index. (The bounds and bucket size are hints kept for the
+    /// callers' convenience; an R-tree needs neither.)
+    pub fn new(_min: [f64; 2], _max: [f64; 2], _bucket: f64) -> Self {
+        NearestIndex::default()
     }
 
-    fn coords(&self, p: [f64; 2]) -> (usize, usize) {
-        let cx = ((p[0] - self.origin[0]) / self.bucket).floor();
-        let cy = ((p[1] - self.origin[1]) / self.bucket).floor();
-        (
-            (cx.max(0.0) as usize).min(self.cols - 1),
-            (cy.max(0.0) as usize).min(self.rows - 1),
-        )
-    }
-
+    /// Adds a point; returns its index.
     pub fn insert(&mut self, p: [f64; 2]) -> usize {
-        let (cx, cy) = self.coords(p);
-        let id = self.points.len();
-        self.points.push(p);
-        self.buckets[cy * self.cols + cx].push(id as u32);
+        let id = self.len;
+        self.tree.insert(GeomWithData::new(p, id as u32));
+        self.len += 1;
         id
     }
 
-    /// The index of the point closest to `p` (Euclidean), smallest index on ties.
+    /// The index of a point nearest to `p` (ties: whichever the tree finds
+    /// first, deterministic for a given insertion order).
     pub fn nearest(&self, p: [f64; 2]) -> Option<usize> {
-        if self.points.is_empty() {
-            return None;
-        }
-        let (cx, cy) = self.coords(p);
-        let mut best: Option<(f64, usize)> = None;
-        let max_ring = self.cols.max(self.rows);
-        for ring in 0..=max_ring {
-            let (x0, x1) = (cx.saturating_sub(ring), (cx + ring).min(self.cols - 1));
-            let (y0, y1) = (cy.saturating_sub(ring), (cy + ring).min(self.rows - 1));
-            for by in y0..=y1 {
-                for bx in x0..=x1 {
-                    let on_ring = bx.abs_diff(cx) == ring || by.abs_diff(cy) == ring;
-                    if !on_ring {
-                        continue;
-                    }
-                    for &id in &self.buckets[by * self.cols + bx] {
-                        let q = self.points[id as usize];
-                        let d = (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-                        let better = match best {
-                            None => true,
-                            Some((bd, bi)) => d < bd || (d == bd && (id as usize) < bi),
-                        };
-                        if better {
-                            best = Some((d, id as usize));
-                        }
-                    }
-                }
-            }
-            // Every unvisited point lies at least `ring · bucket` away.
-            if let Some((bd, _)) = best {
-                let reach = ring as f64 * self.bucket;
-                if bd.sqrt() <= reach {
-                    break;
-                }
-            }
-        }
-        best.map(|(_, i)| i)
+        self.tree.nearest_neighbor(&p).map(|g| g.data as usize)
     }
 
     /// Indices of all points within `radius` of `p`, ascending.
     pub fn within(&self, p: [f64; 2], radius: f64, out: &mut Vec<usize>) {
         out.clear();
-        let (x0, y0) = self.coords([p[0] - radius, p[1] - radius]);
-        let (x1, y1) = self.coords([p[0] + radius, p[1] + radius]);
-        let r2 = radius * radius;
-        for by in y0..=y1 {
-            for bx in x0..=x1 {
-                for &id in &self.buckets[by * self.cols + bx] {
-                    let q = self.points[id as usize];
-                    if (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2) <= r2 {
-                        out.push(id as usize);
-                    }
-                }
-            }
-        }
+        out.extend(
+            self.tree
+                .locate_within_distance(p, radius * radius)
+                .map(|g| g.data as usize),
+        );
         out.sort_unstable();
     }
 }
