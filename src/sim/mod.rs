@@ -10,8 +10,10 @@
 //! differ in the last bits between machines or compilers.
 
 pub mod geometry;
+pub mod grid_world;
 pub mod physics;
 pub mod rasterizer;
 
+pub use grid_world::GridWorld;
 pub use physics::{PhysicsWorld, RobotState};
 pub use rasterizer::{Rasterizer, Window};

@@ -430,6 +430,11 @@ impl PhysicsWorld {
         })
     }
 
+    /// The static obstacles (border walls included) as parry shapes.
+    pub fn static_shapes(&self) -> Vec<(SharedShape, rapier2d::math::Pose)> {
+        self.statics.iter().map(|(s, p, _)| (s.clone(), *p)).collect()
+    }
+
     /// The robot's footprint shape and pose now (for rasterizing).
     pub fn robot_shape(&self) -> (SharedShape, rapier2d::math::Pose) {
         let c = &self.rapier.colliders[self.robot_collider];

@@ -144,6 +144,12 @@ impl Rasterizer {
         }
     }
 
+    /// Calls `mark(cell)` for every grid cell that `shape` at `at`, inflated
+    /// by `pad` metres, occupies.
+    pub fn shape_cells(&self, shape: &dyn Shape, at: &Pose, pad: f64, mut mark: impl FnMut(Cell)) {
+        self.for_each_cell(shape, at, None, pad, |x, y| mark(Cell::new(x as usize, y as usize)));
+    }
+
     /// The whole world as one grid: static layer plus the moving obstacles
     /// that exist now.
     pub fn full_grid(&self, world: &PhysicsWorld) -> OccupancyGrid {

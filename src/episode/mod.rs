@@ -1,4 +1,7 @@
-//! Episodes: run a controller in a world and record what happened.
+//! Episodes: run a controller or a planner in a world and record what happened.
+
+pub mod navigate;
+pub mod planner;
 
 use crate::control::Controller;
 use crate::metrics::mean_second_difference;

@@ -1,0 +1,172 @@
+//! One planner, kept across the replans of an episode: incremental
+//! planners (D* Lite, Adaptive A*) get the changed cells, the others plan
+//! from scratch; sampling planners get a fresh seed per replan.
+
+use crate::grid::{Cell, Connectivity, OccupancyGrid};
+use crate::plan::adaptive_astar::AdaptiveAStar;
+use crate::plan::continuous_space::{shortcut, ContinuousSpace};
+use crate::plan::dstar_lite::DStarLite;
+use crate::plan::rrt::{rrt, RrtConfig};
+use crate::plan::rrt_star::{rrt_star, RrtStarConfig};
+use crate::plan::{Algorithm, GridPlanner, Plan, PlanError};
+use std::collections::VecDeque;
+
+/// Sampling settings for continuous RRT / RRT*.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SamplingConfig {
+    /// Steering step, metres.
+    pub step: f64,
+    pub rrt_samples: usize,
+    pub rrt_star_samples: usize,
+    pub goal_bias: f64,
+    /// Shortcut the tree path before following it.
+    pub shortcut: bool,
+}
+
+impl Default for SamplingConfig {
+    fn default() -> Self {
+        SamplingConfig {
+            step: 0.75,
+            rrt_samples: 20_000,
+            rrt_star_samples: 1_500,
+            goal_bias: 0.05,
+            shortcut: false,
+        }
+    }
+}
+
+/// A planner with memory across replans.
+pub struct NavPlanner {
+    pub algo: Algorithm,
+    seed: u64,
+    replans: u64,
+    oneshot: Box<dyn GridPlanner + Send>,
+    dstar: Option<DStarLite>,
+    adaptive: AdaptiveAStar,
+    last_grid: Option<OccupancyGrid>,
+}
+
+impl NavPlanner {
+    pub fn new(algo: Algorithm, seed: u64) -> Self {
+        NavPlanner {
+            algo,
+            seed,
+            replans: 0,
+            oneshot: algo.planner(Connectivity::Eight, seed),
+            dstar: None,
+            adaptive: AdaptiveAStar::new(Connectivity::Eight),
+            last_grid: None,
+        }
+    }
+
+    /// Plans on `grid` (8-connected). The cells that differ from the
+    /// previous call's grid are passed to the incremental planners.
+    pub fn plan_grid(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let changed: Vec<Cell> = match &self.last_grid {
+            Some(old) if old.width() == grid.width() && old.height() == grid.height() => (0..grid.len())
+                .filter(|&i| old.is_blocked_index(i) != grid.is_blocked_index(i))
+                .map(|i| grid.cell(i))
+                .collect(),
+            _ => Vec::new(),
+        };
+        let fresh = self.last_grid.is_none();
+        self.last_grid = Some(grid.clone());
+        self.replans += 1;
+        match self.algo {
+            Algorithm::DstarLite => {
+                let reuse = self.dstar.as_ref().is_some_and(|d| d.goal() == goal) && !fresh;
+                if reuse {
+                    let d = self.dstar.as_mut().expect("checked");
+                    d.move_start(start);
+                    d.update(grid, &changed);
+                    d.replan(grid)
+                } else {
+                    let mut d = DStarLite::new(grid, start, goal, Connectivity::Eight)?;
+                    let plan = d.replan(grid);
+                    self.dstar = Some(d);
+                    plan
+                }
+            }
+            Algorithm::AdaptiveAstar => {
+                self.adaptive.update(grid, &changed);
+                self.adaptive.plan(grid, start, goal)
+            }
+            Algorithm::Rrt | Algorithm::RrtStar => {
+                self.oneshot = self
+                    .algo
+                    .planner(Connectivity::Eight, self.seed.wrapping_add(self.replans));
+                self.oneshot.plan(grid, start, goal)
+            }
+            _ => self.oneshot.plan(grid, start, goal),
+        }
+    }
+
+    /// Plans RRT / RRT* in a continuous space; `None` when no path is found.
+    pub fn plan_continuous(
+        &mut self,
+        space: &ContinuousSpace,
+        start: [f64; 2],
+        goal: [f64; 2],
+        cfg: &SamplingConfig,
+    ) -> Option<(Vec<[f64; 2]>, usize)> {
+        self.replans += 1;
+        let seed = self.seed.wrapping_mul(1_000_003).wrapping_add(self.replans);
+        let found = match self.algo {
+            Algorithm::RrtStar => rrt_star(
+                space,
+                start,
+                goal,
+                &RrtStarConfig {
+                    max_samples: cfg.rrt_star_samples,
+                    step: cfg.step,
+                    goal_bias: cfg.goal_bias,
+                    seed,
+                    ..Default::default()
+                },
+            ),
+            _ => rrt(
+                space,
+                start,
+                goal,
+                &RrtConfig {
+                    max_samples: cfg.rrt_samples,
+                    step: cfg.step,
+                    goal_bias: cfg.goal_bias,
+                    seed,
+                },
+            ),
+        }?;
+        let path = if cfg.shortcut {
+            shortcut(space, &found.states)
+        } else {
+            found.states
+        };
+        Some((path, found.tree_size))
+    }
+}
+
+/// The free cell nearest (in moves) to `cell`, itself if free.
+pub fn nearest_free(grid: &OccupancyGrid, cell: Cell) -> Option<Cell> {
+    if !grid.contains(cell) {
+        return None;
+    }
+    let mut seen = vec![false; grid.len()];
+    let mut queue = VecDeque::from([grid.index(cell)]);
+    seen[grid.index(cell)] = true;
+    while let Some(i) = queue.pop_front() {
+        if !grid.is_blocked_index(i) {
+            return Some(grid.cell(i));
+        }
+        let c = grid.cell(i);
+        for (dx, dy) in [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)] {
+            if let Some(n) = grid.checked_cell(c.x as i64 + dx, c.y as i64 + dy) {
+                let j = grid.index(n);
+                if !seen[j] {
+                    seen[j] = true;
+                    queue.push_back(j);
+                }
+            }
+        }
+    }
+    None
+}

@@ -1,0 +1,180 @@
+//! Grid mode: the scenario rasterized once, the robot moving cell to cell,
+//! the moving obstacles following the same scripts discretized to ticks.
+//!
+//! - The static layer is the physics world's rasterization inflated by the
+//!   robot's footprint radius (the C-space grid the planners use in both
+//!   modes), so a free cell is a safe robot centre.
+//! - One tick is one move: a straight move lasts `resolution / v_max`
+//!   seconds, a diagonal one √2 times that; waiting in place lasts a
+//!   straight move. The clock and the obstacle scripts advance by the same
+//!   time, so grid-mode episodes have comparable durations.
+//! - Moving obstacles are rasterized at their script position, inflated by
+//!   the robot's radius. Bouncing scripts test the raw (uninflated) static
+//!   layer at the obstacle's cell and the world border, a cell-wise version
+//!   of the physics world's exact test, so bouncers can take slightly
+//!   different paths in the two modes; waypoint scripts are identical.
+//! - A collision is the robot's cell entering the inflated moving layer.
+
+use super::geometry::{pose, shared_shape};
+use super::rasterizer::Rasterizer;
+use crate::grid::{Cell, OccupancyGrid};
+use crate::scenario::{Scenario, ScriptState};
+use crate::Result;
+use rapier2d::parry::shape::SharedShape;
+
+struct GridObstacle {
+    shape: SharedShape,
+    angle: f64,
+    radius: f64,
+    state: ScriptState,
+}
+
+/// A scenario in grid mode.
+pub struct GridWorld {
+    pub scenario: Scenario,
+    /// The robot's footprint radius the C-space is inflated by, m.
+    pub robot_radius: f64,
+    /// The static C-space layer.
+    pub static_grid: OccupancyGrid,
+    raw_static: OccupancyGrid,
+    raster: Rasterizer,
+    obstacles: Vec<GridObstacle>,
+    time: f64,
+    moving: Vec<bool>,
+}
+
+impl GridWorld {
+    /// Rasterizes `scenario` for a robot of `robot_radius`; `seed` feeds
+    /// the random walks as in [`super::PhysicsWorld::new`].
+    pub fn new(scenario: &Scenario, robot_radius: f64, seed: u64) -> Result<Self> {
+        let raster = Rasterizer::new(scenario, robot_radius)?;
+        let raw_static = Rasterizer::new(scenario, 0.0)?.static_grid().clone();
+        let obstacles = scenario
+            .moving
+            .iter()
+            .enumerate()
+            .map(|(i, m)| GridObstacle {
+                shape: shared_shape(&m.shape),
+                angle: m.angle,
+                radius: m.shape.bounding_radius(),
+                state: ScriptState::new(
+                    &m.script,
+                    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(i as u64),
+                ),
+            })
+            .collect();
+        let mut world = GridWorld {
+            scenario: scenario.clone(),
+            robot_radius,
+            static_grid: raster.static_grid().clone(),
+            raw_static,
+            raster,
+            obstacles,
+            time: 0.0,
+            moving: Vec::new(),
+        };
+        world.rasterize_moving();
+        Ok(world)
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Seconds per straight move for a robot of top speed `v_max`.
+    pub fn tick(&self, v_max: f64) -> f64 {
+        self.scenario.resolution / v_max
+    }
+
+    /// Advances the clock and the obstacle scripts by `dt` seconds (the
+    /// scripts in sub-steps of the physics `dt`, as in continuous mode).
+    pub fn advance(&mut self, dt: f64) {
+        let t1 = self.time + dt;
+        let size = self.scenario.size;
+        let res = self.scenario.resolution;
+        let raw = &self.raw_static;
+        let sub = (dt / self.scenario.timing.dt).ceil().max(1.0) as usize;
+        for (o, m) in self.obstacles.iter_mut().zip(&self.scenario.moving) {
+            let r = o.radius;
+            let mut blocked = |p: [f64; 2]| {
+                p[0] - r < 0.0
+                    || p[1] - r < 0.0
+                    || p[0] + r > size[0]
+                    || p[1] + r > size[1]
+                    || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
+            };
+            for _ in 0..sub {
+                o.state.advance(&m.script, dt / sub as f64, &mut blocked);
+            }
+        }
+        self.time = t1;
+        self.rasterize_moving();
+    }
+
+    fn rasterize_moving(&mut self) {
+        self.moving.clear();
+        self.moving.resize(self.static_grid.len(), false);
+        let t = self.time;
+        let w = self.static_grid.width();
+        for (o, m) in self.obstacles.iter().zip(&self.scenario.moving) {
+            if !m.active(t) {
+                continue;
+            }
+            let moving = &mut self.moving;
+            self.raster.shape_cells(
+                o.shape.as_ref(),
+                &pose(o.state.position, o.angle),
+                self.robot_radius,
+                |c| {
+                    moving[c.y * w + c.x] = true;
+                },
+            );
+        }
+    }
+
+    /// True when a moving obstacle (inflated) covers the cell now.
+    pub fn moving_at(&self, c: Cell) -> bool {
+        self.static_grid.contains(c) && self.moving[self.static_grid.index(c)]
+    }
+
+    /// Static and moving layers together: what a planner sees now.
+    pub fn occupancy(&self) -> OccupancyGrid {
+        let blocked: Vec<bool> = self
+            .static_grid
+            .blocked_flags()
+            .iter()
+            .zip(&self.moving)
+            .map(|(&s, &m)| s || m)
+            .collect();
+        OccupancyGrid::from_blocked(
+            self.static_grid.width(),
+            self.static_grid.height(),
+            self.scenario.resolution,
+            blocked,
+        )
+        .expect("same size as the static grid")
+    }
+
+    /// The cell of a world point, clamped into the grid.
+    pub fn cell_of(&self, p: [f64; 2]) -> Cell {
+        let r = self.scenario.resolution;
+        Cell::new(
+            ((p[0] / r) as usize).min(self.static_grid.width() - 1),
+            ((p[1] / r) as usize).min(self.static_grid.height() - 1),
+        )
+    }
+
+    /// Obstacle positions now, as placed shapes (for pictures).
+    pub fn obstacle_shapes(&self) -> Vec<crate::scenario::PlacedShape> {
+        self.obstacles
+            .iter()
+            .zip(&self.scenario.moving)
+            .filter(|(_, m)| m.active(self.time))
+            .map(|(o, m)| crate::scenario::PlacedShape {
+                shape: m.shape.clone(),
+                position: o.state.position,
+                angle: o.angle,
+            })
+            .collect()
+    }
+}
