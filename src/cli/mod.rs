@@ -1,5 +1,6 @@
 //! Subcommands: parse arguments, call the library, print.
 
+mod compare;
 mod plan;
 mod robot;
 mod run;
@@ -20,6 +21,8 @@ pub struct Cli {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// Every planner in grid and continuous mode on the same scenarios (the main job).
+    Compare(compare::CompareArgs),
     /// Plan one path on a grid map and print its metrics and a drawing.
     Plan(plan::PlanArgs),
     /// Run a MovingAI `.scen` benchmark file and compare with its optimal lengths.
@@ -32,6 +35,7 @@ pub enum Command {
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Compare(args) => compare::run(args),
         Command::Plan(args) => plan::run(args),
         Command::Scen(args) => scen::run(args),
         Command::Robot(args) => robot::run(args),

@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::Args;
 use gundamq::control::parse_controller;
 use gundamq::episode::{check_finite, run_episode, trace_csv};
-use gundamq::render::world_svg::{draw_world_svg, WorldPicture};
+use gundamq::render::world_svg::{draw_world_svg, Trail, WorldPicture};
 use gundamq::render::write_file_atomic;
 use gundamq::robot::DiffDrive;
 use gundamq::scenario::{PlacedShape, Scenario};
@@ -66,9 +66,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             controller.name(),
             if s.reached { "reached" } else { "not reached" }
         );
+        let trails = [Trail {
+            points: &trail,
+            colour: "#d62728",
+            dashed: false,
+            label: controller.name(),
+        }];
         let svg = draw_world_svg(&WorldPicture {
             scenario: &scenario,
-            path: &trail,
+            trails: &trails,
             moving: &moving,
             title: &title,
         });

@@ -79,6 +79,13 @@ pub struct NavConfig {
     pub horizon: f64,
     /// Extra clearance of the emergency stop, m.
     pub stop_margin: f64,
+    /// Planning clearance added to the footprint radius, m: the follower
+    /// cuts corners between waypoints, so paths keep this much extra room.
+    /// (At 0.25 m cells it must stay below 0.25 − radius to keep 1 m corridors open.)
+    pub clearance: f64,
+    /// The same for RRT / RRT* in continuous mode, whose edges otherwise
+    /// graze obstacles at exactly that clearance, m.
+    pub sampling_clearance: f64,
     pub follower: PurePursuitConfig,
     pub sampling: SamplingConfig,
 }
@@ -91,6 +98,8 @@ impl Default for NavConfig {
             replanning: true,
             horizon: 2.5,
             stop_margin: 0.05,
+            clearance: 0.05,
+            sampling_clearance: 0.12,
             follower: PurePursuitConfig::default(),
             sampling: SamplingConfig::default(),
         }
@@ -222,11 +231,19 @@ fn continuous(
     cfg: &NavConfig,
 ) -> Result<EpisodeRecord> {
     let wall = Instant::now();
-    let radius = robot.footprint_radius;
-    let reference = Reference::new(scenario, radius)?;
+    let radius = robot.footprint_radius
+        + if algo.is_sampling() {
+            cfg.sampling_clearance
+        } else {
+            cfg.clearance
+        };
+    let reference = Reference::new(scenario, robot.footprint_radius)?;
     let raster = Rasterizer::new(scenario, radius)?;
     let mut world = PhysicsWorld::new(scenario, robot, seed)?;
     let statics = world.static_shapes();
+    // The follower's corner check: the robot's own disc against static shapes.
+    let body_space = ContinuousSpace::new([0.0, 0.0], scenario.size, robot.footprint_radius, statics.clone(), 1.0);
+    let drive_free = |a: [f64; 2], b: [f64; 2]| crate::plan::space::Space::edge_free(&body_space, &a, &b);
     let free_area = (reference.grid.len() - reference.grid.blocked_count()) as f64 * scenario.resolution.powi(2);
     let goal = scenario.goal;
     let res = scenario.resolution;
@@ -291,7 +308,7 @@ fn continuous(
             follower = path.map(|p| PurePursuit::new(cfg.follower, p));
         }
         let mut cmd = match &mut follower {
-            Some(f) => f.command(&s, robot),
+            Some(f) => f.command_checked(&s, robot, &drive_free),
             None => WheelSpeeds::default(),
         };
         if imminent_collision(&world, &s, robot, cfg.stop_margin) {
@@ -421,6 +438,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     let wall = Instant::now();
     let radius = robot.footprint_radius;
     let reference = Reference::new(scenario, radius)?;
+    let _ = cfg.clearance; // grid mode moves cell to cell: no corners are cut
     let mut gw = GridWorld::new(scenario, radius, seed)?;
     let tick = gw.tick(robot.limits.max_linear_speed);
     let res = scenario.resolution;

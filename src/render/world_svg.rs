@@ -1,15 +1,29 @@
 //! A continuous world as an SVG picture: static obstacles, the moving
-//! obstacles where they ended, the robot's driven path, start and goal.
+//! obstacles where they ended, driven paths (one or many, with a legend),
+//! start and goal.
 
 use crate::scenario::{PlacedShape, Scenario, Shape};
 use crate::sim::physics::border_walls;
 use std::fmt::Write;
 
+/// One driven path.
+pub struct Trail<'a> {
+    pub points: &'a [[f64; 2]],
+    pub colour: &'a str,
+    pub dashed: bool,
+    pub label: String,
+}
+
+/// Colours for many trails (matplotlib's tab10).
+pub const PALETTE: [&str; 10] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+];
+
 /// What to draw besides the scenario.
 pub struct WorldPicture<'a> {
     pub scenario: &'a Scenario,
-    /// Robot positions over time.
-    pub path: &'a [[f64; 2]],
+    /// Robot paths over time.
+    pub trails: &'a [Trail<'a>],
     /// Moving obstacles as placed shapes (where they are at the end).
     pub moving: &'a [PlacedShape],
     pub title: &'a str,
@@ -61,11 +75,13 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
     let caption = 22.0;
     let mut out = String::new();
     let (pw, ph) = (w * k, h * k);
+    let legend = if p.trails.len() > 1 { 190.0 } else { 0.0 };
+    let height = (ph + caption).max(16.0 * p.trails.len() as f64 + 24.0);
     let _ = writeln!(
         out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{pw:.0}" height="{:.0}" viewBox="0 0 {pw:.2} {:.2}">"#,
-        ph + caption,
-        ph + caption
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{:.0}" height="{height:.0}" viewBox="0 0 {:.2} {height:.2}">"#,
+        pw + legend,
+        pw + legend
     );
     let _ = writeln!(
         out,
@@ -77,17 +93,34 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
     for s in p.moving {
         shape_svg(&mut out, s, k, h, r##"fill="#ff7f0e" fill-opacity="0.7""##);
     }
-    if p.path.len() > 1 {
-        let pts: Vec<String> = p
-            .path
-            .iter()
-            .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
-            .collect();
-        let _ = writeln!(
-            out,
-            r##"<polyline points="{}" fill="none" stroke="#d62728" stroke-width="2" stroke-linejoin="round"/>"##,
-            pts.join(" ")
-        );
+    for (i, t) in p.trails.iter().enumerate() {
+        let dash = if t.dashed { r#" stroke-dasharray="6 4""# } else { "" };
+        if t.points.len() > 1 {
+            let pts: Vec<String> = t
+                .points
+                .iter()
+                .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
+                .collect();
+            let _ = writeln!(
+                out,
+                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="0.85" stroke-linejoin="round"{dash}/>"#,
+                pts.join(" "),
+                t.colour
+            );
+        }
+        if p.trails.len() > 1 {
+            let y = 16.0 + 16.0 * i as f64;
+            let _ = writeln!(
+                out,
+                r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="3"{dash}/><text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="12">{}</text>"#,
+                pw + 8.0,
+                pw + 36.0,
+                t.colour,
+                pw + 40.0,
+                y + 4.0,
+                t.label.replace('<', "&lt;")
+            );
+        }
     }
     let start = p.scenario.robot.start;
     let g = p.scenario.goal;

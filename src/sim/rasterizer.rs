@@ -96,7 +96,13 @@ impl Rasterizer {
             cell: Cuboid::new(Vector::new(half as f32, half as f32)),
         };
         let mut grid = std::mem::replace(&mut raster.static_grid, OccupancyGrid::new(1, 1, r)?);
-        for s in &scenario.statics {
+        // The border walls matter once inflated: cells within the robot's
+        // radius of the world's edge are not safe centres.
+        for s in scenario
+            .statics
+            .iter()
+            .chain(super::physics::border_walls(scenario.size).iter())
+        {
             let shape = shared_shape(&s.shape);
             raster.for_each_cell(shape.as_ref(), &placed_pose(s), None, inflation, |x, y| {
                 grid.set_blocked(Cell::new(x as usize, y as usize), true);

@@ -1,0 +1,167 @@
+//! `gundamq compare`: every planner in both modes on the same scenarios.
+
+use anyhow::Context;
+use clap::Args;
+use gundamq::episode::navigate::{EpisodeRecord, Mode};
+use gundamq::experiment::compare::{
+    results_csv, results_json, run_compare, summarize, table, timings_csv, CompareConfig,
+};
+use gundamq::experiment::suite::{default_suite, ScenarioSpec};
+use gundamq::plan::Algorithm;
+use gundamq::render::world_svg::{draw_world_svg, Trail, WorldPicture, PALETTE};
+use gundamq::render::write_file_atomic;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Shipped world names, scenario files, or dynamic:DENSITY; default: every shipped world.
+    pub scenarios: Vec<String>,
+    /// Comma-separated algorithms (as `plan --algo`); default: all seven.
+    #[arg(long, value_delimiter = ',')]
+    pub algos: Option<Vec<Algorithm>>,
+    /// Comma-separated modes: grid, continuous.
+    #[arg(long, value_delimiter = ',', default_value = "grid,continuous")]
+    pub modes: Vec<Mode>,
+    /// Seeds 0..N per scenario, algorithm and mode.
+    #[arg(long, default_value_t = 5)]
+    pub seeds: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Output folder.
+    #[arg(long, default_value = "out/compare")]
+    pub out: PathBuf,
+    /// Plan once and never replan (the non-replanning baseline).
+    #[arg(long)]
+    pub no_replan: bool,
+    /// Print exactly one JSON object with the summary rows.
+    #[arg(long)]
+    pub json: bool,
+}
+
+pub fn run(args: CompareArgs) -> anyhow::Result<()> {
+    let specs: Vec<ScenarioSpec> = if args.scenarios.is_empty() {
+        default_suite()?
+    } else {
+        args.scenarios
+            .iter()
+            .map(|s| ScenarioSpec::parse(s))
+            .collect::<Result<_, _>>()?
+    };
+    if args.seeds == 0 {
+        anyhow::bail!("--seeds must be at least 1");
+    }
+    let mut cfg = CompareConfig {
+        algos: args.algos.clone().unwrap_or_else(|| Algorithm::ALL.to_vec()),
+        modes: args.modes.clone(),
+        seeds: args.seeds,
+        ..Default::default()
+    };
+    cfg.nav.replanning = !args.no_replan;
+    let total = specs.len() * cfg.algos.len() * cfg.modes.len() * cfg.seeds as usize;
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes {elapsed} (eta {eta})").expect("valid template"),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()?;
+    let t0 = Instant::now();
+    let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc(1)))?;
+    bar.finish_and_clear();
+    let rows = summarize(&records, &cfg);
+
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let out = |name: &str| args.out.join(name);
+    write_file_atomic(&out("results.csv"), results_csv(&records).as_bytes())?;
+    write_file_atomic(&out("timings.csv"), timings_csv(&records).as_bytes())?;
+    write_file_atomic(
+        &out("results.json"),
+        serde_json::to_string_pretty(&results_json(&records))?.as_bytes(),
+    )?;
+    let mut md = format!(
+        "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds = {} episodes in {:.1} s.\n\n{}\n",
+        specs.len(),
+        cfg.algos.len(),
+        cfg.modes.len(),
+        cfg.seeds,
+        records.len(),
+        t0.elapsed().as_secs_f64(),
+        table(&rows)
+    );
+    md += "\nsuccess: reached the goal without collision before the time limit. paper SR: min(1, L_valid / L_optimal) \
+           with L_valid read as valid progress, L_optimal minus the optimal remaining distance from where the episode \
+           ended (1 on success). length, ratio (to the 8-connected octile optimum on the C-space grid), smoothness \
+           (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
+           cell displacements in grid mode) and std (of the length) are over successful episodes; time is the mean \
+           planning time per plan. Continuous paths cut corners, so their ratio can be below 1.\n\n## Per scenario\n\n";
+    for spec in &specs {
+        let name = spec.name();
+        let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
+        md += &format!("### {name}\n\n{}\n", table(&summarize(&mine, &cfg)));
+        write_scenario_svg(spec, &mine, &cfg, &out(&format!("{}.svg", file_safe(&name))))?;
+    }
+    write_file_atomic(&out("summary.md"), md.as_bytes())?;
+
+    if args.json {
+        println!("{}", serde_json::json!({ "rows": rows }));
+        return Ok(());
+    }
+    print!("{}", table(&rows));
+    eprintln!(
+        "{} episodes in {:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
+        records.len(),
+        t0.elapsed().as_secs_f64(),
+        args.out.display()
+    );
+    Ok(())
+}
+
+fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Every algorithm's seed-0 trajectory in each mode over the scenario.
+fn write_scenario_svg(
+    spec: &ScenarioSpec,
+    records: &[EpisodeRecord],
+    cfg: &CompareConfig,
+    path: &std::path::Path,
+) -> anyhow::Result<()> {
+    let scenario = spec.scenario(0)?;
+    let mut trails = Vec::new();
+    for (i, algo) in cfg.algos.iter().enumerate() {
+        for &mode in &cfg.modes {
+            if let Some(r) = records
+                .iter()
+                .find(|r| r.algo == algo.name() && r.mode == mode && r.seed == 0)
+            {
+                trails.push(Trail {
+                    points: &r.trajectory,
+                    colour: PALETTE[i % PALETTE.len()],
+                    dashed: mode == Mode::Grid,
+                    label: format!("{} {}{}", algo.name(), mode.name(), if r.success { "" } else { " ✗" }),
+                });
+            }
+        }
+    }
+    let title = format!("{} · seed 0 · dashed: grid mode", spec.name());
+    let svg = draw_world_svg(&WorldPicture {
+        scenario: &scenario,
+        trails: &trails,
+        moving: &[],
+        title: &title,
+    });
+    write_file_atomic(path, svg.as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,168 @@
+//! The embedded default suite: the shipped worlds and robots are compiled
+//! into the binary, so `gundamq compare` runs anywhere with no files, and a
+//! scenario argument may name a shipped world instead of a path. Also the
+//! paper's dynamic protocol as generated scenarios.
+
+use crate::robot::urdf::parse_urdf;
+use crate::robot::DiffDrive;
+use crate::scenario::{MovingObstacle, Scenario, Script, Shape};
+use crate::{Error, Result};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::Path;
+
+/// Shipped worlds, in the order the default suite runs them.
+pub const WORLDS: [(&str, &str); 9] = [
+    ("maze", include_str!("../../worlds/maze.toml")),
+    ("simple", include_str!("../../worlds/simple.toml")),
+    ("complex", include_str!("../../worlds/complex.toml")),
+    ("spiral", include_str!("../../worlds/spiral.toml")),
+    ("empty", include_str!("../../worlds/empty.toml")),
+    ("crossing", include_str!("../../worlds/crossing.toml")),
+    ("door", include_str!("../../worlds/door.toml")),
+    ("warehouse", include_str!("../../worlds/warehouse.toml")),
+    ("dynamic-15", include_str!("../../worlds/dynamic-15.toml")),
+];
+
+/// Shipped robots by file name.
+pub const ROBOTS: [(&str, &str); 3] = [
+    (
+        "turtlebot3_burger.urdf",
+        include_str!("../../robots/turtlebot3_burger.urdf"),
+    ),
+    ("kobuki.urdf", include_str!("../../robots/kobuki.urdf")),
+    ("platform_600.urdf", include_str!("../../robots/platform_600.urdf")),
+];
+
+/// What a scenario argument names.
+#[derive(Clone, Debug)]
+pub enum ScenarioSpec {
+    /// A file or a shipped world, the same for every seed.
+    Fixed(Box<Scenario>),
+    /// The paper's dynamic protocol: a random map of this obstacle density
+    /// with obstacles appearing at random free positions, drawn per seed.
+    Dynamic { density: f64 },
+}
+
+impl ScenarioSpec {
+    /// `NAME` (a shipped world), `PATH.toml`, or `dynamic:DENSITY`
+    /// (e.g. `dynamic:0.25`).
+    pub fn parse(arg: &str) -> Result<Self> {
+        if let Some(d) = arg.strip_prefix("dynamic:") {
+            let density: f64 = d.parse().map_err(|_| {
+                Error::invalid(
+                    "scenario",
+                    format!("`{arg}`: DENSITY must be a number, e.g. dynamic:0.15"),
+                )
+            })?;
+            if !(0.0..0.5).contains(&density) {
+                return Err(Error::invalid(
+                    "scenario",
+                    format!("`{arg}`: density must be in [0, 0.5)"),
+                ));
+            }
+            return Ok(ScenarioSpec::Dynamic { density });
+        }
+        let path = Path::new(arg);
+        if path.exists() {
+            return Ok(ScenarioSpec::Fixed(Box::new(Scenario::load(path)?)));
+        }
+        match WORLDS.iter().find(|(n, _)| *n == arg) {
+            Some((name, text)) => Ok(ScenarioSpec::Fixed(Box::new(Scenario::from_toml(
+                text,
+                &Path::new("worlds").join(format!("{name}.toml")),
+            )?))),
+            None => Err(Error::invalid(
+                "scenario",
+                format!(
+                    "`{arg}` is neither a file nor a shipped world ({}) nor dynamic:DENSITY",
+                    WORLDS.iter().map(|w| w.0).collect::<Vec<_>>().join(", ")
+                ),
+            )),
+        }
+    }
+
+    pub fn name(&self) -> String {
+        match self {
+            ScenarioSpec::Fixed(s) => s.name.clone(),
+            ScenarioSpec::Dynamic { density } => format!("dynamic-{:02.0}%", density * 100.0),
+        }
+    }
+
+    /// The scenario for one seed.
+    pub fn scenario(&self, seed: u64) -> Result<Scenario> {
+        match self {
+            ScenarioSpec::Fixed(s) => Ok((**s).clone()),
+            ScenarioSpec::Dynamic { density } => dynamic_protocol(*density, seed),
+        }
+    }
+}
+
+/// The default suite: every shipped world.
+pub fn default_suite() -> Result<Vec<ScenarioSpec>> {
+    WORLDS.iter().map(|(n, _)| ScenarioSpec::parse(n)).collect()
+}
+
+/// The scenario's robot: its URDF file, or the embedded copy of a shipped
+/// robot of the same file name when the file is not there.
+pub fn load_robot(s: &Scenario) -> Result<DiffDrive> {
+    if s.robot.urdf.exists() {
+        return DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options);
+    }
+    let file = s
+        .robot
+        .urdf
+        .file_name()
+        .map(|f| f.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    match ROBOTS.iter().find(|(n, _)| *n == file) {
+        Some((_, text)) => parse_urdf(text, &s.robot.urdf, &s.robot.options),
+        None => DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options),
+    }
+}
+
+/// Obstacles appearing during the run in [`dynamic_protocol`].
+pub const APPEARING: usize = 6;
+
+/// The paper's dynamic setting (Table III / IV): a 20×20 random map of 1 m
+/// cells at `density`, start and goal in opposite corners, and
+/// [`APPEARING`] 0.6 m boxes appearing at uniformly drawn free cells (not
+/// within 2 m of start or goal) at times uniform in [2 s, 30 s], staying.
+/// Everything is drawn from `seed`.
+pub fn dynamic_protocol(density: f64, seed: u64) -> Result<Scenario> {
+    let text = format!(
+        "name = \"dynamic-{:02.0}%\"\nseed = {seed}\n[world]\nsize = [20.0, 20.0]\nresolution = 0.25\n\
+         [timing]\ntime_limit = 200.0\n[robot]\nurdf = \"../robots/kobuki.urdf\"\nstart = [0.5, 0.5, 0.785]\n\
+         [goal]\nposition = [19.5, 19.5]\ntolerance = 0.3\n[map]\nsource = \"random\"\ndensity = {density}\ncell_size = 1.0\n",
+        density * 100.0
+    );
+    let mut s = Scenario::from_toml(&text, Path::new("worlds/dynamic-protocol.toml"))?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xD1A_0B57);
+    let mut placed = 0;
+    while placed < APPEARING {
+        let p = [
+            rng.random_range(0..20) as f64 + 0.5,
+            rng.random_range(0..20) as f64 + 0.5,
+        ];
+        let far = |q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) > 2.0;
+        if s.in_static_obstacle(p)
+            || !far([0.5, 0.5])
+            || !far([19.5, 19.5])
+            || s.moving.iter().any(|m| m.script.start() == p)
+        {
+            continue;
+        }
+        s.moving.push(MovingObstacle {
+            name: format!("appears-{placed}"),
+            shape: Shape::Box { half: [0.3, 0.3] },
+            angle: 0.0,
+            script: Script::Still { position: p },
+            body: Default::default(),
+            mass: 0.0,
+            appear: rng.random_range(2.0..30.0),
+            disappear: f64::INFINITY,
+        });
+        placed += 1;
+    }
+    Ok(s)
+}
