@@ -27,6 +27,7 @@ use crate::plan::continuous_space::ContinuousSpace;
 use crate::plan::{Algorithm, GridPlanner};
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::Scenario;
+use crate::sim::rasterizer::predicted_times;
 use crate::sim::{GridWorld, PhysicsWorld, Rasterizer};
 use crate::Result;
 use rapier2d::math::{Pose, Vector};
@@ -86,6 +87,11 @@ pub struct NavConfig {
     /// The same for RRT / RRT* in continuous mode, whose edges otherwise
     /// graze obstacles at exactly that clearance, m.
     pub sampling_clearance: f64,
+    /// Moving obstacles are also marked where their velocity takes them
+    /// within this many seconds when grid planners plan, s (0: off).
+    pub prediction: f64,
+    /// Stop when a moving obstacle is within stopping distance ahead.
+    pub emergency_stop: bool,
     pub follower: PurePursuitConfig,
     pub sampling: SamplingConfig,
 }
@@ -100,6 +106,8 @@ impl Default for NavConfig {
             stop_margin: 0.05,
             clearance: 0.05,
             sampling_clearance: 0.12,
+            prediction: 1.0,
+            emergency_stop: true,
             follower: PurePursuitConfig::default(),
             sampling: SamplingConfig::default(),
         }
@@ -268,12 +276,12 @@ fn continuous(
             let here = [s.x, s.y];
             let path = if algo.is_sampling() {
                 let mut obstacles = statics.clone();
-                obstacles.extend(
-                    world
-                        .obstacles()
-                        .filter(|o| o.active)
-                        .map(|o| (o.collider_shape.clone(), pose(o.position, o.angle))),
-                );
+                for o in world.obstacles().filter(|o| o.active) {
+                    for tau in predicted_times(cfg.prediction) {
+                        let p = [o.position[0] + o.velocity[0] * tau, o.position[1] + o.velocity[1] * tau];
+                        obstacles.push((o.collider_shape.clone(), pose(p, o.angle)));
+                    }
+                }
                 let space = ContinuousSpace::new([0.0, 0.0], scenario.size, radius, obstacles, free_area);
                 let start = if crate::plan::space::Space::is_free(&space, &here) {
                     Some(here)
@@ -289,7 +297,7 @@ fn continuous(
                         p
                     })
             } else {
-                let occupancy = raster.full_grid(&world);
+                let occupancy = raster.full_grid_predicted(&world, cfg.prediction);
                 let start = nearest_free(&occupancy, reference.cell(here));
                 let goal_cell = reference.goal;
                 match (start, goal_cell) {
@@ -311,7 +319,7 @@ fn continuous(
             Some(f) => f.command_checked(&s, robot, &drive_free),
             None => WheelSpeeds::default(),
         };
-        if imminent_collision(&world, &s, robot, cfg.stop_margin) {
+        if cfg.emergency_stop && imminent_collision(&world, &s, robot, cfg.stop_margin) {
             cmd = WheelSpeeds::default();
         }
         world.set_wheel_speeds(cmd);
@@ -440,6 +448,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     let reference = Reference::new(scenario, radius)?;
     let _ = cfg.clearance; // grid mode moves cell to cell: no corners are cut
     let mut gw = GridWorld::new(scenario, radius, seed)?;
+    gw.set_prediction(cfg.prediction);
     let tick = gw.tick(robot.limits.max_linear_speed);
     let res = scenario.resolution;
     let mut planner = NavPlanner::new(algo, seed);

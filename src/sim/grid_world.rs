@@ -16,7 +16,7 @@
 //! - A collision is the robot's cell entering the inflated moving layer.
 
 use super::geometry::{pose, shared_shape};
-use super::rasterizer::Rasterizer;
+use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::scenario::{Scenario, ScriptState};
 use crate::Result;
@@ -41,6 +41,10 @@ pub struct GridWorld {
     obstacles: Vec<GridObstacle>,
     time: f64,
     moving: Vec<bool>,
+    /// `moving` plus where obstacles are headed within `prediction` s.
+    predicted: Vec<bool>,
+    /// Look-ahead of the planning layer, s (see [`Rasterizer::full_grid_predicted`]).
+    pub prediction: f64,
 }
 
 impl GridWorld {
@@ -72,6 +76,8 @@ impl GridWorld {
             obstacles,
             time: 0.0,
             moving: Vec::new(),
+            predicted: Vec::new(),
+            prediction: 0.0,
         };
         world.rasterize_moving();
         Ok(world)
@@ -114,21 +120,25 @@ impl GridWorld {
     fn rasterize_moving(&mut self) {
         self.moving.clear();
         self.moving.resize(self.static_grid.len(), false);
+        self.predicted.clear();
+        self.predicted.resize(self.static_grid.len(), false);
         let t = self.time;
         let w = self.static_grid.width();
         for (o, m) in self.obstacles.iter().zip(&self.scenario.moving) {
             if !m.active(t) {
                 continue;
             }
-            let moving = &mut self.moving;
-            self.raster.shape_cells(
-                o.shape.as_ref(),
-                &pose(o.state.position, o.angle),
-                self.robot_radius,
-                |c| {
-                    moving[c.y * w + c.x] = true;
-                },
-            );
+            for tau in predicted_times(self.prediction) {
+                let s = &o.state;
+                let p = [s.position[0] + s.velocity[0] * tau, s.position[1] + s.velocity[1] * tau];
+                let (moving, predicted) = (&mut self.moving, &mut self.predicted);
+                self.raster.shape_cells(o.shape.as_ref(), &pose(p, o.angle), self.robot_radius, |c| {
+                    predicted[c.y * w + c.x] = true;
+                    if tau == 0.0 {
+                        moving[c.y * w + c.x] = true;
+                    }
+                });
+            }
         }
     }
 
@@ -137,13 +147,19 @@ impl GridWorld {
         self.static_grid.contains(c) && self.moving[self.static_grid.index(c)]
     }
 
-    /// Static and moving layers together: what a planner sees now.
+    /// Sets the planning layer's look-ahead, s.
+    pub fn set_prediction(&mut self, horizon: f64) {
+        self.prediction = horizon;
+        self.rasterize_moving();
+    }
+
+    /// Static and (predicted) moving layers together: what a planner sees now.
     pub fn occupancy(&self) -> OccupancyGrid {
         let blocked: Vec<bool> = self
             .static_grid
             .blocked_flags()
             .iter()
-            .zip(&self.moving)
+            .zip(&self.predicted)
             .map(|(&s, &m)| s || m)
             .collect();
         OccupancyGrid::from_blocked(

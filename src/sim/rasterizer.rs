@@ -26,6 +26,16 @@ use rapier2d::parry::bounding_volume::Aabb;
 use rapier2d::parry::query;
 use rapier2d::parry::shape::{Cuboid, Shape};
 
+/// The look-ahead times of a predicted moving layer: now, and with a
+/// positive horizon also half-way and at the horizon.
+pub fn predicted_times(horizon: f64) -> Vec<f64> {
+    if horizon > 0.0 {
+        vec![0.0, horizon / 2.0, horizon]
+    } else {
+        vec![0.0]
+    }
+}
+
 /// Share of a cell the test square is shrunk by on each side.
 pub const EDGE_MARGIN: f64 = 1e-3;
 
@@ -159,18 +169,21 @@ impl Rasterizer {
     /// The whole world as one grid: static layer plus the moving obstacles
     /// that exist now.
     pub fn full_grid(&self, world: &PhysicsWorld) -> OccupancyGrid {
+        self.full_grid_predicted(world, 0.0)
+    }
+
+    /// [`Self::full_grid`] with each moving obstacle also marked where its
+    /// current velocity takes it within `horizon` seconds (at 0, h/2 and h):
+    /// a time-inflated layer that keeps plans out of oncoming traffic.
+    pub fn full_grid_predicted(&self, world: &PhysicsWorld, horizon: f64) -> OccupancyGrid {
         let mut grid = self.static_grid.clone();
         for o in world.obstacles().filter(|o| o.active) {
-            let shape = shared_shape(o.shape);
-            self.for_each_cell(
-                shape.as_ref(),
-                &pose(o.position, o.angle),
-                None,
-                self.inflation,
-                |x, y| {
+            for tau in predicted_times(horizon) {
+                let p = [o.position[0] + o.velocity[0] * tau, o.position[1] + o.velocity[1] * tau];
+                self.for_each_cell(o.collider_shape.as_ref(), &pose(p, o.angle), None, self.inflation, |x, y| {
                     grid.set_blocked(Cell::new(x as usize, y as usize), true);
-                },
-            );
+                });
+            }
         }
         grid
     }
