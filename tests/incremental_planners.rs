@@ -56,10 +56,15 @@ fn dstar_lite_replans_like_astar_from_scratch() {
                 replans += 1;
                 let Ok(plan) = ours else { break };
                 assert_valid_path(&grid, &plan.cells, here, goal, conn, plan.cost);
-                // Walk up to two cells, then change the world around us.
-                here = plan.cells[plan.cells.len().min(3) - 1];
+                // Walk a few cells (sometimes jump, as a robot re-snapped to
+                // the nearest free cell does), then change the world around us.
+                here = plan.cells[plan.cells.len().min(rng.random_range(1..=6)) - 1];
                 dstar.move_start(here);
-                let n = rng.random_range(1..=6);
+                let n = if rng.random_bool(0.3) {
+                    rng.random_range(20..=80)
+                } else {
+                    rng.random_range(1..=6)
+                };
                 let changed = flip_random(&mut grid, &mut rng, n, [here, goal]);
                 dstar.update(&grid, &changed);
             }
@@ -119,4 +124,40 @@ fn adaptive_astar_learns_fewer_expansions_on_repeated_queries() {
         learned.expansions,
         plain.expansions
     );
+}
+
+#[test]
+fn dstar_lite_follows_a_moving_block_like_astar() {
+    // A 6×12 block slides one cell per step across the straight line while
+    // the robot advances along it: many cells free and block at once.
+    let (w, h) = (120, 50);
+    let goal = Cell::new(110, 25);
+    let mut grid = OccupancyGrid::new(w, h, 1.0).unwrap();
+    let mut dstar = DStarLite::new(&grid, Cell::new(5, 25), goal, Connectivity::Eight).unwrap();
+    let mut astar = AStar::new(Connectivity::Eight);
+    let block = |g: &mut OccupancyGrid, top: usize, on: bool| {
+        for y in top.saturating_sub(12)..top {
+            for x in 60..66 {
+                g.set_blocked(Cell::new(x, y), on);
+            }
+        }
+    };
+    for k in 0..45usize {
+        let top = h - k.min(h - 13);
+        let before = grid.clone();
+        block(&mut grid, top + 1, false);
+        block(&mut grid, top, true);
+        let changed: Vec<Cell> = (0..grid.len())
+            .filter(|&i| grid.is_blocked_index(i) != before.is_blocked_index(i))
+            .map(|i| grid.cell(i))
+            .collect();
+        let here = Cell::new(5 + k, 25);
+        dstar.move_start(here);
+        dstar.update(&grid, &changed);
+        same_outcome(
+            &format!("step {k}"),
+            &dstar.replan(&grid),
+            &astar.plan(&grid, here, goal),
+        );
+    }
 }

@@ -23,9 +23,60 @@ fn astar_reaches_the_goal_in_every_static_world_in_both_modes() {
                 "{name} {mode:?}: success {} len {:.2} opt {:?} t {:.1} collisions {} wall {:.0} ms",
                 e.success, e.length, e.optimal, e.sim_time, e.collisions, e.wall_ms
             );
-            assert!(e.success, "{name} {mode:?}: {e:?}");
+            assert!(
+                e.success,
+                "{name} {mode:?}: collisions {} end {:.2} m from goal",
+                e.collisions, e.final_distance
+            );
             let ratio = e.ratio.unwrap();
             assert!((0.95..1.6).contains(&ratio), "{name} {mode:?}: ratio {ratio}");
+        }
+    }
+}
+
+#[test]
+fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
+    // A block slides down onto the straight line from start to goal while
+    // the robot drives: replanning goes round it, plan-once hits it.
+    let s = common::worlds::scenario(
+        "kobuki.urdf",
+        [1.0, 3.0, 0.0],
+        "[[moving]]\nshape = { kind = \"box\", size = [1.0, 2.0] }\n\
+         script = { kind = \"waypoints\", points = [[8.0, 5.0], [8.0, 3.0]], speed = 0.5, mode = \"once\" }\n\
+         [goal]\nposition = [15.0, 3.0]\n",
+    );
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    for mode in [Mode::Continuous, Mode::Grid] {
+        for algo in [
+            Algorithm::Astar,
+            Algorithm::DstarLite,
+            Algorithm::AdaptiveAstar,
+            Algorithm::RrtStar,
+        ] {
+            let replan = run_navigation(&s, &r, algo, mode, 1, &NavConfig::default()).unwrap();
+            let brief = |e: &gundamq::episode::navigate::EpisodeRecord| {
+                format!(
+                    "success {} collisions {} plans {} t {:.1} end {:.2} m from goal",
+                    e.success, e.collisions, e.plans, e.sim_time, e.final_distance
+                )
+            };
+            assert!(
+                replan.success && replan.plans > 1,
+                "{algo} {mode:?} replanning: {}",
+                brief(&replan)
+            );
+            let blind = NavConfig {
+                replanning: false,
+                emergency_stop: false,
+                ..Default::default()
+            };
+            let once = run_navigation(&s, &r, algo, mode, 1, &blind).unwrap();
+            assert!(
+                once.collisions > 0 && !once.success,
+                "{algo} {mode:?} plan-once: {}",
+                brief(&once)
+            );
+            assert_eq!(once.plans, 1);
         }
     }
 }

@@ -466,8 +466,10 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let mut occupancy = gw.occupancy();
         let next = path.get(step + 1).copied();
         let blocked = next.is_none_or(|n| occupancy.is_blocked(n));
-        if blocked || (cfg.replanning && gw.time() >= next_plan - 1e-9) {
-            if cfg.replanning || plans == 0 || next.is_none() {
+        let due = blocked || (cfg.replanning && gw.time() >= next_plan - 1e-9);
+        // Without replanning only a missing plan is (re)made.
+        if due && (cfg.replanning || plans == 0 || next.is_none()) {
+            {
                 // Standing in a moving obstacle's inflated cells must not
                 // stop the planner from finding the way out.
                 occupancy.set_blocked(here, false);

@@ -86,6 +86,9 @@ pub struct DStarLite {
     rhs: Vec<f64>,
     queue: BinaryHeap<QueueEntry>,
     expansions: usize,
+    /// True once `update` has been called since the last fresh search.
+    incremental: bool,
+    restarts: usize,
 }
 
 impl DStarLite {
@@ -105,6 +108,8 @@ impl DStarLite {
             rhs: vec![f64::INFINITY; n],
             queue: BinaryHeap::new(),
             expansions: 0,
+            incremental: false,
+            restarts: 0,
         };
         let gi = grid.index(goal);
         planner.rhs[gi] = 0.0;
@@ -166,16 +171,18 @@ impl DStarLite {
             let current = self.key(i);
             match top.key.cmp(&current) {
                 Ordering::Equal => return Some(top),
-                Ordering::Less => {
+                // Stale key: re-queue under the current one. A larger stored
+                // key usually has a newer, smaller twin, but km sums in f64
+                // can also land one ulp below an old key when the triangle
+                // inequality is tight (the robot heading straight at a
+                // cell); dropping the entry then would lose an inconsistent
+                // cell, so it is re-queued too (a twin is popped as stale).
+                Ordering::Less | Ordering::Greater => {
                     self.queue.pop();
                     self.queue.push(QueueEntry {
                         key: current,
                         index: top.index,
                     });
-                }
-                // A newer entry with a smaller key exists for this cell.
-                Ordering::Greater => {
-                    self.queue.pop();
                 }
             }
         }
@@ -216,6 +223,7 @@ impl DStarLite {
     /// Tells the planner that `changed` cells of `grid` flipped between free
     /// and blocked. Call [`Self::replan`] afterwards.
     pub fn update(&mut self, grid: &OccupancyGrid, changed: &[Cell]) {
+        self.incremental = true;
         self.km += self.h(self.last, self.start);
         self.last = self.start;
         for &c in changed {
@@ -229,6 +237,53 @@ impl DStarLite {
                 }
             }
         }
+    }
+
+    /// Follows argmin c(s, s′) + g(s′) from the start to the goal; `None`
+    /// when it dead-ends or revisits a cell.
+    fn extract(&self, grid: &OccupancyGrid) -> Option<(Vec<Cell>, f64)> {
+        let mut u = grid.index(self.start);
+        if !self.g[u].is_finite() {
+            return None;
+        }
+        let goal = grid.index(self.goal);
+        let mut cells = vec![self.start];
+        let mut cost = 0.0;
+        while u != goal {
+            let mut best = (f64::INFINITY, usize::MAX, 0.0);
+            let g = &self.g;
+            grid.for_each_neighbour(u, self.connectivity, |n, c| {
+                if c + g[n] < best.0 {
+                    best = (c + g[n], n, c);
+                }
+            });
+            if best.1 == usize::MAX || !best.0.is_finite() || cells.len() > grid.len() {
+                return None;
+            }
+            u = best.1;
+            cost += best.2;
+            cells.push(grid.cell(u));
+        }
+        Some((cells, cost))
+    }
+
+    /// Forgets the search: the state [`Self::new`] starts from.
+    fn restart(&mut self, grid: &OccupancyGrid) {
+        self.g.iter_mut().for_each(|v| *v = f64::INFINITY);
+        self.rhs.iter_mut().for_each(|v| *v = f64::INFINITY);
+        self.queue.clear();
+        self.km = 0.0;
+        self.last = self.start;
+        self.incremental = false;
+        let gi = grid.index(self.goal);
+        self.rhs[gi] = 0.0;
+        let key = self.key(gi);
+        self.queue.push(QueueEntry { key, index: gi as u32 });
+    }
+
+    /// How many times [`Self::replan`] fell back to a search from scratch.
+    pub fn restarts(&self) -> usize {
+        self.restarts
     }
 
     /// Brings the search up to date and extracts the path from the current
@@ -246,32 +301,22 @@ impl DStarLite {
         check_endpoints(grid, self.start, self.goal)?;
         self.expansions = 0;
         self.compute(grid);
-        let no_path = PlanError::NoPath {
-            start: self.start,
-            goal: self.goal,
-        };
-        let mut u = grid.index(self.start);
-        if !self.g[u].is_finite() {
-            return Err(no_path);
+        let mut found = self.extract(grid);
+        if found.is_none() && self.incremental {
+            // Safety net: a greedy descent over g can meet stale values it
+            // cannot resolve; confirm "no path" (or find the path) with a
+            // search from scratch instead of reporting a wrong answer.
+            self.restart(grid);
+            self.compute(grid);
+            self.restarts += 1;
+            found = self.extract(grid);
         }
-        let goal = grid.index(self.goal);
-        let mut cells = vec![self.start];
-        let mut cost = 0.0;
-        while u != goal {
-            let mut best = (f64::INFINITY, usize::MAX, 0.0);
-            let g = &self.g;
-            grid.for_each_neighbour(u, self.connectivity, |n, c| {
-                if c + g[n] < best.0 {
-                    best = (c + g[n], n, c);
-                }
+        let Some((cells, cost)) = found else {
+            return Err(PlanError::NoPath {
+                start: self.start,
+                goal: self.goal,
             });
-            if best.1 == usize::MAX || cells.len() > grid.len() {
-                return Err(no_path);
-            }
-            u = best.1;
-            cost += best.2;
-            cells.push(grid.cell(u));
-        }
+        };
         Ok(Plan {
             cells,
             cost,

@@ -132,12 +132,13 @@ impl GridWorld {
                 let s = &o.state;
                 let p = [s.position[0] + s.velocity[0] * tau, s.position[1] + s.velocity[1] * tau];
                 let (moving, predicted) = (&mut self.moving, &mut self.predicted);
-                self.raster.shape_cells(o.shape.as_ref(), &pose(p, o.angle), self.robot_radius, |c| {
-                    predicted[c.y * w + c.x] = true;
-                    if tau == 0.0 {
-                        moving[c.y * w + c.x] = true;
-                    }
-                });
+                self.raster
+                    .shape_cells(o.shape.as_ref(), &pose(p, o.angle), self.robot_radius, |c| {
+                        predicted[c.y * w + c.x] = true;
+                        if tau == 0.0 {
+                            moving[c.y * w + c.x] = true;
+                        }
+                    });
             }
         }
     }

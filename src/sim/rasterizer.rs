@@ -180,9 +180,15 @@ impl Rasterizer {
         for o in world.obstacles().filter(|o| o.active) {
             for tau in predicted_times(horizon) {
                 let p = [o.position[0] + o.velocity[0] * tau, o.position[1] + o.velocity[1] * tau];
-                self.for_each_cell(o.collider_shape.as_ref(), &pose(p, o.angle), None, self.inflation, |x, y| {
-                    grid.set_blocked(Cell::new(x as usize, y as usize), true);
-                });
+                self.for_each_cell(
+                    o.collider_shape.as_ref(),
+                    &pose(p, o.angle),
+                    None,
+                    self.inflation,
+                    |x, y| {
+                        grid.set_blocked(Cell::new(x as usize, y as usize), true);
+                    },
+                );
             }
         }
         grid

@@ -1,0 +1,122 @@
+//! `gundamq compare` through the real binary: outputs, shape, determinism.
+
+use std::process::{Command, Output};
+
+fn gundamq(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+const ROW_KEYS: [&str; 11] = [
+    "algo",
+    "episodes",
+    "mean_jerk",
+    "mean_length",
+    "mean_ratio",
+    "mean_time_ms",
+    "mode",
+    "paper_sr",
+    "smoothness",
+    "std",
+    "success_rate",
+];
+
+#[test]
+fn compare_writes_every_output_with_one_row_per_algorithm_and_mode() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let run = |out: &std::path::Path| {
+        let o = gundamq(&[
+            "compare",
+            "maze",
+            "empty",
+            "--seeds",
+            "2",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        serde_json::from_str::<serde_json::Value>(String::from_utf8_lossy(&o.stdout).trim())
+            .expect("exactly one JSON object")
+    };
+    let v = run(&a);
+    let rows = v["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 7 * 2);
+    let names = [
+        "bfs",
+        "dijkstra",
+        "astar",
+        "adaptive-astar",
+        "dstar-lite",
+        "rrt",
+        "rrt-star",
+    ];
+    for (i, row) in rows.iter().enumerate() {
+        let mut keys: Vec<&str> = row.as_object().unwrap().keys().map(String::as_str).collect();
+        keys.sort();
+        assert_eq!(keys, ROW_KEYS);
+        assert_eq!(row["algo"], names[i / 2]);
+        assert_eq!(row["mode"], ["grid", "continuous"][i % 2]);
+        assert_eq!(row["episodes"], 4);
+    }
+    // A* reaches both goals in both modes.
+    assert!(rows
+        .iter()
+        .filter(|r| r["algo"] == "astar")
+        .all(|r| r["success_rate"] == 1.0));
+    let csv = std::fs::read_to_string(a.join("results.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 2 * 7 * 2 * 2);
+    assert!(csv.starts_with("scenario,algo,mode,seed,success"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(a.join("results.json")).unwrap()).unwrap();
+    assert_eq!(json.as_array().unwrap().len(), 56);
+    for f in ["summary.md", "timings.csv", "maze.svg", "empty.svg"] {
+        assert!(a.join(f).is_file(), "{f} missing");
+    }
+    assert!(std::fs::read_to_string(a.join("maze.svg"))
+        .unwrap()
+        .contains("stroke-dasharray"));
+    // Same seeds, same results, byte for byte.
+    run(&b);
+    for f in ["results.csv", "results.json"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs between runs"
+        );
+    }
+}
+
+#[test]
+fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = gundamq(&[
+        "compare",
+        "dynamic:0.25",
+        "--algos",
+        "astar,dstar-lite",
+        "--seeds",
+        "2",
+        "--json",
+        "--out",
+        dir.path().to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
+    assert_eq!(v["rows"].as_array().unwrap().len(), 4);
+    let fail = |args: &[&str], needle: &str| {
+        let o = gundamq(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
+    };
+    fail(&["compare", "atlantis"], "neither a file nor a shipped world");
+    fail(
+        &["compare", "maze", "--algos", "astar,warp"],
+        "unknown algorithm `warp`",
+    );
+    fail(&["compare", "maze", "--modes", "quantum"], "unknown mode `quantum`");
+    fail(&["compare", "dynamic:0.9"], "density must be in [0, 0.5)");
+}

@@ -1,0 +1,176 @@
+//! Continuous RRT / RRT*: clearance checked by dense sampling against
+//! analytic point–shape distances, and RRT* cost against a fine-grid A*.
+
+mod common;
+
+use gundamq::grid::Connectivity;
+use gundamq::plan::continuous_space::{shortcut, ContinuousSpace};
+use gundamq::plan::rrt::{rrt, RrtConfig};
+use gundamq::plan::rrt_star::{rrt_star, RrtStarConfig};
+use gundamq::plan::{astar::AStar, GridPlanner};
+use gundamq::scenario::{PlacedShape, Scenario, Shape};
+use gundamq::sim::geometry::{placed_pose, shared_shape};
+use gundamq::sim::physics::border_walls;
+use gundamq::sim::Rasterizer;
+
+/// Distance from a point to a shape (0 inside), written from geometry alone.
+fn distance(p: [f64; 2], s: &PlacedShape) -> f64 {
+    let q = s.to_local(p);
+    match &s.shape {
+        Shape::Circle { radius } => (q[0].hypot(q[1]) - radius).max(0.0),
+        Shape::Box { half } => ((q[0].abs() - half[0]).max(0.0)).hypot((q[1].abs() - half[1]).max(0.0)),
+        Shape::Polygon { points } => {
+            if s.shape.contains_local(q) {
+                return 0.0;
+            }
+            (0..points.len())
+                .map(|i| {
+                    let (a, b) = (points[i], points[(i + 1) % points.len()]);
+                    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+                    let t = (((q[0] - a[0]) * dx + (q[1] - a[1]) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                    (q[0] - a[0] - t * dx).hypot(q[1] - a[1] - t * dy)
+                })
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+}
+
+fn cluttered() -> Scenario {
+    common::worlds::scenario(
+        "kobuki.urdf",
+        [1.0, 1.0, 0.0],
+        "[[obstacles]]\nkind = \"circle\"\ncenter = [5.0, 5.0]\nradius = 2.0\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [12.0, 8.0]\nsize = [1.0, 10.0]\nangle = 0.3\n\
+         [[obstacles]]\nkind = \"polygon\"\npoints = [[14.0, 13.0], [18.0, 14.0], [16.0, 17.0]]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [8.0, 15.0]\nsize = [6.0, 1.0]\n\
+         [goal]\nposition = [18.5, 18.5]\n",
+    )
+}
+
+fn space_of(s: &Scenario, radius: f64) -> ContinuousSpace {
+    let obstacles = s
+        .statics
+        .iter()
+        .map(|o| (shared_shape(&o.shape), placed_pose(o)))
+        .collect();
+    ContinuousSpace::new([0.0, 0.0], s.size, radius, obstacles, 300.0)
+}
+
+fn assert_clear(path: &[[f64; 2]], s: &Scenario, radius: f64, label: &str) {
+    let shapes: Vec<PlacedShape> = s.statics.iter().cloned().chain(border_walls(s.size)).collect();
+    for w in path.windows(2) {
+        let n = (((w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])) / 0.01).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let t = k as f64 / n as f64;
+            let p = [w[0][0] + t * (w[1][0] - w[0][0]), w[0][1] + t * (w[1][1] - w[0][1])];
+            for o in &shapes {
+                let d = distance(p, o);
+                // f32 geometry inside parry: allow 1e-4 m.
+                assert!(
+                    d >= radius - 1e-4,
+                    "{label}: {p:?} is {d} m from an obstacle, radius {radius}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn continuous_paths_keep_the_footprint_clear() {
+    for (world, s) in [
+        ("cluttered", cluttered()),
+        (
+            "maze",
+            Scenario::load(&common::worlds::repo().join("worlds/maze.toml")).unwrap(),
+        ),
+    ] {
+        let radius = 0.2;
+        let space = space_of(&s, radius);
+        let (start, goal) = ([s.robot.start[0], s.robot.start[1]], s.goal.position);
+        let mut found = 0;
+        for seed in 0..8 {
+            if let Some(p) = rrt(
+                &space,
+                start,
+                goal,
+                &RrtConfig {
+                    seed,
+                    step: 0.75,
+                    max_samples: 30_000,
+                    ..Default::default()
+                },
+            ) {
+                assert_clear(&p.states, &s, radius, &format!("{world} rrt {seed}"));
+                assert_clear(
+                    &shortcut(&space, &p.states),
+                    &s,
+                    radius,
+                    &format!("{world} rrt+shortcut {seed}"),
+                );
+                found += 1;
+            }
+            if let Some(p) = rrt_star(
+                &space,
+                start,
+                goal,
+                &RrtStarConfig {
+                    seed,
+                    step: 0.75,
+                    max_samples: 3_000,
+                    ..Default::default()
+                },
+            ) {
+                assert_clear(&p.states, &s, radius, &format!("{world} rrt* {seed}"));
+                found += 1;
+            }
+        }
+        assert!(found >= 12, "{world}: only {found} of 16 runs found a path");
+    }
+}
+
+#[test]
+fn rrt_star_cost_falls_with_samples_toward_the_fine_grid_optimum() {
+    let s = cluttered();
+    let radius = 0.2;
+    let space = space_of(&s, radius);
+    let (start, goal) = ([1.0, 1.0], s.goal.position);
+    let mean_cost = |samples: usize| {
+        let costs: Vec<f64> = (0..6)
+            .filter_map(|seed| {
+                rrt_star(
+                    &space,
+                    start,
+                    goal,
+                    &RrtStarConfig {
+                        seed,
+                        step: 1.0,
+                        max_samples: samples,
+                        ..Default::default()
+                    },
+                )
+            })
+            .map(|p| p.cost)
+            .collect();
+        assert_eq!(costs.len(), 6, "{samples} samples: not always solved");
+        costs.iter().sum::<f64>() / 6.0
+    };
+    let (few, some, many) = (mean_cost(500), mean_cost(2_000), mean_cost(8_000));
+    assert!(few > some && some > many, "{few} {some} {many}");
+    // Fine-grid reference: A* at 5 cm on the C-space grid inflated by the radius.
+    let fine = Scenario {
+        resolution: 0.05,
+        ..s.clone()
+    };
+    let grid = Rasterizer::new(&fine, radius).unwrap().static_grid().clone();
+    let cell = |p: [f64; 2]| gundamq::grid::Cell::new((p[0] / 0.05) as usize, (p[1] / 0.05) as usize);
+    let reference = AStar::new(Connectivity::Eight)
+        .plan(&grid, cell(start), cell(goal))
+        .unwrap()
+        .cost
+        * 0.05;
+    // 8-connected paths run up to 8 % longer than any-angle ones.
+    assert!(
+        many < reference * 1.05 && many > reference * 0.9,
+        "RRT* {many} vs fine A* {reference}"
+    );
+}
