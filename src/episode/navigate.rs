@@ -469,18 +469,16 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let due = blocked || (cfg.replanning && gw.time() >= next_plan - 1e-9);
         // Without replanning only a missing plan is (re)made.
         if due && (cfg.replanning || plans == 0 || next.is_none()) {
-            {
-                // Standing in a moving obstacle's inflated cells must not
-                // stop the planner from finding the way out.
-                occupancy.set_blocked(here, false);
-                let t0 = Instant::now();
-                let found = planner.plan_grid(&occupancy, here, goal);
-                planning += t0.elapsed().as_secs_f64() * 1e3;
-                plans += 1;
-                next_plan = gw.time() + cfg.replan_period;
-                path = found.map(|p| p.cells).unwrap_or_default();
-                step = 0;
-            }
+            // Standing in a moving obstacle's inflated cells must not
+            // stop the planner from finding the way out.
+            occupancy.set_blocked(here, false);
+            let t0 = Instant::now();
+            let found = planner.plan_grid(&occupancy, here, goal);
+            planning += t0.elapsed().as_secs_f64() * 1e3;
+            plans += 1;
+            next_plan = gw.time() + cfg.replan_period;
+            path = found.map(|p| p.cells).unwrap_or_default();
+            step = 0;
         }
         let mut dt = tick;
         if let Some(n) = path.get(step + 1).copied() {

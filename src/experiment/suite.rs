@@ -42,13 +42,26 @@ pub enum ScenarioSpec {
     /// The paper's dynamic protocol: a random map of this obstacle density
     /// with obstacles appearing at random free positions, drawn per seed.
     Dynamic { density: f64 },
+    /// A shipped world or file with obstacles appearing at random free
+    /// positions, drawn per seed.
+    DynamicWorld(Box<Scenario>),
 }
 
 impl ScenarioSpec {
-    /// `NAME` (a shipped world), `PATH.toml`, or `dynamic:DENSITY`
-    /// (e.g. `dynamic:0.25`).
+    /// `NAME` (a shipped world), `PATH.toml`, `dynamic:DENSITY` (e.g.
+    /// `dynamic:0.25`) or `dynamic:NAME` / `dynamic:PATH.toml` (that world
+    /// with obstacles appearing during the run).
     pub fn parse(arg: &str) -> Result<Self> {
         if let Some(d) = arg.strip_prefix("dynamic:") {
+            if d.parse::<f64>().is_err() {
+                return match Self::parse(d)? {
+                    ScenarioSpec::Fixed(s) => Ok(ScenarioSpec::DynamicWorld(s)),
+                    _ => Err(Error::invalid(
+                        "scenario",
+                        format!("`{arg}`: dynamic: takes a density or one world"),
+                    )),
+                };
+            }
             let density: f64 = d.parse().map_err(|_| {
                 Error::invalid(
                     "scenario",
@@ -86,6 +99,7 @@ impl ScenarioSpec {
         match self {
             ScenarioSpec::Fixed(s) => s.name.clone(),
             ScenarioSpec::Dynamic { density } => format!("dynamic-{:02.0}%", density * 100.0),
+            ScenarioSpec::DynamicWorld(s) => format!("{}+appearing", s.name),
         }
     }
 
@@ -94,6 +108,11 @@ impl ScenarioSpec {
         match self {
             ScenarioSpec::Fixed(s) => Ok((**s).clone()),
             ScenarioSpec::Dynamic { density } => dynamic_protocol(*density, seed),
+            ScenarioSpec::DynamicWorld(s) => {
+                let mut s = (**s).clone();
+                add_appearing(&mut s, seed);
+                Ok(s)
+            }
         }
     }
 }
@@ -137,19 +156,32 @@ pub fn dynamic_protocol(density: f64, seed: u64) -> Result<Scenario> {
         density * 100.0
     );
     let mut s = Scenario::from_toml(&text, Path::new("worlds/dynamic-protocol.toml"))?;
+    add_appearing(&mut s, seed);
+    Ok(s)
+}
+
+/// Adds [`APPEARING`] 0.6 m boxes at random free positions of `s` (on a
+/// 1 m lattice, clear of static obstacles, more than 2 m from the robot's
+/// start and the goal), appearing at times uniform in [2 s, 30 s].
+pub fn add_appearing(s: &mut Scenario, seed: u64) {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xD1A_0B57);
+    let start = [s.robot.start[0], s.robot.start[1]];
+    let (nx, ny) = (s.size[0].floor() as usize, s.size[1].floor() as usize);
     let mut placed = 0;
-    while placed < APPEARING {
+    for _ in 0..10_000 {
+        if placed == APPEARING || nx == 0 || ny == 0 {
+            break;
+        }
         let p = [
-            rng.random_range(0..20) as f64 + 0.5,
-            rng.random_range(0..20) as f64 + 0.5,
+            rng.random_range(0..nx) as f64 + 0.5,
+            rng.random_range(0..ny) as f64 + 0.5,
         ];
         let far = |q: [f64; 2]| (p[0] - q[0]).hypot(p[1] - q[1]) > 2.0;
-        if s.in_static_obstacle(p)
-            || !far([0.5, 0.5])
-            || !far([19.5, 19.5])
-            || s.moving.iter().any(|m| m.script.start() == p)
-        {
+        let corners = [[-0.3, -0.3], [0.3, -0.3], [0.3, 0.3], [-0.3, 0.3], [0.0, 0.0]];
+        let clear = corners
+            .iter()
+            .all(|c| !s.in_static_obstacle([p[0] + c[0], p[1] + c[1]]));
+        if !clear || !far(start) || !far(s.goal.position) || s.moving.iter().any(|m| m.script.start() == p) {
             continue;
         }
         s.moving.push(MovingObstacle {
@@ -164,5 +196,4 @@ pub fn dynamic_protocol(density: f64, seed: u64) -> Result<Scenario> {
         });
         placed += 1;
     }
-    Ok(s)
 }

@@ -1,0 +1,94 @@
+//! Continuous RRT / RRT* and whole plan-and-execute episodes.
+//!
+//! `cargo bench --bench continuous`. The sampling world is the shipped
+//! `complex` map (20 m × 20 m, 1 m cells extruded into merged boxes) with a
+//! 0.25 m robot disc; the episodes run A* on the shipped `maze` in each
+//! mode. Costs are printed once before timing.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use gundamq::episode::navigate::{run_navigation, Mode, NavConfig};
+use gundamq::experiment::suite::{load_robot, ScenarioSpec};
+use gundamq::plan::continuous_space::ContinuousSpace;
+use gundamq::plan::rrt::{rrt, RrtConfig};
+use gundamq::plan::rrt_star::{rrt_star, RrtStarConfig};
+use gundamq::plan::Algorithm;
+use gundamq::sim::geometry::{placed_pose, shared_shape};
+use std::hint::black_box;
+
+fn space() -> (ContinuousSpace, [f64; 2], [f64; 2]) {
+    let ScenarioSpec::Fixed(s) = ScenarioSpec::parse("complex").unwrap() else {
+        unreachable!()
+    };
+    let obstacles = s
+        .statics
+        .iter()
+        .map(|o| (shared_shape(&o.shape), placed_pose(o)))
+        .collect();
+    let free = 400.0 - s.statics.iter().map(|o| o.shape.area()).sum::<f64>();
+    (
+        ContinuousSpace::new([0.0, 0.0], s.size, 0.25, obstacles, free),
+        [1.5, 1.5],
+        s.goal.position,
+    )
+}
+
+fn sampling(c: &mut Criterion) {
+    let (space, start, goal) = space();
+    let rrt_cfg = |seed| RrtConfig {
+        seed,
+        step: 0.75,
+        max_samples: 50_000,
+        ..Default::default()
+    };
+    let star_cfg = |seed, samples| RrtStarConfig {
+        seed,
+        step: 0.75,
+        max_samples: samples,
+        ..Default::default()
+    };
+    let first = rrt(&space, start, goal, &rrt_cfg(0)).map(|p| (p.cost, p.samples));
+    eprintln!("RRT first solution (seed 0): cost, samples = {first:?}");
+    for n in [2_000, 10_000] {
+        let costs: Vec<f64> = (0..5)
+            .filter_map(|s| rrt_star(&space, start, goal, &star_cfg(s, n)).map(|p| p.cost))
+            .collect();
+        eprintln!(
+            "RRT* {n} samples: mean cost over {} seeds = {:.3} m",
+            costs.len(),
+            costs.iter().sum::<f64>() / costs.len() as f64
+        );
+    }
+    let mut group = c.benchmark_group("continuous sampling (complex map)");
+    group.sample_size(10);
+    let mut seed = 0;
+    group.bench_function("rrt first solution", |b| {
+        b.iter(|| {
+            seed += 1;
+            black_box(rrt(&space, start, goal, &rrt_cfg(seed)))
+        })
+    });
+    for n in [2_000, 10_000] {
+        group.bench_function(format!("rrt-star {n} samples"), |b| {
+            b.iter(|| black_box(rrt_star(&space, start, goal, &star_cfg(1, n))))
+        });
+    }
+    group.finish();
+
+    let ScenarioSpec::Fixed(maze) = ScenarioSpec::parse("maze").unwrap() else {
+        unreachable!()
+    };
+    let robot = load_robot(&maze).unwrap();
+    let mut group = c.benchmark_group("plan-and-execute episode (maze, A*)");
+    group.sample_size(10);
+    for mode in [Mode::Grid, Mode::Continuous] {
+        group.bench_function(mode.name(), |b| {
+            b.iter(|| {
+                black_box(run_navigation(&maze, &robot, Algorithm::Astar, mode, 0, &NavConfig::default()).unwrap())
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, sampling);
+criterion_main!(benches);
