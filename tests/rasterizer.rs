@@ -90,7 +90,14 @@ fn inflation_grows_by_the_radius() {
             if d < 1.5 {
                 assert!(grid.is_blocked(c), "{c} at {d}");
             }
-            if d > 1.5 + 0.0708 {
+            // Cells within the radius of the world's edge are blocked by
+            // the inflated border walls.
+            let (cx, cy) = ((x as f64 + 0.5) * 0.1, (y as f64 + 0.5) * 0.1);
+            let edge = cx.min(cy).min(20.0 - cx).min(20.0 - cy);
+            if edge < 0.54 {
+                assert!(grid.is_blocked(c), "{c} near the border");
+            }
+            if d > 1.5 + 0.0708 && edge > 0.56 {
                 assert!(grid.is_free(c), "{c} at {d}");
             }
         }
