@@ -36,6 +36,9 @@ pub struct CompareArgs {
     /// Plan once and never replan (the non-replanning baseline).
     #[arg(long)]
     pub no_replan: bool,
+    /// Smooth grid planners' paths by line of sight in continuous mode.
+    #[arg(long)]
+    pub smooth: bool,
     /// Print exactly one JSON object with the summary rows.
     #[arg(long)]
     pub json: bool,
@@ -60,6 +63,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         ..Default::default()
     };
     cfg.nav.replanning = !args.no_replan;
+    cfg.nav.smooth = args.smooth;
     let total = specs.len() * cfg.algos.len() * cfg.modes.len() * cfg.seeds as usize;
     let bar = ProgressBar::new(total as u64);
     bar.set_style(

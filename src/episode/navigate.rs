@@ -92,6 +92,10 @@ pub struct NavConfig {
     pub prediction: f64,
     /// Stop when a moving obstacle is within stopping distance ahead.
     pub emergency_stop: bool,
+    /// Line-of-sight smoothing of grid planners' cell paths in continuous
+    /// mode ([`crate::plan::smooth_cells`]); off by default so the planners'
+    /// own paths are what the robot follows.
+    pub smooth: bool,
     pub follower: PurePursuitConfig,
     pub sampling: SamplingConfig,
 }
@@ -108,6 +112,7 @@ impl Default for NavConfig {
             sampling_clearance: 0.12,
             prediction: 1.0,
             emergency_stop: true,
+            smooth: false,
             follower: PurePursuitConfig::default(),
             sampling: SamplingConfig::default(),
         }
@@ -302,7 +307,12 @@ fn continuous(
                 let goal_cell = reference.goal;
                 match (start, goal_cell) {
                     (Some(st), Some(g)) => planner.plan_grid(&occupancy, st, g).ok().map(|p| {
-                        let mut pts = cells_to_points(&p.cells, res);
+                        let cells = if cfg.smooth {
+                            crate::plan::smooth_cells(&occupancy, &p.cells)
+                        } else {
+                            p.cells
+                        };
+                        let mut pts = cells_to_points(&cells, res);
                         pts.insert(0, here);
                         pts.push(goal.position);
                         pts

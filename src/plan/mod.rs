@@ -95,3 +95,50 @@ pub fn check_endpoints(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<
     }
     Ok(())
 }
+
+/// Line-of-sight smoothing of a grid path: from each kept cell, jump to the
+/// farthest later cell whose straight segment (its supercover cells) stays
+/// free. The result is a subsequence of `cells`, never longer in Euclidean
+/// length, and every segment is as safe as the grid it was checked on.
+pub fn smooth_cells(grid: &OccupancyGrid, cells: &[Cell]) -> Vec<Cell> {
+    if cells.len() < 3 {
+        return cells.to_vec();
+    }
+    let clear = |a: Cell, b: Cell| crate::grid::supercover(a, b, |c| grid.is_free(c));
+    let mut out = vec![cells[0]];
+    let mut i = 0;
+    while i + 1 < cells.len() {
+        let mut j = cells.len() - 1;
+        while j > i + 1 && !clear(cells[i], cells[j]) {
+            j -= 1;
+        }
+        out.push(cells[j]);
+        i = j;
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Connectivity;
+
+    #[test]
+    fn smoothing_shortens_a_staircase_and_keeps_clear_of_walls() {
+        let mut grid = OccupancyGrid::new(12, 8, 1.0).unwrap();
+        for y in 0..5 {
+            grid.set_blocked(Cell::new(6, y), true);
+        }
+        let plan = astar::AStar::new(Connectivity::Eight)
+            .plan(&grid, Cell::new(0, 0), Cell::new(11, 0))
+            .unwrap();
+        let smooth = smooth_cells(&grid, &plan.cells);
+        assert!(smooth.len() < plan.cells.len());
+        assert_eq!((smooth.first(), smooth.last()), (plan.cells.first(), plan.cells.last()));
+        let len = crate::metrics::polyline_length(&crate::metrics::cell_points(&smooth));
+        assert!(len <= plan.cost + 1e-9);
+        for w in smooth.windows(2) {
+            assert!(crate::grid::supercover(w[0], w[1], |c| grid.is_free(c)));
+        }
+    }
+}
