@@ -20,6 +20,7 @@
 //! ```
 
 pub mod control;
+pub mod env;
 pub mod episode;
 pub mod error;
 pub mod experiment;

@@ -1,6 +1,7 @@
 //! Controllers: what turns the robot's measured state into wheel commands.
 
 mod goal_seek;
+pub mod heading;
 pub mod pure_pursuit;
 
 pub use goal_seek::GoalSeek;

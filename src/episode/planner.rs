@@ -9,7 +9,6 @@ use crate::plan::dstar_lite::DStarLite;
 use crate::plan::rrt::{rrt, RrtConfig};
 use crate::plan::rrt_star::{rrt_star, RrtStarConfig};
 use crate::plan::{Algorithm, GridPlanner, Plan, PlanError};
-use std::collections::VecDeque;
 
 /// Sampling settings for continuous RRT / RRT*.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -147,26 +146,5 @@ impl NavPlanner {
 
 /// The free cell nearest (in moves) to `cell`, itself if free.
 pub fn nearest_free(grid: &OccupancyGrid, cell: Cell) -> Option<Cell> {
-    if !grid.contains(cell) {
-        return None;
-    }
-    let mut seen = vec![false; grid.len()];
-    let mut queue = VecDeque::from([grid.index(cell)]);
-    seen[grid.index(cell)] = true;
-    while let Some(i) = queue.pop_front() {
-        if !grid.is_blocked_index(i) {
-            return Some(grid.cell(i));
-        }
-        let c = grid.cell(i);
-        for (dx, dy) in [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)] {
-            if let Some(n) = grid.checked_cell(c.x as i64 + dx, c.y as i64 + dy) {
-                let j = grid.index(n);
-                if !seen[j] {
-                    seen[j] = true;
-                    queue.push_back(j);
-                }
-            }
-        }
-    }
-    None
+    grid.nearest_free(cell)
 }

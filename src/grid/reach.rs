@@ -31,6 +31,34 @@ impl OccupancyGrid {
         None
     }
 
+    /// The free cell nearest to `cell` in 4-connected steps (through blocked
+    /// cells too), `cell` itself when free; `None` outside the grid or when
+    /// every cell is blocked.
+    pub fn nearest_free(&self, cell: Cell) -> Option<Cell> {
+        if !self.contains(cell) {
+            return None;
+        }
+        let mut seen = vec![false; self.len()];
+        let mut queue = VecDeque::from([self.index(cell)]);
+        seen[self.index(cell)] = true;
+        while let Some(i) = queue.pop_front() {
+            if !self.is_blocked_index(i) {
+                return Some(self.cell(i));
+            }
+            let c = self.cell(i);
+            for (dx, dy) in [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)] {
+                if let Some(n) = self.checked_cell(c.x as i64 + dx, c.y as i64 + dy) {
+                    let j = self.index(n);
+                    if !seen[j] {
+                        seen[j] = true;
+                        queue.push_back(j);
+                    }
+                }
+            }
+        }
+        None
+    }
+
     /// True when a path from `from` to `to` exists.
     pub fn connected(&self, from: Cell, to: Cell, connectivity: Connectivity) -> bool {
         self.hops(from, to, connectivity).is_some()

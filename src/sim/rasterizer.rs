@@ -36,6 +36,21 @@ pub fn predicted_times(horizon: f64) -> Vec<f64> {
     }
 }
 
+/// Where the goal, `(dx, dy)` cells from the robot, appears in a `size`
+/// window centred on the robot: its own cell when inside, else the border
+/// cell where the ray from the centre toward it leaves the window.
+pub fn goal_in_window(dx: i64, dy: i64, size: usize) -> (usize, usize) {
+    let half = (size / 2) as i64;
+    let lim = half.min(size as i64 - 1 - half).max(0) as f64;
+    let scale = (dx.abs().max(dy.abs()) as f64 / lim.max(1e-9)).max(1.0);
+    let (wx, wy) = (
+        (dx as f64 / scale).round() as i64 + half,
+        (dy as f64 / scale).round() as i64 + half,
+    );
+    let clamp = |v: i64| v.clamp(0, size as i64 - 1) as usize;
+    (clamp(wx), clamp(wy))
+}
+
 /// Share of a cell the test square is shrunk by on each side.
 pub const EDGE_MARGIN: f64 = 1e-3;
 
@@ -234,13 +249,7 @@ impl Rasterizer {
         });
         let g = world.scenario.goal.position;
         let (gx, gy) = ((g[0] / r).floor() as i64 - rx, (g[1] / r).floor() as i64 - ry);
-        let lim = half.min(size as i64 - 1 - half).max(0) as f64;
-        let scale = (gx.abs().max(gy.abs()) as f64 / lim.max(1e-9)).max(1.0);
-        let (wx, wy) = (
-            (gx as f64 / scale).round() as i64 + half,
-            (gy as f64 / scale).round() as i64 + half,
-        );
-        let clamp = |v: i64| v.clamp(0, size as i64 - 1) as usize;
-        out.goal[clamp(wy) * size + clamp(wx)] = true;
+        let (wx, wy) = goal_in_window(gx, gy, size);
+        out.goal[wy * size + wx] = true;
     }
 }

@@ -1,0 +1,135 @@
+//! The environment in continuous mode, over [`PhysicsWorld`]: each action
+//! is a heading the [`HeadingController`] steers toward for one control
+//! period; observations are windows of the physics world's rasterization;
+//! the smoothness term uses the body's measured acceleration.
+
+use super::observation::cell_index;
+use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo};
+use crate::control::heading::{action_heading, HeadingController};
+use crate::robot::DiffDrive;
+use crate::scenario::Scenario;
+use crate::sim::{PhysicsWorld, Rasterizer, RobotState, Window};
+use crate::Result;
+
+pub struct ContinuousEnv {
+    pub scenario: Scenario,
+    pub robot: DiffDrive,
+    pub reward: RewardConfig,
+    pub controller: HeadingController,
+    /// Truncate after this many steps (default: the time limit in control periods).
+    pub max_steps: usize,
+    world: PhysicsWorld,
+    raster: Rasterizer,
+    window: Window,
+    obs: Observation,
+    steps: usize,
+    history: History,
+}
+
+impl ContinuousEnv {
+    pub fn new(scenario: &Scenario, robot: &DiffDrive, obs: ObservationConfig, reward: RewardConfig) -> Result<Self> {
+        let world = PhysicsWorld::new(scenario, robot, scenario.seed)?;
+        Ok(ContinuousEnv {
+            scenario: scenario.clone(),
+            robot: robot.clone(),
+            reward,
+            controller: HeadingController::default(),
+            max_steps: (scenario.timing.time_limit / scenario.timing.control_period).ceil() as usize,
+            world,
+            raster: Rasterizer::new(scenario, robot.footprint_radius)?,
+            window: Window::default(),
+            obs: Observation::new(obs),
+            steps: 0,
+            history: History::default(),
+        })
+    }
+
+    pub fn world(&self) -> &PhysicsWorld {
+        &self.world
+    }
+
+    /// Manhattan distance to the goal, in cells.
+    fn distance(&self, s: &RobotState) -> f64 {
+        let g = self.scenario.goal.position;
+        ((s.x - g[0]).abs() + (s.y - g[1]).abs()) / self.scenario.resolution
+    }
+
+    fn observe(&mut self) {
+        let s = self.world.state();
+        self.raster.window(&self.world, self.obs.window, &mut self.window);
+        let w = self.obs.window;
+        let win = &self.window;
+        let heading = s.theta - s.omega * self.scenario.timing.dt / 2.0;
+        let (sn, cs) = heading.sin_cos();
+        let v = [
+            (s.v * cs - s.v_lateral * sn) as f32,
+            (s.v * sn + s.v_lateral * cs) as f32,
+            s.omega as f32,
+        ];
+        self.obs.push(v, |frame| {
+            for k in 0..w * w {
+                let (i, j) = (k % w, k / w);
+                for (c, layer) in [&win.static_layer, &win.moving, &win.goal].into_iter().enumerate() {
+                    if layer[k] {
+                        frame[cell_index(w, c, i, j)] = 1.0;
+                    }
+                }
+            }
+        });
+    }
+}
+
+impl Env for ContinuousEnv {
+    fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
+        self.world = PhysicsWorld::new(&self.scenario, &self.robot, seed).expect("built once already");
+        self.steps = 0;
+        let s = self.world.state();
+        let d = self.distance(&s);
+        self.history.reset(d);
+        self.observe();
+        self.obs.repeat_latest();
+        let g = self.scenario.goal;
+        let reached = (s.x - g.position[0]).hypot(s.y - g.position[1]) <= g.tolerance;
+        (
+            &self.obs,
+            StepInfo {
+                distance: d,
+                reached,
+                ..Default::default()
+            },
+        )
+    }
+
+    fn step(&mut self, action: usize) -> (&Observation, StepInfo) {
+        let before = self.world.state();
+        let cmd = self
+            .controller
+            .command(before.theta, action_heading(action), &self.robot);
+        self.world.set_wheel_speeds(cmd);
+        let s = self.world.control_step();
+        self.steps += 1;
+        let g = self.scenario.goal;
+        let collision = s.collision;
+        let reached = !collision && (s.x - g.position[0]).hypot(s.y - g.position[1]) <= g.tolerance;
+        let d = self.distance(&s);
+        let samples = self.history.push(s.accel);
+        let terms = self.reward.step(self.history.distance, d, samples, collision, reached);
+        self.history.distance = d;
+        let terminated = reached || collision;
+        let truncated = !terminated && (s.t >= self.scenario.timing.time_limit - 1e-9 || self.steps >= self.max_steps);
+        self.observe();
+        let info = StepInfo {
+            reward: terms.total(),
+            terms,
+            terminated,
+            truncated,
+            reached,
+            collision,
+            distance: d,
+            a: s.accel,
+            time: s.t,
+            steps: self.steps,
+        };
+        (&self.obs, info)
+    }
+}

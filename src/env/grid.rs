@@ -1,0 +1,159 @@
+//! The environment in grid mode, over [`GridWorld`]: the robot moves one
+//! cell per action; a move into a static cell, across a blocked corner,
+//! off the grid, or into (or being run over by) a moving obstacle is a
+//! collision and ends the episode.
+
+use super::observation::cell_index;
+use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo};
+use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
+use crate::robot::DiffDrive;
+use crate::scenario::Scenario;
+use crate::sim::rasterizer::goal_in_window;
+use crate::sim::GridWorld;
+use crate::{Error, Result};
+
+pub struct GridEnv {
+    pub scenario: Scenario,
+    pub robot: DiffDrive,
+    pub reward: RewardConfig,
+    /// Truncate after this many steps (default: the time limit in ticks).
+    pub max_steps: usize,
+    world: GridWorld,
+    obs: Observation,
+    start: Cell,
+    goal: Cell,
+    here: Cell,
+    tick: f64,
+    steps: usize,
+    history: History,
+}
+
+impl GridEnv {
+    pub fn new(scenario: &Scenario, robot: &DiffDrive, obs: ObservationConfig, reward: RewardConfig) -> Result<Self> {
+        let world = GridWorld::new(scenario, robot.footprint_radius, scenario.seed)?;
+        let cell = |p: [f64; 2]| world.cell_of(p);
+        let g = &world.static_grid;
+        let none = |what: &str| Error::invalid(what, "no free cell of the C-space grid near it");
+        let start = g
+            .nearest_free(cell([scenario.robot.start[0], scenario.robot.start[1]]))
+            .ok_or_else(|| none("robot.start"))?;
+        let goal = g
+            .nearest_free(cell(scenario.goal.position))
+            .ok_or_else(|| none("goal.position"))?;
+        let tick = world.tick(robot.limits.max_linear_speed);
+        Ok(GridEnv {
+            scenario: scenario.clone(),
+            robot: robot.clone(),
+            reward,
+            max_steps: (scenario.timing.time_limit / tick).ceil() as usize,
+            world,
+            obs: Observation::new(obs),
+            start,
+            goal,
+            here: start,
+            tick,
+            steps: 0,
+            history: History::default(),
+        })
+    }
+
+    /// The robot's cell.
+    pub fn cell(&self) -> Cell {
+        self.here
+    }
+
+    pub fn goal(&self) -> Cell {
+        self.goal
+    }
+
+    pub fn world(&self) -> &GridWorld {
+        &self.world
+    }
+
+    fn observe(&mut self, velocity: [f32; 3]) {
+        let w = self.obs.window;
+        let half = (w / 2) as i64;
+        let (here, goal) = (self.here, self.goal);
+        let world = &self.world;
+        self.obs.push(velocity, |frame| {
+            for j in 0..w {
+                for i in 0..w {
+                    let (x, y) = (here.x as i64 + i as i64 - half, here.y as i64 + j as i64 - half);
+                    match world.static_grid.checked_cell(x, y) {
+                        None => frame[cell_index(w, 0, i, j)] = 1.0,
+                        Some(c) => {
+                            if world.static_grid.is_blocked(c) {
+                                frame[cell_index(w, 0, i, j)] = 1.0;
+                            }
+                            if world.moving_at(c) {
+                                frame[cell_index(w, 1, i, j)] = 1.0;
+                            }
+                        }
+                    }
+                }
+            }
+            let (gx, gy) = goal_in_window(goal.x as i64 - here.x as i64, goal.y as i64 - here.y as i64, w);
+            frame[cell_index(w, 2, gx, gy)] = 1.0;
+        });
+    }
+}
+
+impl Env for GridEnv {
+    fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
+        self.world = GridWorld::new(&self.scenario, self.robot.footprint_radius, seed).expect("built once already");
+        self.here = self.start;
+        self.steps = 0;
+        let d = manhattan(self.here, self.goal);
+        self.history.reset(d);
+        self.observe([0.0; 3]);
+        self.obs.repeat_latest();
+        let info = StepInfo {
+            distance: d,
+            reached: self.here == self.goal,
+            ..Default::default()
+        };
+        (&self.obs, info)
+    }
+
+    fn step(&mut self, action: usize) -> (&Observation, StepInfo) {
+        let m = MOVES_8[action % MOVES_8.len()];
+        let g = &self.world.static_grid;
+        let target = g.checked_cell(self.here.x as i64 + m.dx as i64, self.here.y as i64 + m.dy as i64);
+        let legal =
+            target.filter(|&t| g.move_cost(self.here, t, Connectivity::Eight).is_some() && !self.world.moving_at(t));
+        let mut collision = legal.is_none();
+        let (a, dt) = match legal {
+            Some(t) => {
+                self.here = t;
+                ([m.dx as f64, m.dy as f64], self.tick * m.cost)
+            }
+            None => ([0.0, 0.0], self.tick),
+        };
+        self.world.advance(dt);
+        collision |= self.world.moving_at(self.here);
+        self.steps += 1;
+        let reached = !collision && self.here == self.goal;
+        let d = manhattan(self.here, self.goal);
+        let samples = self.history.push(a);
+        let terms = self.reward.step(self.history.distance, d, samples, collision, reached);
+        self.history.distance = d;
+        let terminated = reached || collision;
+        let time = self.world.time();
+        let truncated = !terminated && (time >= self.scenario.timing.time_limit - 1e-9 || self.steps >= self.max_steps);
+        let res = self.scenario.resolution;
+        self.observe([(a[0] * res / dt) as f32, (a[1] * res / dt) as f32, 0.0]);
+        let info = StepInfo {
+            reward: terms.total(),
+            terms,
+            terminated,
+            truncated,
+            reached,
+            collision,
+            distance: d,
+            a,
+            time,
+            steps: self.steps,
+        };
+        (&self.obs, info)
+    }
+}

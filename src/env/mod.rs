@@ -1,0 +1,68 @@
+//! The RL environment in both modes, Gymnasium-shaped:
+//! `reset(seed) -> (obs, info)`, `step(action) -> (obs, reward,
+//! terminated, truncated, info)`. Actions are the eight compass headings
+//! E, NE, N, NW, W, SW, S, SE; observations and the reward are described
+//! in [`observation`] and [`reward`].
+//!
+//! Episodes end *terminated* on reaching the goal or on a collision and
+//! *truncated* at the scenario's time limit or `max_steps`.
+
+pub mod continuous;
+pub mod grid;
+pub mod observation;
+pub mod reward;
+
+pub use continuous::ContinuousEnv;
+pub use grid::GridEnv;
+pub use observation::{Observation, ObservationConfig, CHANNELS};
+pub use reward::{RewardConfig, RewardTerms};
+
+use serde::Serialize;
+
+/// Number of discrete actions.
+pub const ACTIONS: usize = 8;
+
+/// What a step reports besides the observation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StepInfo {
+    pub reward: f64,
+    pub terms: RewardTerms,
+    pub terminated: bool,
+    pub truncated: bool,
+    pub reached: bool,
+    pub collision: bool,
+    /// Manhattan distance to the goal after the step, cells.
+    pub distance: f64,
+    /// The `a` sample of this step (measured acceleration, or cell displacement).
+    pub a: [f64; 2],
+    /// Simulated time after the step, s.
+    pub time: f64,
+    pub steps: usize,
+}
+
+/// The shared interface of [`GridEnv`] and [`ContinuousEnv`].
+pub trait Env {
+    /// Starts an episode; `seed` drives the obstacle scripts.
+    fn reset(&mut self, seed: u64) -> (&Observation, StepInfo);
+    /// Applies action `0..ACTIONS` for one step.
+    fn step(&mut self, action: usize) -> (&Observation, StepInfo);
+}
+
+/// Keeps the last three `a` samples and the previous distance.
+#[derive(Clone, Copy, Debug, Default)]
+struct History {
+    a: [[f64; 2]; 3],
+    distance: f64,
+}
+
+impl History {
+    fn reset(&mut self, distance: f64) {
+        self.a = [[0.0; 2]; 3];
+        self.distance = distance;
+    }
+
+    fn push(&mut self, a: [f64; 2]) -> [[f64; 2]; 3] {
+        self.a = [self.a[1], self.a[2], a];
+        self.a
+    }
+}

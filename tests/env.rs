@@ -1,0 +1,144 @@
+//! The RL environment: shapes, transitions, every reward term, and the
+//! smoothness term against measured accelerations of a scripted drive.
+
+mod common;
+
+use gundamq::control::heading::{action_heading, HeadingController};
+use gundamq::env::reward::second_difference;
+use gundamq::env::{ContinuousEnv, Env, GridEnv, ObservationConfig, RewardConfig, ACTIONS, CHANNELS};
+use gundamq::robot::DiffDrive;
+use gundamq::sim::PhysicsWorld;
+
+/// 20 m × 20 m at 1 m cells; a wall at x = 5 from y = 0 to 3. In the
+/// C-space grid (inflated by the robot's radius) the cells touching the
+/// wall are blocked too: x = 4..=6 for y = 0..=3.
+fn grid_env() -> GridEnv {
+    let mut s = common::worlds::scenario(
+        "turtlebot3_burger.urdf",
+        [2.5, 2.5, 0.0],
+        "[[obstacles]]\nkind = \"box\"\ncenter = [5.5, 1.5]\nsize = [1.0, 3.0]\n[goal]\nposition = [8.5, 2.5]\n",
+    );
+    s.resolution = 1.0;
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    GridEnv::new(&s, &r, ObservationConfig::default(), RewardConfig::default()).unwrap()
+}
+
+#[test]
+fn grid_env_observations_and_transitions() {
+    let mut env = grid_env();
+    let (obs, info) = env.reset(0);
+    assert_eq!(obs.frames.len(), 10 * CHANNELS * 16 * 16);
+    assert_eq!(obs.velocity.len(), 30);
+    assert_eq!(info.distance, 6.0);
+    // The wall is 3 cells east of the robot: static channel at window (8+3, 8).
+    let w = 16;
+    let latest = obs.latest();
+    assert_eq!(latest[(8 * w) + 8 + 3], 1.0);
+    // The goal (6 cells east) is inside the window.
+    assert_eq!(latest[2 * w * w + 8 * w + 8 + 6], 1.0);
+    let r = RewardConfig::default();
+    // East: one cell closer; first move from rest: Δ²a = (1, 0).
+    let (_, info) = env.step(0);
+    assert!(!info.terminated && !info.collision);
+    assert!((info.terms.progress - r.omega_p * r.eta).abs() < 1e-12);
+    assert!((info.terms.smoothness + r.omega_s * r.beta * 1.0).abs() < 1e-12);
+    assert_eq!(info.terms.terminal, r.movement);
+    let g = &env.world().static_grid;
+    assert!(g.is_blocked(gundamq::grid::Cell::new(4, 2)) && g.is_free(gundamq::grid::Cell::new(3, 2)));
+    // East again: x = 4 touches the wall: a collision ends the episode.
+    let (_, info) = env.step(0);
+    assert!(info.collision && info.terminated && !info.reached);
+    assert_eq!(info.terms.collision, r.omega_c * r.collision);
+    assert_eq!(info.terms.terminal, 0.0);
+}
+
+#[test]
+fn grid_env_reaches_the_goal_and_truncates() {
+    let mut env = grid_env();
+    env.reset(0);
+    // Up over the inflated wall (y = 4 is free), east, and down to (8, 2).
+    let plan = [2, 2, 0, 0, 0, 0, 0, 0, 6, 6];
+    let mut last = None;
+    for a in plan {
+        let (_, info) = env.step(a);
+        assert!(!info.collision, "{info:?}");
+        last = Some(info);
+    }
+    let info = last.unwrap();
+    assert!(info.reached && info.terminated);
+    assert_eq!(info.terms.terminal, 200.0);
+    let mut env = grid_env();
+    env.max_steps = 3;
+    env.reset(0);
+    let infos: Vec<_> = [4, 0, 4].into_iter().map(|a| env.step(a).1).collect();
+    assert!(infos[2].truncated && !infos[2].terminated, "{:?}", infos[2]);
+}
+
+#[test]
+fn continuous_env_smoothness_uses_measured_accelerations() {
+    let s = common::worlds::scenario("kobuki.urdf", [5.0, 5.0, 0.0], "[goal]\nposition = [15.0, 15.0]\n");
+    let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let mut env = ContinuousEnv::new(&s, &robot, ObservationConfig::default(), RewardConfig::default()).unwrap();
+    env.reset(3);
+    let actions: Vec<usize> = (0..40)
+        .map(|k| {
+            if k < 15 {
+                0
+            } else if k < 30 {
+                2
+            } else {
+                1
+            }
+        })
+        .collect();
+    let infos: Vec<_> = actions.iter().map(|&a| env.step(a).1).collect();
+    // An independent replay: the same heading commands on a fresh world.
+    let mut world = PhysicsWorld::new(&s, &robot, 3).unwrap();
+    let ctl = HeadingController::default();
+    let mut accel = vec![[0.0; 2], [0.0; 2]];
+    for &a in &actions {
+        let cmd = ctl.command(world.state().theta, action_heading(a), &robot);
+        world.set_wheel_speeds(cmd);
+        accel.push(world.control_step().accel);
+    }
+    let r = RewardConfig::default();
+    for (k, info) in infos.iter().enumerate() {
+        assert_eq!(info.a, accel[k + 2], "step {k}");
+        let expected = -r.omega_s * r.beta * second_difference([accel[k], accel[k + 1], accel[k + 2]]);
+        assert!((info.terms.smoothness - expected).abs() < 1e-12, "step {k}");
+        assert!(!info.collision);
+    }
+    // Turning north produced real accelerations, so the term is not trivially 0.
+    assert!(infos.iter().any(|i| i.terms.smoothness < -0.05));
+    // Progress: the robot moved toward the goal overall.
+    let total: f64 = infos.iter().map(|i| i.terms.progress).sum();
+    assert!(total > 0.0);
+}
+
+#[test]
+fn same_seed_same_observations_in_both_modes() {
+    let body = "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+                script = { kind = \"random-walk\", start = [8.0, 8.0], speed = 0.5, turn_every = 1.0 }\n";
+    let s = common::worlds::scenario("kobuki.urdf", [5.0, 5.0, 0.0], body);
+    let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let run = |continuous: bool, seed: u64| {
+        let mut env: Box<dyn Env> = if continuous {
+            Box::new(ContinuousEnv::new(&s, &robot, ObservationConfig::default(), RewardConfig::default()).unwrap())
+        } else {
+            Box::new(GridEnv::new(&s, &robot, ObservationConfig::default(), RewardConfig::default()).unwrap())
+        };
+        env.reset(seed);
+        let mut out = Vec::new();
+        for k in 0..30 {
+            let (obs, info) = env.step(k % ACTIONS);
+            out.push((obs.frames.clone(), info.reward.to_bits()));
+            if info.terminated {
+                break;
+            }
+        }
+        out
+    };
+    for continuous in [false, true] {
+        assert_eq!(run(continuous, 5), run(continuous, 5));
+    }
+}
