@@ -19,6 +19,7 @@
 //! assert_eq!(plan.cells.last(), Some(&map.goal));
 //! ```
 
+pub mod agent;
 pub mod control;
 pub mod env;
 pub mod episode;
