@@ -68,6 +68,7 @@ fn dstar_lite_replans_like_astar_from_scratch() {
                 let changed = flip_random(&mut grid, &mut rng, n, [here, goal]);
                 dstar.update(&grid, &changed);
             }
+            assert_eq!(dstar.restarts(), 0, "{conn:?} seed {seed}: fell back to a fresh search");
         }
         assert!(replans > 600, "{replans}");
     }
@@ -160,4 +161,6 @@ fn dstar_lite_follows_a_moving_block_like_astar() {
             &astar.plan(&grid, here, goal),
         );
     }
+    // The repair alone got there: the from-scratch safety net never had to.
+    assert_eq!(dstar.restarts(), 0);
 }

@@ -36,6 +36,9 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
+/// Keys whose first components differ by less than this are ties.
+const KEY_TIE: f64 = 1e-9;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Key(f64, f64);
 
@@ -194,7 +197,12 @@ impl DStarLite {
         let si = grid.index(self.start);
         while let Some(top) = self.top() {
             let start_key = self.key(si);
-            if !top.key.lt(&start_key) && self.rhs[si] == self.g[si] {
+            // Stop only once the queue's best key is beyond the start's by
+            // more than float noise. The textbook test (stop at TopKey ≥
+            // key(start)) leaves cells whose key *ties* the start's
+            // inconsistent; on grids ties are everywhere, and the greedy
+            // path extraction then walks into a stale g and loops.
+            if top.key.0 > start_key.0 + KEY_TIE && self.rhs[si] == self.g[si] {
                 break;
             }
             self.queue.pop();
@@ -281,7 +289,15 @@ impl DStarLite {
         self.queue.push(QueueEntry { key, index: gi as u32 });
     }
 
-    /// How many times [`Self::replan`] fell back to a search from scratch.
+    /// `(g, rhs)` of a cell, for inspecting the search.
+    #[doc(hidden)]
+    pub fn values(&self, c: Cell) -> (f64, f64) {
+        let i = c.y * self.width + c.x;
+        (self.g[i], self.rhs[i])
+    }
+
+    /// How many times the from-scratch fallback of [`Self::replan`] found a
+    /// path the incremental repair had missed (0 when the repair is sound).
     pub fn restarts(&self) -> usize {
         self.restarts
     }
@@ -308,8 +324,10 @@ impl DStarLite {
             // search from scratch instead of reporting a wrong answer.
             self.restart(grid);
             self.compute(grid);
-            self.restarts += 1;
             found = self.extract(grid);
+            if found.is_some() {
+                self.restarts += 1;
+            }
         }
         let Some((cells, cost)) = found else {
             return Err(PlanError::NoPath {
