@@ -46,9 +46,6 @@ impl Key {
     fn cmp(&self, other: &Key) -> Ordering {
         self.0.total_cmp(&other.0).then(self.1.total_cmp(&other.1))
     }
-    fn lt(&self, other: &Key) -> bool {
-        self.cmp(other) == Ordering::Less
-    }
 }
 
 #[derive(Clone, Copy, Debug)]
