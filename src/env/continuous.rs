@@ -4,7 +4,7 @@
 //! the smoothness term uses the body's measured acceleration.
 
 use super::observation::cell_index;
-use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo};
+use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::control::heading::{action_heading, HeadingController};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
@@ -112,24 +112,20 @@ impl Env for ContinuousEnv {
         let collision = s.collision;
         let reached = !collision && (s.x - g.position[0]).hypot(s.y - g.position[1]) <= g.tolerance;
         let d = self.distance(&s);
-        let samples = self.history.push(s.accel);
-        let terms = self.reward.step(self.history.distance, d, samples, collision, reached);
-        self.history.distance = d;
-        let terminated = reached || collision;
-        let truncated = !terminated && (s.t >= self.scenario.timing.time_limit - 1e-9 || self.steps >= self.max_steps);
+        let info = self.history.finish(
+            &self.reward,
+            Transition {
+                distance: d,
+                a: s.accel,
+                collision,
+                reached,
+                time: s.t,
+                steps: self.steps,
+                time_limit: self.scenario.timing.time_limit,
+                max_steps: self.max_steps,
+            },
+        );
         self.observe();
-        let info = StepInfo {
-            reward: terms.total(),
-            terms,
-            terminated,
-            truncated,
-            reached,
-            collision,
-            distance: d,
-            a: s.accel,
-            time: s.t,
-            steps: self.steps,
-        };
         (&self.obs, info)
     }
 }

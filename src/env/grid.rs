@@ -4,7 +4,7 @@
 //! collision and ends the episode.
 
 use super::observation::cell_index;
-use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo};
+use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
@@ -134,26 +134,21 @@ impl Env for GridEnv {
         self.steps += 1;
         let reached = !collision && self.here == self.goal;
         let d = manhattan(self.here, self.goal);
-        let samples = self.history.push(a);
-        let terms = self.reward.step(self.history.distance, d, samples, collision, reached);
-        self.history.distance = d;
-        let terminated = reached || collision;
-        let time = self.world.time();
-        let truncated = !terminated && (time >= self.scenario.timing.time_limit - 1e-9 || self.steps >= self.max_steps);
+        let info = self.history.finish(
+            &self.reward,
+            Transition {
+                distance: d,
+                a,
+                collision,
+                reached,
+                time: self.world.time(),
+                steps: self.steps,
+                time_limit: self.scenario.timing.time_limit,
+                max_steps: self.max_steps,
+            },
+        );
         let res = self.scenario.resolution;
         self.observe([(a[0] * res / dt) as f32, (a[1] * res / dt) as f32, 0.0]);
-        let info = StepInfo {
-            reward: terms.total(),
-            terms,
-            terminated,
-            truncated,
-            reached,
-            collision,
-            distance: d,
-            a,
-            time,
-            steps: self.steps,
-        };
         (&self.obs, info)
     }
 }

@@ -55,7 +55,41 @@ struct History {
     distance: f64,
 }
 
+/// What a step did, before the reward is computed.
+struct Transition {
+    distance: f64,
+    a: [f64; 2],
+    collision: bool,
+    reached: bool,
+    time: f64,
+    steps: usize,
+    /// The episode's time limit and step limit.
+    time_limit: f64,
+    max_steps: usize,
+}
+
 impl History {
+    /// Rewards a transition and fills the step's info (both modes).
+    fn finish(&mut self, reward: &RewardConfig, t: Transition) -> StepInfo {
+        let samples = self.push(t.a);
+        let terms = reward.step(self.distance, t.distance, samples, t.collision, t.reached);
+        self.distance = t.distance;
+        let terminated = t.reached || t.collision;
+        let truncated = !terminated && (t.time >= t.time_limit - 1e-9 || t.steps >= t.max_steps);
+        StepInfo {
+            reward: terms.total(),
+            terms,
+            terminated,
+            truncated,
+            reached: t.reached,
+            collision: t.collision,
+            distance: t.distance,
+            a: t.a,
+            time: t.time,
+            steps: t.steps,
+        }
+    }
+
     fn reset(&mut self, distance: f64) {
         self.a = [[0.0; 2]; 3];
         self.distance = distance;

@@ -344,36 +344,32 @@ fn continuous(
     let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
     let collisions = world.collision_events();
     let last = *states.last().expect("non-empty");
-    let success = reached && collisions == 0;
-    let length = polyline_length(&trajectory);
     let turn: f64 = states
         .windows(2)
         .map(|w| wrap_angle(w[1].theta - w[0].theta).abs())
         .sum();
     let accels: Vec<[f64; 2]> = states.iter().skip(1).map(|s| s.accel).collect();
-    Ok(EpisodeRecord {
-        scenario: scenario.name.clone(),
-        algo: algo.name().into(),
-        mode: Mode::Continuous,
-        seed,
-        success,
-        reached,
-        collisions,
-        paper_sr: reference.paper_sr(success, [last.x, last.y]),
-        length,
-        optimal: reference.optimal,
-        ratio: reference.optimal.filter(|&o| success && o > 0.0).map(|o| length / o),
-        planning_ms: if plans > 0 { planning / plans as f64 } else { 0.0 },
-        planning_ms_total: planning,
-        plans,
-        smoothness: turn,
-        direction_changes: direction_changes(&trajectory, 0.25),
-        mean_jerk: mean_second_difference(&accels),
-        sim_time: last.t,
-        wall_ms: wall.elapsed().as_secs_f64() * 1e3,
-        final_distance: dist(last.x, last.y),
-        trajectory,
-    })
+    Ok(record(
+        Episode {
+            scenario,
+            algo,
+            mode: Mode::Continuous,
+            seed,
+            reference: &reference,
+            wall,
+        },
+        Outcome {
+            reached,
+            collisions,
+            plans,
+            planning,
+            smoothness: turn,
+            direction_changes: direction_changes(&trajectory, 0.25),
+            mean_jerk: mean_second_difference(&accels),
+            sim_time: last.t,
+            trajectory,
+        },
+    ))
 }
 
 fn pose(p: [f64; 2], angle: f64) -> Pose {
@@ -512,9 +508,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         touching = now;
     }
     let reached = here == goal;
-    let success = reached && collisions == 0;
     let trajectory = cells_to_points(&cells, res);
-    let length = polyline_length(&trajectory);
     let mut moves: Vec<Cell> = cells.clone();
     moves.dedup();
     let s = smoothness(&crate::metrics::cell_points(&moves));
@@ -522,55 +516,110 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         .windows(2)
         .map(|w| [w[1].x as f64 - w[0].x as f64, w[1].y as f64 - w[0].y as f64])
         .collect();
-    let end = trajectory.last().copied().unwrap_or(scenario.goal.position);
-    Ok(EpisodeRecord {
-        scenario: scenario.name.clone(),
-        algo: algo.name().into(),
-        mode: Mode::Grid,
-        seed,
-        success,
-        reached,
-        collisions,
-        paper_sr: reference.paper_sr(success, end),
-        length,
-        optimal: reference.optimal,
-        ratio: reference.optimal.filter(|&o| success && o > 0.0).map(|o| length / o),
-        planning_ms: if plans > 0 { planning / plans as f64 } else { 0.0 },
-        planning_ms_total: planning,
-        plans,
-        smoothness: s.total_turn,
-        direction_changes: s.direction_changes,
-        mean_jerk: mean_second_difference(&displacements),
-        sim_time: gw.time(),
-        wall_ms: wall.elapsed().as_secs_f64() * 1e3,
-        final_distance: (end[0] - scenario.goal.position[0]).hypot(end[1] - scenario.goal.position[1]),
-        trajectory,
-    })
+    Ok(record(
+        Episode {
+            scenario,
+            algo,
+            mode: Mode::Grid,
+            seed,
+            reference: &reference,
+            wall,
+        },
+        Outcome {
+            reached,
+            collisions,
+            plans,
+            planning,
+            smoothness: s.total_turn,
+            direction_changes: s.direction_changes,
+            mean_jerk: mean_second_difference(&displacements),
+            sim_time: gw.time(),
+            trajectory,
+        },
+    ))
 }
 
 fn empty_record(scenario: &Scenario, algo: Algorithm, seed: u64, r: &Reference, wall: Instant) -> EpisodeRecord {
-    let start = [scenario.robot.start[0], scenario.robot.start[1]];
-    EpisodeRecord {
-        scenario: scenario.name.clone(),
-        algo: algo.name().into(),
+    let episode = Episode {
+        scenario,
+        algo,
         mode: Mode::Grid,
         seed,
-        success: false,
-        reached: false,
-        collisions: 0,
-        paper_sr: 0.0,
-        length: 0.0,
-        optimal: r.optimal,
-        ratio: None,
-        planning_ms: 0.0,
-        planning_ms_total: 0.0,
-        plans: 0,
-        smoothness: 0.0,
-        direction_changes: 0,
-        mean_jerk: 0.0,
-        sim_time: 0.0,
-        wall_ms: wall.elapsed().as_secs_f64() * 1e3,
-        final_distance: (start[0] - scenario.goal.position[0]).hypot(start[1] - scenario.goal.position[1]),
-        trajectory: vec![start],
+        reference: r,
+        wall,
+    };
+    let start = [scenario.robot.start[0], scenario.robot.start[1]];
+    record(
+        episode,
+        Outcome {
+            reached: false,
+            collisions: 0,
+            plans: 0,
+            planning: 0.0,
+            smoothness: 0.0,
+            direction_changes: 0,
+            mean_jerk: 0.0,
+            sim_time: 0.0,
+            trajectory: vec![start],
+        },
+    )
+}
+
+/// Which episode a record is of.
+struct Episode<'a> {
+    scenario: &'a Scenario,
+    algo: Algorithm,
+    mode: Mode,
+    seed: u64,
+    reference: &'a Reference,
+    wall: Instant,
+}
+
+/// What an episode measured, in either mode.
+struct Outcome {
+    reached: bool,
+    collisions: usize,
+    plans: usize,
+    planning: f64,
+    smoothness: f64,
+    direction_changes: usize,
+    mean_jerk: f64,
+    sim_time: f64,
+    trajectory: Vec<[f64; 2]>,
+}
+
+/// The record of an episode: success, paper SR, length and ratio are
+/// computed the same way in both modes.
+fn record(e: Episode, o: Outcome) -> EpisodeRecord {
+    let success = o.reached && o.collisions == 0;
+    let length = polyline_length(&o.trajectory);
+    let end = o.trajectory.last().copied().unwrap_or(e.scenario.goal.position);
+    let goal = e.scenario.goal.position;
+    EpisodeRecord {
+        scenario: e.scenario.name.clone(),
+        algo: e.algo.name().into(),
+        mode: e.mode,
+        seed: e.seed,
+        success,
+        reached: o.reached,
+        collisions: o.collisions,
+        paper_sr: e.reference.paper_sr(success, end),
+        length,
+        optimal: e.reference.optimal,
+        ratio: e
+            .reference
+            .optimal
+            .filter(|&opt| success && opt > 0.0)
+            .map(|opt| length / opt),
+        planning_ms: if o.plans > 0 { o.planning / o.plans as f64 } else { 0.0 },
+        planning_ms_total: o.planning,
+        plans: o.plans,
+        smoothness: o.smoothness,
+        direction_changes: o.direction_changes,
+        mean_jerk: o.mean_jerk,
+        sim_time: o.sim_time,
+        wall_ms: e.wall.elapsed().as_secs_f64() * 1e3,
+        final_distance: (end[0] - goal[0]).hypot(end[1] - goal[1]),
+        trajectory: o.trajectory,
     }
 }
