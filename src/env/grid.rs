@@ -100,7 +100,7 @@ impl GridEnv {
 
 impl Env for GridEnv {
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
-        self.world = GridWorld::new(&self.scenario, self.robot.footprint_radius, seed).expect("built once already");
+        self.world.reset(seed);
         self.here = self.start;
         self.steps = 0;
         let d = manhattan(self.here, self.goal);

@@ -73,6 +73,12 @@ impl Script {
     }
 }
 
+/// The seed of obstacle `index`'s script in an episode of `seed`: the same
+/// in both worlds, so grid and physics runs draw the same random walks.
+pub fn obstacle_seed(seed: u64, index: usize) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(index as u64)
+}
+
 /// The closed-form position of a waypoint script at time `t ≥ 0`.
 pub fn waypoint_position(points: &[[f64; 2]], speed: f64, mode: WaypointMode, t: f64) -> [f64; 2] {
     let mut path: Vec<[f64; 2]> = points.to_vec();

@@ -18,6 +18,7 @@
 use super::geometry::{pose, shared_shape};
 use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
+use crate::scenario::script::obstacle_seed;
 use crate::scenario::{Scenario, ScriptState};
 use crate::Result;
 use rapier2d::parry::shape::SharedShape;
@@ -61,10 +62,7 @@ impl GridWorld {
                 shape: shared_shape(&m.shape),
                 angle: m.angle,
                 radius: m.shape.bounding_radius(),
-                state: ScriptState::new(
-                    &m.script,
-                    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(i as u64),
-                ),
+                state: ScriptState::new(&m.script, obstacle_seed(seed, i)),
             })
             .collect();
         let mut world = GridWorld {
@@ -81,6 +79,16 @@ impl GridWorld {
         };
         world.rasterize_moving();
         Ok(world)
+    }
+
+    /// Restarts the clock and the scripts for a new episode of `seed`,
+    /// keeping the rasterized static layers.
+    pub fn reset(&mut self, seed: u64) {
+        for (i, (o, m)) in self.obstacles.iter_mut().zip(&self.scenario.moving).enumerate() {
+            o.state = ScriptState::new(&m.script, obstacle_seed(seed, i));
+        }
+        self.time = 0.0;
+        self.rasterize_moving();
     }
 
     pub fn time(&self) -> f64 {

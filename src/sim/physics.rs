@@ -23,6 +23,7 @@
 
 use super::geometry::{placed_pose, pose, shared_shape};
 use crate::robot::{DiffDrive, WheelSpeeds};
+use crate::scenario::script::obstacle_seed;
 use crate::scenario::{BodyKind, PlacedShape, Scenario, Script, ScriptState, Shape};
 use crate::{Error, Result};
 use rapier2d::math::Vector;
@@ -205,10 +206,7 @@ impl PhysicsWorld {
                 cb = cb.mass(m.mass as f32);
             }
             let (body, _) = rapier.insert(builder, cb);
-            let state = ScriptState::new(
-                &m.script,
-                seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(i as u64),
-            );
+            let state = ScriptState::new(&m.script, obstacle_seed(seed, i));
             obstacles.push(Obstacle {
                 body,
                 shape,
