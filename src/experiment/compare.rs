@@ -77,11 +77,15 @@ pub fn run_compare(
             }
         }
     }
+    // The robot does not depend on the seed: read each scenario's once.
+    let robots = specs
+        .iter()
+        .map(|spec| load_robot(&spec.scenario(0)?))
+        .collect::<Result<Vec<_>>>()?;
     jobs.par_iter()
-        .map(|&(_, spec, algo, mode, seed)| {
+        .map(|&(si, spec, algo, mode, seed)| {
             let scenario = spec.scenario(seed)?;
-            let robot = load_robot(&scenario)?;
-            let mut record = run_navigation(&scenario, &robot, algo, mode, seed, &cfg.nav)?;
+            let mut record = run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?;
             record.scenario = spec.name();
             progress();
             Ok(record)
