@@ -18,7 +18,7 @@
 //!
 //! Both record the metrics of DESIGN.md (see [`EpisodeRecord`]).
 
-use super::planner::{nearest_free, NavPlanner, SamplingConfig};
+use super::planner::{NavPlanner, SamplingConfig};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
 use crate::metrics::{mean_second_difference, polyline_length, smoothness, wrap_angle};
@@ -174,8 +174,8 @@ impl Reference {
                 ((p[1] / r) as usize).min(grid.height() - 1),
             )
         };
-        let start = nearest_free(&grid, cell([scenario.robot.start[0], scenario.robot.start[1]]));
-        let goal = nearest_free(&grid, cell(scenario.goal.position));
+        let start = grid.nearest_free(cell([scenario.robot.start[0], scenario.robot.start[1]]));
+        let goal = grid.nearest_free(cell(scenario.goal.position));
         let mut r = Reference {
             grid,
             start,
@@ -188,7 +188,7 @@ impl Reference {
 
     /// Optimal remaining distance from a cell to the goal, m.
     fn remaining(&self, from: Cell) -> Option<f64> {
-        let from = nearest_free(&self.grid, from)?;
+        let from = self.grid.nearest_free(from)?;
         let plan = AStar::new(Connectivity::Eight)
             .plan(&self.grid, from, self.goal?)
             .ok()?;
@@ -291,7 +291,10 @@ fn continuous(
                 let start = if crate::plan::space::Space::is_free(&space, &here) {
                     Some(here)
                 } else {
-                    nearest_free(&raster.full_grid(&world), reference.cell(here)).map(|c| cells_to_points(&[c], res)[0])
+                    raster
+                        .full_grid(&world)
+                        .nearest_free(reference.cell(here))
+                        .map(|c| cells_to_points(&[c], res)[0])
                 };
                 start
                     .and_then(|st| planner.plan_continuous(&space, st, goal.position, &cfg.sampling))
@@ -303,7 +306,7 @@ fn continuous(
                     })
             } else {
                 let occupancy = raster.full_grid_predicted(&world, cfg.prediction);
-                let start = nearest_free(&occupancy, reference.cell(here));
+                let start = occupancy.nearest_free(reference.cell(here));
                 let goal_cell = reference.goal;
                 match (start, goal_cell) {
                     (Some(st), Some(g)) => planner.plan_grid(&occupancy, st, g).ok().map(|p| {

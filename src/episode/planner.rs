@@ -143,8 +143,3 @@ impl NavPlanner {
         Some((path, found.tree_size))
     }
 }
-
-/// The free cell nearest (in moves) to `cell`, itself if free.
-pub fn nearest_free(grid: &OccupancyGrid, cell: Cell) -> Option<Cell> {
-    grid.nearest_free(cell)
-}
