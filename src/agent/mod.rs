@@ -4,4 +4,5 @@
 //! trainer build on these.
 
 pub mod explore;
+pub mod network;
 pub mod replay;

@@ -1,0 +1,381 @@
+//! The GundamQ network (paper, "Method"), block by block, in burn 0.22.
+//!
+//! ```text
+//! frames [B,T,C,W,W] ─► SpatialAttention ─► Encoder (+ velocity) ─► e [B,T,E]
+//!   e ─► short LSTM ──────────────┐
+//!   e ─► DS ─► long LSTM ─────────┴► MHA fusion ─► h [B,H]
+//!   h ─► WeightedDuelingHead ─► Q [B,A]
+//! ```
+//!
+//! Layer sizes (the defaults of [`NetworkConfig`]) are chosen for the
+//! 2-core budget: two stride-2 3×3 convolutions (16, 32 channels) shrink a
+//! 16×16 window to 4×4 before one projection to a 64-wide embedding; both
+//! LSTMs and the fusion are 64 wide with 4 heads. That is ~0.15 M
+//! parameters, small enough for sub-millisecond decisions on one core.
+//!
+//! Ablations ([`Variant`]): A1 drops the spatial attention, A2 replaces the
+//! multi-scale pair and its fusion by one plain LSTM, A3 changes only the
+//! exploration (the network is the full one). Baselines from the same
+//! code: DQN (plain LSTM, linear Q head) and D3QN (plain LSTM, mean-centred
+//! dueling head; trained with prioritized replay).
+
+use burn::nn::attention::{MhaInput, MultiHeadAttention, MultiHeadAttentionConfig};
+use burn::nn::conv::{Conv2d, Conv2dConfig};
+use burn::nn::{Linear, LinearConfig, Lstm, LstmConfig, PaddingConfig2d};
+use burn::prelude::*;
+use burn::tensor::activation;
+
+/// Which network and exploration to use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Variant {
+    Full,
+    /// w/o spatial attention.
+    A1,
+    /// w/o multi-scale LSTM (one plain LSTM, no fusion).
+    A2,
+    /// w/o adaptive exploration (same network as `Full`).
+    A3,
+    Dqn,
+    D3qn,
+}
+
+impl Variant {
+    pub const ALL: [Variant; 6] = [
+        Variant::Full,
+        Variant::A1,
+        Variant::A2,
+        Variant::A3,
+        Variant::Dqn,
+        Variant::D3qn,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Variant::Full => "full",
+            Variant::A1 => "a1",
+            Variant::A2 => "a2",
+            Variant::A3 => "a3",
+            Variant::Dqn => "dqn",
+            Variant::D3qn => "d3qn",
+        }
+    }
+
+    fn spatial_attention(self) -> bool {
+        matches!(self, Variant::Full | Variant::A2 | Variant::A3)
+    }
+
+    fn multi_scale(self) -> bool {
+        matches!(self, Variant::Full | Variant::A1 | Variant::A3)
+    }
+
+    fn head(self) -> HeadKind {
+        match self {
+            Variant::Dqn => HeadKind::Plain,
+            Variant::D3qn => HeadKind::Dueling,
+            _ => HeadKind::Weighted,
+        }
+    }
+}
+
+impl std::str::FromStr for Variant {
+    type Err = crate::Error;
+    fn from_str(s: &str) -> crate::Result<Self> {
+        Variant::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
+            crate::Error::invalid(
+                "--variant",
+                format!("unknown variant `{s}`; expected full, a1, a2, a3, dqn or d3qn"),
+            )
+        })
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum HeadKind {
+    Weighted,
+    Dueling,
+    Plain,
+}
+
+/// Sizes of the network; the defaults are documented in the module doc.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NetworkConfig {
+    pub channels: usize,
+    pub window: usize,
+    pub history: usize,
+    /// Per-frame velocity inputs (v_x, v_y, ω).
+    pub velocity: usize,
+    pub conv1: usize,
+    pub conv2: usize,
+    pub embed: usize,
+    pub hidden: usize,
+    pub heads: usize,
+    /// DS: the long branch sees every `downsample`-th frame.
+    pub downsample: usize,
+    pub actions: usize,
+    pub variant: Variant,
+}
+
+impl Default for NetworkConfig {
+    fn default() -> Self {
+        NetworkConfig {
+            channels: crate::env::CHANNELS,
+            window: 16,
+            history: 10,
+            velocity: 3,
+            conv1: 16,
+            conv2: 32,
+            embed: 64,
+            hidden: 64,
+            heads: 4,
+            downsample: 2,
+            actions: crate::env::ACTIONS,
+            variant: Variant::Full,
+        }
+    }
+}
+
+/// Spatial attention: `A = σ(W_c * F)`, `F_att = A ⊗ F` (1×1 convolution).
+#[derive(Module, Debug)]
+pub struct SpatialAttention {
+    pub conv: Conv2d,
+}
+
+impl SpatialAttention {
+    pub fn forward(&self, f: Tensor<4>) -> Tensor<4> {
+        let a = activation::sigmoid(self.conv.forward(f.clone()));
+        f * a
+    }
+}
+
+/// Convolutional encoder: two stride-2 3×3 convolutions, then a projection
+/// of the features and the frame's velocity to the embedding.
+#[derive(Module, Debug)]
+pub struct Encoder {
+    pub conv1: Conv2d,
+    pub conv2: Conv2d,
+    pub project: Linear,
+}
+
+impl Encoder {
+    /// `frames [N,C,W,W]`, `velocity [N,V]` → `[N,E]`.
+    pub fn forward(&self, frames: Tensor<4>, velocity: Tensor<2>) -> Tensor<2> {
+        let x = activation::relu(self.conv1.forward(frames));
+        let x = activation::relu(self.conv2.forward(x));
+        let x: Tensor<2> = x.flatten(1, 3);
+        activation::relu(self.project.forward(Tensor::cat(vec![x, velocity], 1)))
+    }
+}
+
+/// `h^short = LSTM_short(x_t)`, `h^long = LSTM_long(DS(x_t))`, fused by
+/// multi-head attention over both branches' outputs, read at the newest
+/// short-term step (with a residual connection).
+#[derive(Module, Debug)]
+pub struct MultiScaleTemporal {
+    pub short: Lstm,
+    pub long: Lstm,
+    pub fusion: MultiHeadAttention,
+}
+
+impl MultiScaleTemporal {
+    pub fn forward(&self, e: Tensor<3>, downsample: usize) -> Tensor<2> {
+        let [b, t, d] = e.dims();
+        let (short, _) = self.short.forward(e.clone(), None);
+        let ds = downsample.max(1);
+        // DS: the newest frame of every block of `ds`.
+        let sub = e
+            .reshape([b, t / ds, ds, d])
+            .narrow(2, ds - 1, 1)
+            .reshape([b, t / ds, d]);
+        let (long, _) = self.long.forward(sub, None);
+        let tokens = Tensor::cat(vec![short.clone(), long], 1);
+        let fused = self.fusion.forward(MhaInput::self_attn(tokens)).context;
+        let h = short.dims()[2];
+        let last = |x: Tensor<3>| x.narrow(1, t - 1, 1).reshape([b, h]);
+        last(short) + last(fused)
+    }
+}
+
+/// The Q head. Weighted dueling: `Q(s,a) = V(s) + φ(a|s) · A(s,a)` with
+/// `φ = w(a|s) = softmax(MLP(h))`; dueling: `V + A − mean(A)`; plain: `Q = W h`.
+#[derive(Module, Debug)]
+pub struct QHead {
+    pub advantage: Linear,
+    pub value: Option<Linear>,
+    pub weight_hidden: Option<Linear>,
+    pub weight_out: Option<Linear>,
+}
+
+/// `V(s) + φ(a|s) · A(s,a)`, element-wise over actions.
+pub fn weighted_dueling(value: Tensor<2>, phi: Tensor<2>, advantage: Tensor<2>) -> Tensor<2> {
+    value + phi * advantage
+}
+
+impl QHead {
+    pub fn forward(&self, h: Tensor<2>) -> Tensor<2> {
+        let adv = self.advantage.forward(h.clone());
+        match (&self.value, &self.weight_hidden, &self.weight_out) {
+            (Some(v), Some(w1), Some(w2)) => {
+                let phi = activation::softmax(w2.forward(activation::relu(w1.forward(h.clone()))), 1);
+                weighted_dueling(v.forward(h), phi, adv)
+            }
+            (Some(v), _, _) => {
+                let mean = adv.clone().mean_dim(1);
+                v.forward(h) + adv - mean
+            }
+            _ => adv,
+        }
+    }
+
+    /// The action weights w(a|s), when the head has them.
+    pub fn action_weights(&self, h: Tensor<2>) -> Option<Tensor<2>> {
+        let (w1, w2) = (self.weight_hidden.as_ref()?, self.weight_out.as_ref()?);
+        Some(activation::softmax(w2.forward(activation::relu(w1.forward(h))), 1))
+    }
+}
+
+/// The whole network.
+#[derive(Module, Debug)]
+pub struct GundamQNet {
+    pub attention: Option<SpatialAttention>,
+    pub encoder: Encoder,
+    pub temporal: Option<MultiScaleTemporal>,
+    /// The plain LSTM of A2, DQN and D3QN.
+    pub plain: Option<Lstm>,
+    pub head: QHead,
+    downsample: usize,
+}
+
+impl NetworkConfig {
+    /// Checks that the sizes fit together.
+    pub fn validate(&self) -> crate::Result<()> {
+        let bad = |f: &str, r: String| Err(crate::Error::invalid(f, r));
+        if !self.window.is_multiple_of(4) || self.window == 0 {
+            return bad(
+                "window",
+                format!(
+                    "must be a positive multiple of 4 (two stride-2 convolutions), got {}",
+                    self.window
+                ),
+            );
+        }
+        if self.downsample == 0 || !self.history.is_multiple_of(self.downsample) {
+            return bad(
+                "downsample",
+                format!("must divide the history {}, got {}", self.history, self.downsample),
+            );
+        }
+        if self.heads == 0 || !self.hidden.is_multiple_of(self.heads) {
+            return bad(
+                "heads",
+                format!("must divide the hidden size {}, got {}", self.hidden, self.heads),
+            );
+        }
+        Ok(())
+    }
+
+    /// A freshly initialized network (seed the device for reproducibility).
+    pub fn init(&self, device: &Device) -> crate::Result<GundamQNet> {
+        self.validate()?;
+        let v = self.variant;
+        let pad = || PaddingConfig2d::Explicit(1, 1, 1, 1);
+        let feat = self.conv2 * (self.window / 4) * (self.window / 4);
+        let lstm = |d_in: usize| LstmConfig::new(d_in, self.hidden, true).init(device);
+        let head = match v.head() {
+            HeadKind::Weighted => QHead {
+                advantage: LinearConfig::new(self.hidden, self.actions).init(device),
+                value: Some(LinearConfig::new(self.hidden, 1).init(device)),
+                weight_hidden: Some(LinearConfig::new(self.hidden, self.hidden).init(device)),
+                weight_out: Some(LinearConfig::new(self.hidden, self.actions).init(device)),
+            },
+            HeadKind::Dueling => QHead {
+                advantage: LinearConfig::new(self.hidden, self.actions).init(device),
+                value: Some(LinearConfig::new(self.hidden, 1).init(device)),
+                weight_hidden: None,
+                weight_out: None,
+            },
+            HeadKind::Plain => QHead {
+                advantage: LinearConfig::new(self.hidden, self.actions).init(device),
+                value: None,
+                weight_hidden: None,
+                weight_out: None,
+            },
+        };
+        Ok(GundamQNet {
+            attention: v.spatial_attention().then(|| SpatialAttention {
+                conv: Conv2dConfig::new([self.channels, 1], [1, 1]).init(device),
+            }),
+            encoder: Encoder {
+                conv1: Conv2dConfig::new([self.channels, self.conv1], [3, 3])
+                    .with_stride([2, 2])
+                    .with_padding(pad())
+                    .init(device),
+                conv2: Conv2dConfig::new([self.conv1, self.conv2], [3, 3])
+                    .with_stride([2, 2])
+                    .with_padding(pad())
+                    .init(device),
+                project: LinearConfig::new(feat + self.velocity, self.embed).init(device),
+            },
+            temporal: v.multi_scale().then(|| MultiScaleTemporal {
+                short: lstm(self.embed),
+                long: lstm(self.embed),
+                fusion: MultiHeadAttentionConfig::new(self.hidden, self.heads)
+                    .with_dropout(0.0)
+                    .init(device),
+            }),
+            plain: (!v.multi_scale()).then(|| lstm(self.embed)),
+            head,
+            downsample: self.downsample,
+        })
+    }
+}
+
+impl GundamQNet {
+    /// The temporal feature `h [B,H]` of a batch of observation windows.
+    pub fn features(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<2> {
+        let [b, t, c, h, w] = frames.dims();
+        let mut f = frames.reshape([b * t, c, h, w]);
+        if let Some(att) = &self.attention {
+            f = att.forward(f);
+        }
+        let vel_dims = velocity.dims()[2];
+        let e = self.encoder.forward(f, velocity.reshape([b * t, vel_dims]));
+        let e_dims = e.dims()[1];
+        let e = e.reshape([b, t, e_dims]);
+        match (&self.temporal, &self.plain) {
+            (Some(ms), _) => ms.forward(e, self.downsample),
+            (None, Some(lstm)) => {
+                let (out, _) = lstm.forward(e, None);
+                let hd = out.dims()[2];
+                out.narrow(1, t - 1, 1).reshape([b, hd])
+            }
+            (None, None) => unreachable!("every variant has a temporal block"),
+        }
+    }
+
+    /// Q-values `[B, A]` of `frames [B,T,C,W,W]` and `velocity [B,T,V]`.
+    pub fn forward(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<2> {
+        self.head.forward(self.features(frames, velocity))
+    }
+}
+
+/// Stacks observations into the network's input tensors.
+pub fn batch_tensors(observations: &[&crate::env::Observation], device: &Device) -> (Tensor<5>, Tensor<3>) {
+    let o = observations[0];
+    let (b, t, w) = (observations.len(), o.history, o.window);
+    let mut frames = Vec::with_capacity(b * o.frames.len());
+    let mut velocity = Vec::with_capacity(b * o.velocity.len());
+    for obs in observations {
+        frames.extend_from_slice(&obs.frames);
+        velocity.extend_from_slice(&obs.velocity);
+    }
+    (
+        Tensor::<1>::from_data(TensorData::new(frames, [b * t * crate::env::CHANNELS * w * w]), device).reshape([
+            b,
+            t,
+            crate::env::CHANNELS,
+            w,
+            w,
+        ]),
+        Tensor::<1>::from_data(TensorData::new(velocity, [b * t * 3]), device).reshape([b, t, 3]),
+    )
+}
