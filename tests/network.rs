@@ -23,7 +23,7 @@ fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
 }
 
 fn values(t: Tensor<2>) -> Vec<f32> {
-    t.into_data().to_vec::<f32>().unwrap()
+    t.into_data().try_to_vec::<f32>().unwrap()
 }
 
 #[test]
