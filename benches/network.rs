@@ -4,7 +4,7 @@
 //! `RAYON_NUM_THREADS=1 cargo bench --bench network` for the one-core
 //! decision latency the paper quotes (0.23 ms).
 
-use burn::optim::{AdamConfig, GradientsParams, Optimizer};
+use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use burn::tensor::Distribution;
 use criterion::{criterion_group, criterion_main, Criterion};
