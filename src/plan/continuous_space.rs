@@ -142,24 +142,10 @@ impl Space for ContinuousSpace {
     }
 }
 
-/// Greedy shortcutting: from each kept waypoint, jump to the farthest later
-/// waypoint reachable by a free straight edge. Never lengthens the path;
-/// deterministic.
+/// Shortcutting in any [`Space`]: [`super::greedy_shortcut`] with the
+/// space's own edge test. Never lengthens the path; deterministic.
 pub fn shortcut<S: Space>(space: &S, path: &[S::State]) -> Vec<S::State> {
-    if path.len() < 3 {
-        return path.to_vec();
-    }
-    let mut out = vec![path[0]];
-    let mut i = 0;
-    while i + 1 < path.len() {
-        let mut j = path.len() - 1;
-        while j > i + 1 && !space.edge_free(&path[i], &path[j]) {
-            j -= 1;
-        }
-        out.push(path[j]);
-        i = j;
-    }
-    out
+    super::greedy_shortcut(path, |a, b| space.edge_free(a, b))
 }
 
 #[cfg(test)]

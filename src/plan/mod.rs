@@ -96,26 +96,32 @@ pub fn check_endpoints(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<
     Ok(())
 }
 
-/// Line-of-sight smoothing of a grid path: from each kept cell, jump to the
-/// farthest later cell whose straight segment (its supercover cells) stays
-/// free. The result is a subsequence of `cells`, never longer in Euclidean
-/// length, and every segment is as safe as the grid it was checked on.
-pub fn smooth_cells(grid: &OccupancyGrid, cells: &[Cell]) -> Vec<Cell> {
-    if cells.len() < 3 {
-        return cells.to_vec();
+/// Greedy shortcutting: from each kept waypoint, jump to the farthest
+/// later waypoint that `clear(from, to)` accepts as a straight edge. The
+/// result is a subsequence of `path` from its first to its last element;
+/// with a metric edge cost it is never longer. Deterministic.
+pub fn greedy_shortcut<T: Copy>(path: &[T], clear: impl Fn(&T, &T) -> bool) -> Vec<T> {
+    if path.len() < 3 {
+        return path.to_vec();
     }
-    let clear = |a: Cell, b: Cell| crate::grid::supercover(a, b, |c| grid.is_free(c));
-    let mut out = vec![cells[0]];
+    let mut out = vec![path[0]];
     let mut i = 0;
-    while i + 1 < cells.len() {
-        let mut j = cells.len() - 1;
-        while j > i + 1 && !clear(cells[i], cells[j]) {
+    while i + 1 < path.len() {
+        let mut j = path.len() - 1;
+        while j > i + 1 && !clear(&path[i], &path[j]) {
             j -= 1;
         }
-        out.push(cells[j]);
+        out.push(path[j]);
         i = j;
     }
     out
+}
+
+/// Line-of-sight smoothing of a grid path: [`greedy_shortcut`] with edges
+/// whose supercover cells are all free, so every segment is as safe as the
+/// grid it was checked on.
+pub fn smooth_cells(grid: &OccupancyGrid, cells: &[Cell]) -> Vec<Cell> {
+    greedy_shortcut(cells, |&a, &b| crate::grid::supercover(a, b, |c| grid.is_free(c)))
 }
 
 #[cfg(test)]
