@@ -16,7 +16,8 @@ use std::time::Instant;
 
 #[derive(Args, Debug)]
 pub struct CompareArgs {
-    /// Shipped world names, scenario files, or dynamic:DENSITY; default: every shipped world.
+    /// Shipped world names, scenario files, dynamic:DENSITY or dynamic:WORLD (obstacles appearing during
+    /// the run); default: every shipped world.
     pub scenarios: Vec<String>,
     /// Comma-separated algorithms (as `plan --algo`); default: all seven.
     #[arg(long, value_delimiter = ',')]
