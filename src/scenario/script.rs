@@ -30,13 +30,15 @@ pub enum WaypointMode {
     Yoyo,
 }
 
-/// A validated obstacle script.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+/// An obstacle script, as scenario files spell it (`kind = "waypoints"`,
+/// …); the scenario loader validates the values.
+#[derive(Clone, Debug, PartialEq, Deserialize, Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Script {
     Waypoints {
         points: Vec<[f64; 2]>,
         speed: f64,
+        #[serde(default = "default_mode")]
         mode: WaypointMode,
     },
     Bounce {
@@ -46,11 +48,21 @@ pub enum Script {
     RandomWalk {
         start: [f64; 2],
         speed: f64,
+        #[serde(default = "default_turn_every")]
         turn_every: f64,
     },
     Still {
         position: [f64; 2],
     },
+}
+
+fn default_mode() -> WaypointMode {
+    WaypointMode::Loop
+}
+
+/// Seconds between a random walk's turns unless the file says otherwise.
+fn default_turn_every() -> f64 {
+    2.0
 }
 
 impl Script {

@@ -5,7 +5,7 @@
 //! `moving[2].script.speed`) and the reason; unknown fields are rejected.
 
 use super::rect_merge::merge_blocked;
-use super::script::{Script, WaypointMode};
+use super::script::Script;
 use super::shapes::{is_convex_ccw, polygon_area, PlacedShape, Shape};
 use super::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
 use crate::robot::limits::RosLimitsTable;
@@ -112,33 +112,11 @@ enum ShapeSpec {
 }
 
 #[derive(Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
-enum ScriptSpec {
-    Waypoints {
-        points: Vec<[f64; 2]>,
-        speed: f64,
-        mode: Option<WaypointMode>,
-    },
-    Bounce {
-        start: [f64; 2],
-        velocity: [f64; 2],
-    },
-    RandomWalk {
-        start: [f64; 2],
-        speed: f64,
-        turn_every: Option<f64>,
-    },
-    Still {
-        position: [f64; 2],
-    },
-}
-
-#[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct MovingSpec {
     name: Option<String>,
     shape: ShapeSpec,
-    script: ScriptSpec,
+    script: Script,
     body: Option<BodyKind>,
     mass: Option<f64>,
     appear: Option<f64>,
@@ -563,42 +541,32 @@ impl Validator<'_> {
             }
         };
         let s = format!("{field}.script");
-        let script = match m.script {
-            ScriptSpec::Waypoints { points, speed, mode } => {
+        match &m.script {
+            Script::Waypoints { points, speed, .. } => {
                 if points.len() < 2 {
                     return Err(self.err(format!("{s}.points"), "needs at least 2 points"));
                 }
                 for (k, p) in points.iter().enumerate() {
                     self.inside(&format!("{s}.points[{k}]"), *p, size)?;
                 }
-                Script::Waypoints {
-                    points,
-                    speed: self.positive(&format!("{s}.speed"), speed)?,
-                    mode: mode.unwrap_or(WaypointMode::Loop),
-                }
+                self.positive(&format!("{s}.speed"), *speed)?;
             }
-            ScriptSpec::Bounce { start, velocity } => {
-                self.inside(&format!("{s}.start"), start, size)?;
-                self.finite(&format!("{s}.velocity"), &velocity)?;
-                Script::Bounce { start, velocity }
+            Script::Bounce { start, velocity } => {
+                self.inside(&format!("{s}.start"), *start, size)?;
+                self.finite(&format!("{s}.velocity"), velocity)?;
             }
-            ScriptSpec::RandomWalk {
+            Script::RandomWalk {
                 start,
                 speed,
                 turn_every,
             } => {
-                self.inside(&format!("{s}.start"), start, size)?;
-                Script::RandomWalk {
-                    start,
-                    speed: self.positive(&format!("{s}.speed"), speed)?,
-                    turn_every: self.positive(&format!("{s}.turn_every"), turn_every.unwrap_or(2.0))?,
-                }
+                self.inside(&format!("{s}.start"), *start, size)?;
+                self.positive(&format!("{s}.speed"), *speed)?;
+                self.positive(&format!("{s}.turn_every"), *turn_every)?;
             }
-            ScriptSpec::Still { position } => {
-                self.inside(&format!("{s}.position"), position, size)?;
-                Script::Still { position }
-            }
-        };
+            Script::Still { position } => self.inside(&format!("{s}.position"), *position, size)?,
+        }
+        let script = m.script;
         let appear = self.non_negative(&format!("{field}.appear"), m.appear.unwrap_or(0.0))?;
         let disappear = m.disappear.unwrap_or(f64::INFINITY);
         if disappear.is_nan() || disappear <= appear {
