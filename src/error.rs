@@ -53,6 +53,14 @@ impl Error {
         }
     }
 
+    /// Shorthand for [`Error::Io`].
+    pub fn io(path: impl Into<PathBuf>, cause: std::io::Error) -> Self {
+        Error::Io {
+            path: path.into(),
+            cause,
+        }
+    }
+
     /// Shorthand for [`Error::Format`].
     pub fn format(path: impl Into<PathBuf>, line: usize, field: impl Into<String>, reason: impl Into<String>) -> Self {
         Error::Format {

@@ -3,9 +3,10 @@
 //! period; observations are windows of the physics world's rasterization;
 //! the smoothness term uses the body's measured acceleration.
 
-use super::observation::cell_index;
+use super::observation::{cell_index, fill_coarse};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::control::heading::{action_heading, HeadingController};
+use crate::grid::Cell;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::sim::{PhysicsWorld, Rasterizer, RobotState, Window};
@@ -48,6 +49,30 @@ impl ContinuousEnv {
         &self.world
     }
 
+    /// The static C-space grid's cell holding `p` (clamped to the grid).
+    fn cell_of(&self, p: [f64; 2]) -> Cell {
+        let g = self.raster.static_grid();
+        let r = g.resolution();
+        Cell::new(
+            ((p[0] / r).max(0.0) as usize).min(g.width() - 1),
+            ((p[1] / r).max(0.0) as usize).min(g.height() - 1),
+        )
+    }
+
+    /// Whether the goal can be reached from the start on the static C-space grid.
+    pub fn goal_reachable(&self) -> bool {
+        let g = self.raster.static_grid();
+        let cell = |p: [f64; 2]| self.cell_of(p);
+        let start = self.scenario.robot.start;
+        match (
+            g.nearest_free(cell([start[0], start[1]])),
+            g.nearest_free(cell(self.scenario.goal.position)),
+        ) {
+            (Some(a), Some(b)) => g.connected(a, b, crate::grid::Connectivity::Eight),
+            _ => false,
+        }
+    }
+
     /// Manhattan distance to the goal, in cells.
     fn distance(&self, s: &RobotState) -> f64 {
         let g = self.scenario.goal.position;
@@ -59,6 +84,9 @@ impl ContinuousEnv {
         self.raster.window(&self.world, self.obs.window, &mut self.window);
         let w = self.obs.window;
         let win = &self.window;
+        let grid = self.raster.static_grid();
+        let (here, goal) = (self.cell_of([s.x, s.y]), self.cell_of(self.scenario.goal.position));
+        let coarse = self.obs.coarse;
         let heading = s.theta - s.omega * self.scenario.timing.dt / 2.0;
         let (sn, cs) = heading.sin_cos();
         let v = [
@@ -75,6 +103,7 @@ impl ContinuousEnv {
                     }
                 }
             }
+            fill_coarse(frame, w, coarse, grid, here, goal);
         });
     }
 }

@@ -3,7 +3,7 @@
 //! off the grid, or into (or being run over by) a moving obstacle is a
 //! collision and ends the episode.
 
-use super::observation::cell_index;
+use super::observation::{cell_index, fill_coarse};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
 use crate::robot::DiffDrive;
@@ -75,6 +75,7 @@ impl GridEnv {
         let half = (w / 2) as i64;
         let (here, goal) = (self.here, self.goal);
         let world = &self.world;
+        let coarse = self.obs.coarse;
         self.obs.push(velocity, |frame| {
             for j in 0..w {
                 for i in 0..w {
@@ -94,6 +95,7 @@ impl GridEnv {
             }
             let (gx, gy) = goal_in_window(goal.x as i64 - here.x as i64, goal.y as i64 - here.y as i64, w);
             frame[cell_index(w, 2, gx, gy)] = 1.0;
+            fill_coarse(frame, w, coarse, &world.static_grid, here, goal);
         });
     }
 }

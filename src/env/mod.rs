@@ -17,6 +17,9 @@ pub use grid::GridEnv;
 pub use observation::{Observation, ObservationConfig, CHANNELS};
 pub use reward::{RewardConfig, RewardTerms};
 
+use crate::episode::navigate::Mode;
+use crate::robot::DiffDrive;
+use crate::scenario::Scenario;
 use serde::Serialize;
 
 /// Number of discrete actions.
@@ -98,5 +101,60 @@ impl History {
     fn push(&mut self, a: [f64; 2]) -> [[f64; 2]; 3] {
         self.a = [self.a[1], self.a[2], a];
         self.a
+    }
+}
+
+/// Either environment, chosen by [`Mode`] at run time.
+pub enum AnyEnv {
+    Grid(Box<GridEnv>),
+    Continuous(Box<ContinuousEnv>),
+}
+
+impl AnyEnv {
+    pub fn new(
+        mode: Mode,
+        scenario: &Scenario,
+        robot: &DiffDrive,
+        obs: ObservationConfig,
+        reward: RewardConfig,
+    ) -> crate::Result<AnyEnv> {
+        Ok(match mode {
+            Mode::Grid => AnyEnv::Grid(Box::new(GridEnv::new(scenario, robot, obs, reward)?)),
+            Mode::Continuous => AnyEnv::Continuous(Box::new(ContinuousEnv::new(scenario, robot, obs, reward)?)),
+        })
+    }
+
+    pub fn max_steps_mut(&mut self) -> &mut usize {
+        match self {
+            AnyEnv::Grid(e) => &mut e.max_steps,
+            AnyEnv::Continuous(e) => &mut e.max_steps,
+        }
+    }
+
+    /// Whether the goal can be reached from the start on the static C-space grid.
+    pub fn goal_reachable(&self) -> bool {
+        match self {
+            AnyEnv::Grid(e) => e
+                .world()
+                .static_grid
+                .connected(e.cell(), e.goal(), crate::grid::Connectivity::Eight),
+            AnyEnv::Continuous(e) => e.goal_reachable(),
+        }
+    }
+}
+
+impl Env for AnyEnv {
+    fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
+        match self {
+            AnyEnv::Grid(e) => e.reset(seed),
+            AnyEnv::Continuous(e) => e.reset(seed),
+        }
+    }
+
+    fn step(&mut self, action: usize) -> (&Observation, StepInfo) {
+        match self {
+            AnyEnv::Grid(e) => e.step(action),
+            AnyEnv::Continuous(e) => e.step(action),
+        }
     }
 }

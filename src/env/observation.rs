@@ -1,19 +1,30 @@
 //! Observations (DESIGN.md): the last `history` egocentric frames of the
-//! rasterized world — `CHANNELS` layers of `window × window` cells, static
-//! obstacles, moving obstacles, goal — and the robot's measured velocity
-//! `(v_x, v_y, ω)` per frame. No planner output goes in.
+//! rasterized world — `CHANNELS` layers of `window × window` cells — and the
+//! robot's measured velocity `(v_x, v_y, ω)` per frame. No planner output
+//! goes in.
+//!
+//! Layers: 0 static obstacles, 1 moving obstacles, 2 goal (projected onto
+//! the border when outside), all at the scenario's resolution; then the
+//! same static map and goal at `coarse`× the cell size (3: the share of
+//! blocked cells of each `coarse × coarse` block, 4: the goal's block).
+//! The coarse pair is our addition to the paper's inputs: at 0.25 m cells
+//! a 16-cell window sees 4 m, too little to find the way round a 1 m-cell
+//! wall or out of a maze's dead end; the coarse layers show 16 m at the
+//! same input size. They are static map and goal only — no search result.
 //!
 //! Storage is flat and reused: `frames[t][c][y][x]`, oldest frame first;
 //! pushing a frame shifts the history in place (no allocation per step).
 
-/// Static, moving, goal.
-pub const CHANNELS: usize = 3;
+/// Static, moving, goal, coarse static, coarse goal.
+pub const CHANNELS: usize = 5;
 
-/// Window and history sizes; the paper's T = 10, a 16-cell window.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Window and history sizes; the paper's T = 10, a 16-cell window, and
+/// coarse layers of 4×4-cell blocks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ObservationConfig {
     pub window: usize,
     pub history: usize,
+    pub coarse: usize,
 }
 
 impl Default for ObservationConfig {
@@ -21,6 +32,7 @@ impl Default for ObservationConfig {
         ObservationConfig {
             window: 16,
             history: 10,
+            coarse: 4,
         }
     }
 }
@@ -30,6 +42,7 @@ impl Default for ObservationConfig {
 pub struct Observation {
     pub window: usize,
     pub history: usize,
+    pub coarse: usize,
     /// `history × CHANNELS × window × window`, oldest first, row 0 at the bottom.
     pub frames: Vec<f32>,
     /// `history × 3`: v_x, v_y (m/s, world frame), ω (rad/s).
@@ -41,6 +54,7 @@ impl Observation {
         Observation {
             window: cfg.window,
             history: cfg.history,
+            coarse: cfg.coarse.max(1),
             frames: vec![0.0; cfg.history * Self::frame_len_of(cfg.window)],
             velocity: vec![0.0; cfg.history * 3],
         }
@@ -98,10 +112,45 @@ impl Observation {
     }
 }
 
+use crate::grid::{Cell, OccupancyGrid};
+use crate::sim::rasterizer::goal_in_window;
+
 /// Index of channel `c`, cell `(x, y)` within a frame.
 #[inline]
 pub fn cell_index(window: usize, c: usize, x: usize, y: usize) -> usize {
     (c * window + y) * window + x
+}
+
+/// Writes the coarse layers 3 and 4 of a frame centred on cell `here` of
+/// `grid`: each window cell covers a `coarse × coarse` block of grid cells
+/// (cells off the grid count as blocked); the goal's block is marked, or
+/// its projection onto the border.
+pub fn fill_coarse(frame: &mut [f32], window: usize, coarse: usize, grid: &OccupancyGrid, here: Cell, goal: Cell) {
+    let c = coarse as i64;
+    let half = (window / 2) as i64;
+    // Block (half, half) holds the robot's cell near its centre.
+    let x0 = here.x as i64 - half * c - c / 2;
+    let y0 = here.y as i64 - half * c - c / 2;
+    let share = 1.0 / (c * c) as f32;
+    for j in 0..window {
+        for i in 0..window {
+            let (bx, by) = (x0 + i as i64 * c, y0 + j as i64 * c);
+            let mut blocked = 0usize;
+            for y in by..by + c {
+                for x in bx..bx + c {
+                    blocked += grid.checked_cell(x, y).is_none_or(|cell| grid.is_blocked(cell)) as usize;
+                }
+            }
+            frame[cell_index(window, 3, i, j)] = blocked as f32 * share;
+        }
+    }
+    let block = |d: i64| (d + c / 2).div_euclid(c);
+    let (gx, gy) = goal_in_window(
+        block(goal.x as i64 - here.x as i64),
+        block(goal.y as i64 - here.y as i64),
+        window,
+    );
+    frame[cell_index(window, 4, gx, gy)] = 1.0;
 }
 
 #[cfg(test)]
@@ -110,7 +159,11 @@ mod tests {
 
     #[test]
     fn history_shifts_oldest_first() {
-        let mut o = Observation::new(ObservationConfig { window: 2, history: 3 });
+        let mut o = Observation::new(ObservationConfig {
+            window: 2,
+            history: 3,
+            coarse: 4,
+        });
         for k in 0..4 {
             o.push([k as f32, 0.0, 0.0], |f| f[0] = k as f32);
         }
@@ -119,5 +172,37 @@ mod tests {
         o.repeat_latest();
         assert!((0..3).all(|t| o.frame(t)[0] == 3.0));
         assert_eq!(o.frames.len(), 3 * CHANNELS * 4);
+    }
+
+    #[test]
+    fn coarse_layers_are_block_shares_and_the_goal_block() {
+        // 16×16 grid, the column x = 5 blocked for y < 8.
+        let mut g = OccupancyGrid::new(16, 16, 0.25).unwrap();
+        for y in 0..8 {
+            g.set_blocked(Cell::new(5, y), true);
+        }
+        let (w, c) = (4, 4);
+        let here = Cell::new(8, 8);
+        let mut frame = vec![0.0; CHANNELS * w * w];
+        fill_coarse(&mut frame, w, c, &g, here, Cell::new(13, 9));
+        // Brute force: block (i, j) covers x in 8 + (i − 2)·4 − 2 + [0, 4).
+        for j in 0..w {
+            for i in 0..w {
+                let (x0, y0) = (i as i64 * 4 - 2, j as i64 * 4 - 2);
+                let mut n = 0;
+                for y in y0..y0 + 4 {
+                    for x in x0..x0 + 4 {
+                        let off = !(0..16).contains(&x) || !(0..16).contains(&y);
+                        n += (off || (x == 5 && y < 8)) as usize;
+                    }
+                }
+                assert_eq!(frame[cell_index(w, 3, i, j)], n as f32 / 16.0, "block ({i}, {j})");
+            }
+        }
+        // The goal is 5 cells east, 1 north: block (2 + round(5/4), 2 + round(1/4)) = (3, 2).
+        let marked: Vec<usize> = (0..w * w)
+            .filter(|&k| frame[cell_index(w, 4, k % w, k / w)] == 1.0)
+            .collect();
+        assert_eq!(marked, vec![2 * w + 3]);
     }
 }

@@ -13,7 +13,7 @@
 use serde::Serialize;
 
 /// Reward weights and terms; the paper's values as defaults.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct RewardConfig {
     /// Path-progression weight ω_p.
     pub omega_p: f64,
