@@ -8,7 +8,7 @@
 use rand::Rng;
 
 /// The exploration rate.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Epsilon {
     /// `ε_t = end + (start − end) · exp(−decay · t)`.
     Exponential { start: f64, end: f64, decay: f64 },
@@ -37,7 +37,7 @@ impl Epsilon {
 }
 
 /// The Boltzmann temperature, cooled once per episode.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Temperature {
     pub start: f64,
     pub gamma: f64,

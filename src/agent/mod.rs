@@ -1,8 +1,24 @@
-//! The learning agent's parts that do not depend on the network: the
-//! prioritized sequence replay ([`replay`]) and the adaptive exploration
-//! schedules and action selection ([`explore`]). The GundamQ network and its
-//! trainer build on these.
+//! The learning agent: the GundamQ network ([`network`]), prioritized
+//! replay ([`replay`]) over frames stored once ([`frames`]), adaptive
+//! exploration ([`explore`]), the training maps ([`curriculum`]), the
+//! whole training algorithm ([`dqn`]) and trained models ([`model`]).
 
+pub mod curriculum;
+pub mod dqn;
 pub mod explore;
+pub mod frames;
+pub mod model;
 pub mod network;
 pub mod replay;
+
+/// The device networks run on: burn's `flex` CPU backend, or, built with
+/// `--features cuda` / `--features libtorch`, burn's CUDA or LibTorch
+/// backend (the model code is the same; only this choice changes).
+pub fn compute_device() -> burn::prelude::Device {
+    #[cfg(feature = "cuda")]
+    return burn::prelude::Device::cuda(0);
+    #[cfg(all(feature = "libtorch", not(feature = "cuda")))]
+    return burn::prelude::Device::libtorch();
+    #[cfg(not(any(feature = "cuda", feature = "libtorch")))]
+    burn::prelude::Device::flex()
+}

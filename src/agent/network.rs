@@ -26,7 +26,8 @@ use burn::prelude::*;
 use burn::tensor::activation;
 
 /// Which network and exploration to use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Variant {
     Full,
     /// w/o spatial attention.
@@ -97,7 +98,8 @@ enum HeadKind {
 }
 
 /// Sizes of the network; the defaults are documented in the module doc.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct NetworkConfig {
     pub channels: usize,
     pub window: usize,
@@ -330,8 +332,9 @@ impl NetworkConfig {
 }
 
 impl GundamQNet {
-    /// The temporal feature `h [B,H]` of a batch of observation windows.
-    pub fn features(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<2> {
+    /// Per-frame embeddings `e [B,T,E]`: spatial attention and the encoder
+    /// see each frame on its own.
+    pub fn encode(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<3> {
         let [b, t, c, h, w] = frames.dims();
         let mut f = frames.reshape([b * t, c, h, w]);
         if let Some(att) = &self.attention {
@@ -340,7 +343,29 @@ impl GundamQNet {
         let vel_dims = velocity.dims()[2];
         let e = self.encoder.forward(f, velocity.reshape([b * t, vel_dims]));
         let e_dims = e.dims()[1];
-        let e = e.reshape([b, t, e_dims]);
+        e.reshape([b, t, e_dims])
+    }
+
+    /// The temporal feature `h [B,H]` of a batch of observation windows.
+    pub fn features(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<2> {
+        self.temporal_features(self.encode(frames, velocity))
+    }
+
+    /// Features of the windows `e[.., 0..T]` and `e[.., 1..T+1]` of
+    /// `T+1`-frame sequences (a transition's state and next state), with
+    /// every frame encoded once.
+    pub fn features_pair(&self, frames: Tensor<5>, velocity: Tensor<3>) -> (Tensor<2>, Tensor<2>) {
+        let e = self.encode(frames, velocity);
+        let t = e.dims()[1] - 1;
+        (
+            self.temporal_features(e.clone().narrow(1, 0, t)),
+            self.temporal_features(e.narrow(1, 1, t)),
+        )
+    }
+
+    /// `h [B,H]` from per-frame embeddings `e [B,T,E]`.
+    pub fn temporal_features(&self, e: Tensor<3>) -> Tensor<2> {
+        let [b, t, _] = e.dims();
         match (&self.temporal, &self.plain) {
             (Some(ms), _) => ms.forward(e, self.downsample),
             (None, Some(lstm)) => {
@@ -361,21 +386,26 @@ impl GundamQNet {
 /// Stacks observations into the network's input tensors.
 pub fn batch_tensors(observations: &[&crate::env::Observation], device: &Device) -> (Tensor<5>, Tensor<3>) {
     let o = observations[0];
-    let (b, t, w) = (observations.len(), o.history, o.window);
-    let mut frames = Vec::with_capacity(b * o.frames.len());
-    let mut velocity = Vec::with_capacity(b * o.velocity.len());
+    let mut frames = Vec::with_capacity(observations.len() * o.frames.len());
+    let mut velocity = Vec::with_capacity(observations.len() * o.velocity.len());
     for obs in observations {
         frames.extend_from_slice(&obs.frames);
         velocity.extend_from_slice(&obs.velocity);
     }
+    sequence_tensors(frames, velocity, [observations.len(), o.history, o.window], device)
+}
+
+/// Input tensors from flat buffers of `[batch, length, window]` sequences
+/// (`frames` as `[B,T,CHANNELS,W,W]`, `velocity` as `[B,T,3]`).
+pub fn sequence_tensors(
+    frames: Vec<f32>,
+    velocity: Vec<f32>,
+    [b, t, w]: [usize; 3],
+    device: &Device,
+) -> (Tensor<5>, Tensor<3>) {
+    let c = crate::env::CHANNELS;
     (
-        Tensor::<1>::from_data(TensorData::new(frames, [b * t * crate::env::CHANNELS * w * w]), device).reshape([
-            b,
-            t,
-            crate::env::CHANNELS,
-            w,
-            w,
-        ]),
+        Tensor::<1>::from_data(TensorData::new(frames, [b * t * c * w * w]), device).reshape([b, t, c, w, w]),
         Tensor::<1>::from_data(TensorData::new(velocity, [b * t * 3]), device).reshape([b, t, 3]),
     )
 }

@@ -91,7 +91,7 @@ pub fn cosine_similarity(a: &[f32], b: &[f32]) -> f64 {
 }
 
 /// Replay settings; Schaul et al.'s values as defaults.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ReplayConfig {
     pub capacity: usize,
     /// `α` of the paper's priority: the weight of the hidden-state similarity.

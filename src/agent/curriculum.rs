@@ -1,0 +1,175 @@
+//! Where training episodes come from: generated maps of growing difficulty.
+//!
+//! Each episode draws a map family (random obstacles, or the seeded maze
+//! and complex generators), a density for random maps, and a start and
+//! goal on free 1 m cells whose distance cap grows with training progress
+//! (short trips first, so the goal reward is seen early). Map seeds are
+//! always at or above [`TRAIN_SEED_BASE`]: every seed below it is held out
+//! for evaluation, and the paper's fixed maps (`simple`, `spiral`, and
+//! `maze` / `complex` at seed 0) are never trained on.
+
+use crate::scenario::{static_map, Scenario, StaticMap};
+use crate::Result;
+use rand::Rng;
+use std::path::Path;
+
+/// Training map seeds are `TRAIN_SEED_BASE + k`; seeds below it are held out.
+pub const TRAIN_SEED_BASE: u64 = 1 << 40;
+
+/// The curriculum's knobs.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
+pub struct Curriculum {
+    /// Side of the random maps, m (1 m cells, like the paper's 20×20).
+    pub size: usize,
+    /// Density of random maps: uniform in `[min, cap]`, the cap growing
+    /// linearly from `min` to `max` over the first `ramp` of training.
+    pub min_density: f64,
+    pub max_density: f64,
+    pub ramp: f64,
+    /// Start–goal straight-line distance cap, m, growing from `near` to
+    /// the whole map over the first `ramp` of training.
+    pub near: f64,
+    /// Share of episodes on maze / complex layouts (after the first `ramp / 2`).
+    pub structured: f64,
+    /// Share of episodes (after the first `ramp / 2`) that keep the map's
+    /// own corner-to-corner start and goal (either direction, either
+    /// diagonal for random maps): the layout of the paper's test maps.
+    pub corners: f64,
+    /// The robot description (URDF) the scenarios name.
+    pub urdf: String,
+    /// Train on this one scenario instead (tests, fine-tuning on a world).
+    #[serde(skip)]
+    pub fixed: Option<Box<Scenario>>,
+}
+
+impl Default for Curriculum {
+    fn default() -> Self {
+        Curriculum {
+            size: 20,
+            min_density: 0.05,
+            max_density: 0.25,
+            ramp: 0.5,
+            near: 4.0,
+            structured: 0.3,
+            corners: 0.3,
+            urdf: "robots/kobuki.urdf".into(),
+            fixed: None,
+        }
+    }
+}
+
+/// One drawn episode setting.
+#[derive(Clone, Debug)]
+pub struct Draw {
+    pub scenario: Scenario,
+    pub family: &'static str,
+    pub density: f64,
+}
+
+impl Curriculum {
+    /// Draws a scenario at training `progress` in [0, 1].
+    pub fn draw(&self, progress: f64, rng: &mut impl Rng) -> Result<Draw> {
+        if let Some(s) = &self.fixed {
+            return Ok(Draw {
+                scenario: (**s).clone(),
+                family: "fixed",
+                density: 0.0,
+            });
+        }
+        let ramp = (progress / self.ramp.max(1e-9)).clamp(0.0, 1.0);
+        let seed = TRAIN_SEED_BASE + rng.random_range(0..TRAIN_SEED_BASE);
+        let structured = progress >= self.ramp / 2.0 && rng.random_bool(self.structured.clamp(0.0, 1.0));
+        let (family, size, density) = if structured {
+            if rng.random_bool(0.5) {
+                ("maze", 15.0, 0.0)
+            } else {
+                ("complex", 20.0, 0.0)
+            }
+        } else {
+            let cap = self.min_density + (self.max_density - self.min_density) * ramp;
+            (
+                "random",
+                self.size as f64,
+                rng.random_range(self.min_density..=cap.max(self.min_density)),
+            )
+        };
+        let mut scenario = base_scenario(family, size, density, seed, &self.urdf)?;
+        if progress >= self.ramp / 2.0 && rng.random_bool(self.corners.clamp(0.0, 1.0)) {
+            let (mut a, mut b) = (
+                [scenario.robot.start[0], scenario.robot.start[1]],
+                scenario.goal.position,
+            );
+            if family == "random" && rng.random_bool(0.5) {
+                // The other diagonal (random maps are symmetric in kind).
+                (a, b) = ([a[0], size - a[1]], [b[0], size - b[1]]);
+            }
+            if rng.random_bool(0.5) {
+                std::mem::swap(&mut a, &mut b);
+            }
+            if !scenario.in_static_obstacle(a) && !scenario.in_static_obstacle(b) {
+                scenario.robot.start = [
+                    a[0],
+                    a[1],
+                    rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+                ];
+                scenario.goal.position = b;
+                return Ok(Draw {
+                    scenario,
+                    family,
+                    density,
+                });
+            }
+        }
+        let cap = self.near + (size * std::f64::consts::SQRT_2 - self.near) * ramp;
+        let n = size as usize;
+        let free = |p: [f64; 2]| !scenario.in_static_obstacle(p);
+        let cell =
+            |rng: &mut dyn rand::RngCore| [rng.random_range(0..n) as f64 + 0.5, rng.random_range(0..n) as f64 + 0.5];
+        let mut pick = None;
+        for _ in 0..1000 {
+            let (a, b) = (cell(rng), cell(rng));
+            let d = (a[0] - b[0]).hypot(a[1] - b[1]);
+            if free(a) && free(b) && d >= 1.5 && d <= cap {
+                pick = Some((a, b));
+                break;
+            }
+        }
+        if let Some((a, b)) = pick {
+            let heading = rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+            scenario.robot.start = [a[0], a[1], heading];
+            scenario.goal.position = b;
+        }
+        Ok(Draw {
+            scenario,
+            family,
+            density,
+        })
+    }
+}
+
+/// A `size`×`size` m world of 1 m cells at 0.25 m resolution with the
+/// Kobuki, like the shipped paper worlds.
+pub fn base_scenario(family: &str, size: f64, density: f64, seed: u64, urdf: &str) -> Result<Scenario> {
+    let density_line = if family == "random" {
+        format!("density = {density}\n")
+    } else {
+        String::new()
+    };
+    // The generators' own start and goal (free by construction) until
+    // the curriculum moves them.
+    let (start, goal) = match family.parse::<StaticMap>() {
+        Ok(kind) => {
+            let m = static_map(kind, seed);
+            let centre = |c: crate::grid::Cell| [c.x as f64 + 0.5, c.y as f64 + 0.5];
+            (centre(m.start), centre(m.goal))
+        }
+        Err(_) => ([0.5, 0.5], [size - 0.5, size - 0.5]),
+    };
+    let text = format!(
+        "name = \"{family}-{seed}\"\nseed = {seed}\n[world]\nsize = [{size}, {size}]\nresolution = 0.25\n\
+         [timing]\ntime_limit = 200.0\n[robot]\nurdf = \"{urdf}\"\nstart = [{}, {}, 0.785]\n\
+         [goal]\nposition = [{}, {}]\ntolerance = 0.3\n[map]\nsource = \"{family}\"\n{density_line}cell_size = 1.0\n",
+        start[0], start[1], goal[0], goal[1],
+    );
+    Scenario::from_toml(&text, Path::new("train.toml"))
+}

@@ -1,0 +1,243 @@
+//! Trained models on disk and the greedy policy that runs them.
+//!
+//! A model is two files side by side: `NAME.bpk`, burn's burnpack record
+//! of the network's weights, and `NAME.json`, a [`ModelCard`] with the
+//! network and observation sizes needed to rebuild the network before the
+//! weights load, and the training recipe (command, seed, steps, wall time)
+//! that produced it. Both are written atomically.
+
+use super::network::{sequence_tensors, GundamQNet, NetworkConfig};
+use crate::env::{Observation, ObservationConfig};
+use crate::render::write_file_atomic;
+use crate::{Error, Result};
+use burn::module::Module;
+use burn::prelude::*;
+use burn::store::ModuleRecord;
+use rand::Rng;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The format tag of [`ModelCard`].
+pub const MODEL_FORMAT: &str = "gundamq-model/1";
+
+/// What a model is and how it was made.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelCard {
+    pub format: String,
+    pub network: NetworkConfig,
+    pub observation: ObservationConfig,
+    /// `grid` or `continuous`: the mode it was trained in.
+    pub trained_mode: String,
+    pub seed: u64,
+    /// Environment steps and episodes trained.
+    pub steps: usize,
+    pub episodes: usize,
+    /// The command that trained it.
+    pub command: String,
+    /// Training wall time, s, and the machine it ran on.
+    pub wall_s: f64,
+    pub machine: String,
+}
+
+/// The `.json` beside a `.bpk` model file.
+pub fn card_path(model: &Path) -> PathBuf {
+    model.with_extension("json")
+}
+
+/// Writes `NAME.bpk` and `NAME.json` (each atomically).
+pub fn save_model(net: &GundamQNet, card: &ModelCard, path: &Path) -> Result<()> {
+    let bytes = net
+        .clone()
+        .into_record()
+        .into_bytes()
+        .map_err(|e| Error::invalid(path.display().to_string(), format!("cannot encode the network: {e}")))?;
+    write_file_atomic(path, &bytes)?;
+    let json = serde_json::to_string_pretty(card).expect("a card serializes");
+    write_file_atomic(&card_path(path), json.as_bytes())?;
+    Ok(())
+}
+
+/// A network with its card, acting greedily.
+#[derive(Clone, Debug)]
+pub struct Policy {
+    pub card: ModelCard,
+    pub net: GundamQNet,
+    /// Evaluation ε: the share of decisions that take a uniformly random
+    /// action instead of the greedy one (DQN's evaluation protocol uses
+    /// 0.05; 0 is purely greedy). The draws come from the episode's seed.
+    pub epsilon: f64,
+    device: Device,
+}
+
+/// The evaluation ε of [`Policy::load`] and [`Policy::shipped`].
+pub const EVAL_EPSILON: f64 = 0.05;
+
+impl Policy {
+    /// Loads `FILE.bpk` and its `FILE.json`; errors name the file and say what is wrong.
+    pub fn load(path: &Path) -> Result<Policy> {
+        let card_file = card_path(path);
+        let text = std::fs::read_to_string(&card_file).map_err(|e| {
+            Error::invalid(
+                card_file.display().to_string(),
+                format!(
+                    "cannot read the model card that must sit beside {}: {e}",
+                    path.display()
+                ),
+            )
+        })?;
+        let bytes = std::fs::read(path)
+            .map_err(|e| Error::invalid(path.display().to_string(), format!("cannot read the model: {e}")))?;
+        Policy::from_parts(&text, bytes, path)
+    }
+
+    /// Builds a policy from a card's JSON text and the weights' bytes;
+    /// `origin` names them in errors.
+    pub fn from_parts(card_json: &str, weights: Vec<u8>, origin: &Path) -> Result<Policy> {
+        let card_file = card_path(origin).display().to_string();
+        let card: ModelCard = serde_json::from_str(card_json)
+            .map_err(|e| Error::invalid(&card_file, format!("not a gundamq model card: {e}")))?;
+        if card.format != MODEL_FORMAT {
+            return Err(Error::invalid(
+                &card_file,
+                format!("format `{}` is not {MODEL_FORMAT}", card.format),
+            ));
+        }
+        if card.observation.window != card.network.window || card.observation.history != card.network.history {
+            return Err(Error::invalid(
+                &card_file,
+                "observation window/history differ from the network's",
+            ));
+        }
+        let device = super::compute_device();
+        let net = card.network.init(&device)?;
+        let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights))
+            .map_err(|e| Error::invalid(origin.display().to_string(), format!("not a burnpack model file: {e}")))?;
+        let net = net.try_load_record(record).map_err(|e| {
+            Error::invalid(
+                origin.display().to_string(),
+                format!("weights do not fit the network its card describes: {e}"),
+            )
+        })?;
+        Ok(Policy {
+            card,
+            net,
+            epsilon: EVAL_EPSILON,
+            device,
+        })
+    }
+
+    /// The shipped `models/gundamq-default` (compiled into the binary).
+    pub fn shipped() -> Result<Policy> {
+        Policy::from_parts(
+            include_str!("../../models/gundamq-default.json"),
+            include_bytes!("../../models/gundamq-default.bpk").to_vec(),
+            Path::new("models/gundamq-default.bpk"),
+        )
+    }
+
+    /// A fresh observation buffer of the model's sizes.
+    pub fn observation(&self) -> Observation {
+        Observation::new(self.card.observation)
+    }
+
+    /// Q-values of one observation.
+    pub fn q_values(&self, obs: &Observation) -> Vec<f32> {
+        let (f, v) = sequence_tensors(
+            obs.frames.clone(),
+            obs.velocity.clone(),
+            [1, obs.history, obs.window],
+            &self.device,
+        );
+        self.net
+            .forward(f, v)
+            .into_data()
+            .try_to_vec::<f32>()
+            .expect("f32 Q-values")
+    }
+
+    /// The greedy action.
+    pub fn act(&self, obs: &Observation) -> usize {
+        super::explore::argmax(&self.q_values(obs))
+    }
+
+    /// Q-values like [`q_values`](Self::q_values), reusing the per-frame
+    /// encodings of the previous call: `memory` holds them, and each call
+    /// after the first of an episode encodes only the newest frame (the
+    /// observation must be the previous one shifted by one step). The
+    /// encoder sees each frame on its own, so this is exact; the LSTMs and
+    /// the fusion still run over the whole window, because the network was
+    /// trained on windows that start from a zero LSTM state.
+    pub fn q_values_incremental(&self, memory: &mut Memory, obs: &Observation) -> Vec<f32> {
+        let e = match memory.embeddings.take() {
+            Some(prev) => {
+                let n = obs.frame_len();
+                let (f, v) = sequence_tensors(
+                    obs.latest().to_vec(),
+                    obs.velocity[obs.velocity.len() - 3..].to_vec(),
+                    [1, 1, obs.window],
+                    &self.device,
+                );
+                debug_assert_eq!(f.dims()[2] * f.dims()[3] * f.dims()[4], n);
+                let t = prev.dims()[1];
+                Tensor::cat(vec![prev.narrow(1, 1, t - 1), self.net.encode(f, v)], 1)
+            }
+            None => {
+                let (f, v) = sequence_tensors(
+                    obs.frames.clone(),
+                    obs.velocity.clone(),
+                    [1, obs.history, obs.window],
+                    &self.device,
+                );
+                self.net.encode(f, v)
+            }
+        };
+        memory.embeddings = Some(e.clone());
+        self.net
+            .head
+            .forward(self.net.temporal_features(e))
+            .into_data()
+            .try_to_vec::<f32>()
+            .expect("f32 Q-values")
+    }
+
+    /// The action through [`q_values_incremental`](Self::q_values_incremental):
+    /// greedy, or with probability [`epsilon`](Self::epsilon) uniformly random.
+    pub fn act_incremental(&self, memory: &mut Memory, obs: &Observation) -> usize {
+        let q = self.q_values_incremental(memory, obs);
+        if self.epsilon > 0.0 && memory.rng.random_bool(self.epsilon.min(1.0)) {
+            return memory.rng.random_range(0..q.len());
+        }
+        super::explore::argmax(&q)
+    }
+}
+
+/// What a policy carries between decisions of one episode: the per-frame
+/// encodings and the seeded draws of its evaluation ε.
+#[derive(Clone, Debug)]
+pub struct Memory {
+    embeddings: Option<Tensor<3>>,
+    rng: rand_chacha::ChaCha8Rng,
+}
+
+impl Default for Memory {
+    fn default() -> Self {
+        Memory::new(0)
+    }
+}
+
+impl Memory {
+    /// An empty memory whose random draws come from `seed`.
+    pub fn new(seed: u64) -> Self {
+        use rand::SeedableRng;
+        Memory {
+            embeddings: None,
+            rng: rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x6A5D_E7E5),
+        }
+    }
+
+    /// Forgets the episode's encodings (call before its first decision).
+    pub fn clear(&mut self) {
+        self.embeddings = None;
+    }
+}
