@@ -4,11 +4,10 @@ use anyhow::Context;
 use clap::Args;
 use gundamq::episode::navigate::{EpisodeRecord, Mode};
 use gundamq::experiment::compare::{
-    results_csv, results_json, run_compare, summarize, table, timings_csv, CompareConfig,
+    results_csv, results_json, run_compare, summarize, table, timings_csv, CompareConfig, Method,
 };
+use gundamq::experiment::pictures::scenario_svg;
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
-use gundamq::plan::Algorithm;
-use gundamq::render::world_svg::{draw_world_svg, Trail, WorldPicture, PALETTE};
 use gundamq::render::write_file_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -19,9 +18,12 @@ pub struct CompareArgs {
     /// Shipped world names, scenario files, dynamic:DENSITY or dynamic:WORLD (obstacles appearing during
     /// the run); default: every shipped world.
     pub scenarios: Vec<String>,
-    /// Comma-separated algorithms (as `plan --algo`); default: all seven.
+    /// Comma-separated algorithms (as `plan --algo`, and gundamq); default: all seven planners and gundamq.
     #[arg(long, value_delimiter = ',')]
-    pub algos: Option<Vec<Algorithm>>,
+    pub algos: Option<Vec<Method>>,
+    /// The GundamQ model (FILE.bpk beside FILE.json); default: the shipped models/gundamq-default.
+    #[arg(long)]
+    pub model: Option<PathBuf>,
     /// Comma-separated modes: grid, continuous.
     #[arg(long, value_delimiter = ',', default_value = "grid,continuous")]
     pub modes: Vec<Mode>,
@@ -40,6 +42,9 @@ pub struct CompareArgs {
     /// Smooth grid planners' paths by line of sight in continuous mode.
     #[arg(long)]
     pub smooth: bool,
+    /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
+    #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
+    pub epsilon: f64,
     /// Print exactly one JSON object with the summary rows.
     #[arg(long)]
     pub json: bool,
@@ -58,11 +63,17 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         anyhow::bail!("--seeds must be at least 1");
     }
     let mut cfg = CompareConfig {
-        algos: args.algos.clone().unwrap_or_else(|| Algorithm::ALL.to_vec()),
+        algos: args.algos.clone().unwrap_or_else(Method::all),
         modes: args.modes.clone(),
         seeds: args.seeds,
         ..Default::default()
     };
+    if cfg.algos.contains(&Method::GundamQ) {
+        cfg.policy = Some(std::sync::Arc::new(super::load_policy(
+            args.model.as_deref(),
+            args.epsilon,
+        )?));
+    }
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
     let total = specs.len() * cfg.algos.len() * cfg.modes.len() * cfg.seeds as usize;
@@ -143,30 +154,7 @@ fn write_scenario_svg(
     cfg: &CompareConfig,
     path: &std::path::Path,
 ) -> anyhow::Result<()> {
-    let scenario = spec.scenario(0)?;
-    let mut trails = Vec::new();
-    for (i, algo) in cfg.algos.iter().enumerate() {
-        for &mode in &cfg.modes {
-            if let Some(r) = records
-                .iter()
-                .find(|r| r.algo == algo.name() && r.mode == mode && r.seed == 0)
-            {
-                trails.push(Trail {
-                    points: &r.trajectory,
-                    colour: PALETTE[i % PALETTE.len()],
-                    dashed: mode == Mode::Grid,
-                    label: format!("{} {}{}", algo.name(), mode.name(), if r.success { "" } else { " ✗" }),
-                });
-            }
-        }
-    }
-    let title = format!("{} · seed 0 · dashed: grid mode", spec.name());
-    let svg = draw_world_svg(&WorldPicture {
-        scenario: &scenario,
-        trails: &trails,
-        moving: &[],
-        title: &title,
-    });
+    let svg = scenario_svg(spec, records, &cfg.algos, &cfg.modes, cfg.first_seed)?;
     write_file_atomic(path, svg.as_bytes())?;
     Ok(())
 }

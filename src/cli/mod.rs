@@ -1,10 +1,13 @@
 //! Subcommands: parse arguments, call the library, print.
 
 mod compare;
+mod eval;
 mod plan;
+mod reproduce;
 mod robot;
 mod run;
 mod scen;
+mod train;
 
 use clap::{Parser, Subcommand};
 
@@ -31,6 +34,12 @@ pub enum Command {
     Robot(robot::RobotArgs),
     /// Run one episode in a physics world (no planner): goal-seek or constant wheels.
     Run(run::RunArgs),
+    /// The paper's Tables I–IV and figures, ours beside the paper's, into report/.
+    Reproduce(reproduce::ReproduceArgs),
+    /// Evaluate a trained GundamQ model with the metrics of `compare`.
+    Eval(eval::EvalArgs),
+    /// Train GundamQ (or an ablation or baseline) on generated maps.
+    Train(train::TrainArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -40,5 +49,21 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Scen(args) => scen::run(args),
         Command::Robot(args) => robot::run(args),
         Command::Run(args) => run::run(args),
+        Command::Train(args) => train::run(args),
+        Command::Eval(args) => eval::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
     }
+}
+
+/// The model `--model` names, or the shipped default compiled into the binary.
+pub fn load_policy(model: Option<&std::path::Path>, epsilon: f64) -> anyhow::Result<gundamq::agent::model::Policy> {
+    if !(0.0..=1.0).contains(&epsilon) {
+        anyhow::bail!("--epsilon must be in [0, 1], got {epsilon}");
+    }
+    let mut policy = match model {
+        Some(path) => gundamq::agent::model::Policy::load(path)?,
+        None => gundamq::agent::model::Policy::shipped()?,
+    };
+    policy.epsilon = epsilon;
+    Ok(policy)
 }

@@ -76,6 +76,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             scenario: &scenario,
             trails: &trails,
             moving: &moving,
+            appeared: &[],
             title: &title,
         });
         write_file_atomic(path, svg.as_bytes())?;

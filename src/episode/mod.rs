@@ -1,5 +1,6 @@
 //! Episodes: run a controller or a planner in a world and record what happened.
 
+pub mod learned;
 pub mod navigate;
 pub mod planner;
 

@@ -157,7 +157,7 @@ pub struct EpisodeRecord {
 }
 
 /// The C-space references both modes share.
-struct Reference {
+pub(crate) struct Reference {
     grid: OccupancyGrid,
     start: Option<Cell>,
     goal: Option<Cell>,
@@ -165,7 +165,7 @@ struct Reference {
 }
 
 impl Reference {
-    fn new(scenario: &Scenario, radius: f64) -> Result<Self> {
+    pub(crate) fn new(scenario: &Scenario, radius: f64) -> Result<Self> {
         let grid = Rasterizer::new(scenario, radius)?.static_grid().clone();
         let cell = |p: [f64; 2]| {
             let r = scenario.resolution;
@@ -229,7 +229,7 @@ pub fn run_navigation(
     }
 }
 
-fn cells_to_points(cells: &[Cell], res: f64) -> Vec<[f64; 2]> {
+pub(crate) fn cells_to_points(cells: &[Cell], res: f64) -> Vec<[f64; 2]> {
     cells
         .iter()
         .map(|c| [(c.x as f64 + 0.5) * res, (c.y as f64 + 0.5) * res])
@@ -355,7 +355,7 @@ fn continuous(
     Ok(record(
         Episode {
             scenario,
-            algo,
+            algo: algo.name(),
             mode: Mode::Continuous,
             seed,
             reference: &reference,
@@ -381,7 +381,7 @@ fn pose(p: [f64; 2], angle: f64) -> Pose {
 
 /// Direction changes of a driven path: resampled every `spacing` metres,
 /// vertices turning by more than 0.1 rad.
-fn direction_changes(points: &[[f64; 2]], spacing: f64) -> usize {
+pub(crate) fn direction_changes(points: &[[f64; 2]], spacing: f64) -> usize {
     let mut kept = vec![points[0]];
     for &p in points {
         let q = *kept.last().expect("non-empty");
@@ -522,7 +522,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     Ok(record(
         Episode {
             scenario,
-            algo,
+            algo: algo.name(),
             mode: Mode::Grid,
             seed,
             reference: &reference,
@@ -545,7 +545,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
 fn empty_record(scenario: &Scenario, algo: Algorithm, seed: u64, r: &Reference, wall: Instant) -> EpisodeRecord {
     let episode = Episode {
         scenario,
-        algo,
+        algo: algo.name(),
         mode: Mode::Grid,
         seed,
         reference: r,
@@ -569,38 +569,39 @@ fn empty_record(scenario: &Scenario, algo: Algorithm, seed: u64, r: &Reference, 
 }
 
 /// Which episode a record is of.
-struct Episode<'a> {
-    scenario: &'a Scenario,
-    algo: Algorithm,
-    mode: Mode,
-    seed: u64,
-    reference: &'a Reference,
-    wall: Instant,
+pub(crate) struct Episode<'a> {
+    pub scenario: &'a Scenario,
+    pub algo: &'a str,
+    pub mode: Mode,
+    pub seed: u64,
+    pub reference: &'a Reference,
+    pub wall: Instant,
 }
 
 /// What an episode measured, in either mode.
-struct Outcome {
-    reached: bool,
-    collisions: usize,
-    plans: usize,
-    planning: f64,
-    smoothness: f64,
-    direction_changes: usize,
-    mean_jerk: f64,
-    sim_time: f64,
-    trajectory: Vec<[f64; 2]>,
+pub(crate) struct Outcome {
+    pub reached: bool,
+    pub collisions: usize,
+    /// Plans made (decisions, for a learned policy) and their total time, ms.
+    pub plans: usize,
+    pub planning: f64,
+    pub smoothness: f64,
+    pub direction_changes: usize,
+    pub mean_jerk: f64,
+    pub sim_time: f64,
+    pub trajectory: Vec<[f64; 2]>,
 }
 
 /// The record of an episode: success, paper SR, length and ratio are
 /// computed the same way in both modes.
-fn record(e: Episode, o: Outcome) -> EpisodeRecord {
+pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
     let success = o.reached && o.collisions == 0;
     let length = polyline_length(&o.trajectory);
     let end = o.trajectory.last().copied().unwrap_or(e.scenario.goal.position);
     let goal = e.scenario.goal.position;
     EpisodeRecord {
         scenario: e.scenario.name.clone(),
-        algo: e.algo.name().into(),
+        algo: e.algo.into(),
         mode: e.mode,
         seed: e.seed,
         success,

@@ -8,12 +8,15 @@
 //! `timings.csv` and in the summary's time column.
 
 use super::suite::{load_robot, ScenarioSpec};
+use crate::agent::model::Policy;
+use crate::episode::learned::{run_learned, GUNDAMQ};
 use crate::episode::navigate::{run_navigation, EpisodeRecord, Mode, NavConfig};
 use crate::plan::Algorithm;
-use crate::Result;
+use crate::{Error, Result};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write;
+use std::sync::Arc;
 
 /// One (algorithm, mode) row of the summary table.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -39,23 +42,74 @@ pub struct SummaryRow {
     pub std: Option<f64>,
 }
 
+/// A navigation method: a planner (planning and executing, replanning as
+/// configured) or the learned GundamQ policy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    Planner(Algorithm),
+    GundamQ,
+}
+
+impl Method {
+    /// Every planner, then GundamQ.
+    pub fn all() -> Vec<Method> {
+        let mut v: Vec<Method> = Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect();
+        v.push(Method::GundamQ);
+        v
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Planner(a) => a.name(),
+            Method::GundamQ => GUNDAMQ,
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        if s == GUNDAMQ {
+            return Ok(Method::GundamQ);
+        }
+        s.parse::<Algorithm>().map(Method::Planner).map_err(|_| {
+            let names: Vec<_> = Method::all().iter().map(|m| m.name()).collect();
+            Error::invalid(
+                "--algos",
+                format!("unknown algorithm `{s}`; expected one of {}", names.join(", ")),
+            )
+        })
+    }
+}
+
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct CompareConfig {
-    pub algos: Vec<Algorithm>,
+    pub algos: Vec<Method>,
     pub modes: Vec<Mode>,
-    /// Seeds `0..seeds`.
+    /// Seeds `first_seed..first_seed + seeds`.
     pub seeds: u64,
+    pub first_seed: u64,
     pub nav: NavConfig,
+    /// The policy [`Method::GundamQ`] runs.
+    pub policy: Option<Arc<Policy>>,
 }
 
 impl Default for CompareConfig {
     fn default() -> Self {
         CompareConfig {
-            algos: Algorithm::ALL.to_vec(),
+            algos: Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect(),
             modes: vec![Mode::Grid, Mode::Continuous],
             seeds: 5,
+            first_seed: 0,
             nav: NavConfig::default(),
+            policy: None,
         }
     }
 }
@@ -71,7 +125,7 @@ pub fn run_compare(
     for (si, spec) in specs.iter().enumerate() {
         for &algo in &cfg.algos {
             for &mode in &cfg.modes {
-                for seed in 0..cfg.seeds {
+                for seed in cfg.first_seed..cfg.first_seed + cfg.seeds {
                     jobs.push((si, spec, algo, mode, seed));
                 }
             }
@@ -80,12 +134,21 @@ pub fn run_compare(
     // The robot does not depend on the seed: read each scenario's once.
     let robots = specs
         .iter()
-        .map(|spec| load_robot(&spec.scenario(0)?))
+        .map(|spec| load_robot(&spec.scenario(cfg.first_seed)?))
         .collect::<Result<Vec<_>>>()?;
+    if cfg.algos.contains(&Method::GundamQ) && cfg.policy.is_none() {
+        return Err(Error::invalid("--algos", "gundamq needs a model (--model FILE)"));
+    }
     jobs.par_iter()
-        .map(|&(si, spec, algo, mode, seed)| {
+        .map(|&(si, spec, method, mode, seed)| {
             let scenario = spec.scenario(seed)?;
-            let mut record = run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?;
+            let mut record = match method {
+                Method::Planner(algo) => run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?,
+                Method::GundamQ => {
+                    let policy = cfg.policy.as_ref().expect("checked above");
+                    run_learned(&scenario, &robots[si], policy, mode, seed)?
+                }
+            };
             record.scenario = spec.name();
             progress();
             Ok(record)

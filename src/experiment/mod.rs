@@ -3,6 +3,8 @@
 //! ([`scen`]).
 
 pub mod compare;
+pub mod pictures;
+pub mod reproduce;
 pub mod scen;
 pub mod suite;
 

@@ -45,6 +45,9 @@ pub enum ScenarioSpec {
     /// A shipped world or file with obstacles appearing at random free
     /// positions, drawn per seed.
     DynamicWorld(Box<Scenario>),
+    /// A static random map of 1 m cells (`size`×`size` m, start and goal in
+    /// opposite corners), redrawn per seed: GundamQ's held-out test maps.
+    RandomMap { density: f64, size: usize },
 }
 
 impl ScenarioSpec {
@@ -100,6 +103,7 @@ impl ScenarioSpec {
             ScenarioSpec::Fixed(s) => s.name.clone(),
             ScenarioSpec::Dynamic { density } => format!("dynamic-{:02.0}%", density * 100.0),
             ScenarioSpec::DynamicWorld(s) => format!("{}+appearing", s.name),
+            ScenarioSpec::RandomMap { density, size } => format!("random{size}-{:02.0}%", density * 100.0),
         }
     }
 
@@ -112,6 +116,9 @@ impl ScenarioSpec {
                 let mut s = (**s).clone();
                 add_appearing(&mut s, seed);
                 Ok(s)
+            }
+            ScenarioSpec::RandomMap { density, size } => {
+                crate::agent::curriculum::base_scenario("random", *size as f64, *density, seed, "robots/kobuki.urdf")
             }
         }
     }

@@ -1,6 +1,7 @@
 //! Pictures of maps and paths: ASCII for the terminal, SVG for files.
 
 pub mod ascii;
+pub mod chart;
 pub mod svg;
 pub mod world_svg;
 

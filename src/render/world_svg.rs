@@ -26,6 +26,8 @@ pub struct WorldPicture<'a> {
     pub trails: &'a [Trail<'a>],
     /// Moving obstacles as placed shapes (where they are at the end).
     pub moving: &'a [PlacedShape],
+    /// Obstacles that appeared during the run, drawn in red (the paper's Fig. 5).
+    pub appeared: &'a [PlacedShape],
     pub title: &'a str,
 }
 
@@ -92,6 +94,9 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
     }
     for s in p.moving {
         shape_svg(&mut out, s, k, h, r##"fill="#ff7f0e" fill-opacity="0.7""##);
+    }
+    for s in p.appeared {
+        shape_svg(&mut out, s, k, h, r##"fill="#d62728""##);
     }
     for (i, t) in p.trails.iter().enumerate() {
         let dash = if t.dashed { r#" stroke-dasharray="6 4""# } else { "" };

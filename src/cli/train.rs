@@ -1,0 +1,122 @@
+//! `gundamq train`: train GundamQ (or an ablation / baseline) on the curriculum.
+
+use clap::Args;
+use gundamq::agent::dqn::{train, RunFiles, TrainConfig};
+use gundamq::agent::network::Variant;
+use gundamq::episode::navigate::Mode;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct TrainArgs {
+    /// grid or continuous.
+    #[arg(long, default_value = "grid")]
+    pub mode: Mode,
+    /// full, a1 (w/o spatial attention), a2 (w/o multi-scale LSTM), a3 (w/o adaptive exploration), dqn, d3qn.
+    #[arg(long, default_value = "full")]
+    pub variant: Variant,
+    /// Environment steps.
+    #[arg(long, default_value_t = 60_000)]
+    pub steps: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Output folder: NAME.bpk + NAME.json (the model), NAME.episodes.csv, NAME.checkpoint/.
+    #[arg(long, default_value = "out/train")]
+    pub out: PathBuf,
+    /// File name stem (default: gundamq-VARIANT).
+    #[arg(long)]
+    pub name: Option<String>,
+    /// Continue from NAME.checkpoint/ (same mode, variant and seed).
+    #[arg(long)]
+    pub resume: bool,
+    /// One learning step every N environment steps.
+    #[arg(long)]
+    pub train_every: Option<usize>,
+    /// The collision penalty R_c (default −5, the paper's; weighted by ω_c = 0.3).
+    #[arg(long, allow_hyphen_values = true)]
+    pub collision: Option<f64>,
+    /// Discount γ (default 0.99, the paper's).
+    #[arg(long)]
+    pub gamma: Option<f64>,
+    /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
+    #[arg(long)]
+    pub n_step: Option<usize>,
+    /// Checkpoint every N steps (at the next episode end).
+    #[arg(long)]
+    pub checkpoint_every: Option<usize>,
+}
+
+pub fn run(args: TrainArgs) -> anyhow::Result<()> {
+    let mut cfg = TrainConfig::new(args.mode, args.variant, args.steps, args.seed);
+    if let Some(k) = args.train_every {
+        cfg.train_every = k;
+    }
+    if let Some(c) = args.collision {
+        cfg.reward.collision = c;
+    }
+    if let Some(g) = args.gamma {
+        cfg.gamma = g;
+    }
+    if let Some(k) = args.n_step {
+        cfg.n_step = k;
+    }
+    if let Some(k) = args.checkpoint_every {
+        cfg.checkpoint_every = k.max(1);
+    }
+    let name = args
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("gundamq-{}", args.variant.name()));
+    let files = RunFiles::new(&args.out, &name);
+    if !args.resume && files.checkpoint.exists() {
+        anyhow::bail!(
+            "{} exists: pass --resume to continue that run, or remove it to start afresh",
+            files.checkpoint.display()
+        );
+    }
+    let command = std::env::args()
+        .enumerate()
+        .map(|(i, a)| if i == 0 { "gundamq".to_string() } else { a })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let bar = if std::io::stderr().is_terminal() {
+        ProgressBar::new(args.steps as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} steps {elapsed} (eta {eta}) {msg}").expect("valid template"),
+    );
+    let mut last_line = std::time::Instant::now();
+    let quiet = bar.is_hidden();
+    let summary = train(&cfg, &files, args.resume, &command, &mut |p| {
+        let msg = format!(
+            "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s",
+            p.episode,
+            p.success_rate * 100.0,
+            p.epsilon,
+            p.loss,
+            p.steps_per_s
+        );
+        bar.set_position(p.step as u64);
+        bar.set_message(msg.clone());
+        // Without a terminal, a line every 30 s.
+        if quiet && last_line.elapsed().as_secs() >= 30 {
+            eprintln!("step {}/{} {msg}", p.step, p.total);
+            last_line = std::time::Instant::now();
+        }
+    })?;
+    bar.finish_and_clear();
+    let rate = summary.state.recent.iter().map(|&s| s as f64).sum::<f64>() / summary.state.recent.len().max(1) as f64;
+    eprintln!(
+        "{} steps, {} episodes in {:.0} s; last-100 success {:.0}%; model {} (+ .json), log {}",
+        summary.state.step,
+        summary.state.episode,
+        summary.state.wall_s,
+        rate * 100.0,
+        files.model.display(),
+        files.episodes.display()
+    );
+    Ok(())
+}
