@@ -2,18 +2,27 @@
 //! (batch 64, forward + backward + Adam) with the default sizes.
 //!
 //! `RAYON_NUM_THREADS=1 cargo bench --bench network` for the one-core
-//! decision latency the paper quotes (0.23 ms).
+//! decision latency the paper quotes (0.23 ms). The training group times
+//! whole short runs of `train` with one learning step per environment step.
 
 use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use burn::tensor::Distribution;
 use criterion::{criterion_group, criterion_main, Criterion};
+use gundamq::agent::dqn::{self, RunFiles, TrainConfig};
+use gundamq::agent::model::{Memory, Policy};
 use gundamq::agent::network::{NetworkConfig, Variant};
+use gundamq::env::{Env, GridEnv, RewardConfig};
+use gundamq::episode::navigate::Mode;
 use std::hint::black_box;
 
 fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
     (
-        Tensor::<5>::random([b, 10, 3, 16, 16], Distribution::Uniform(0.0, 1.0), d),
+        Tensor::<5>::random(
+            [b, 10, gundamq::env::CHANNELS, 16, 16],
+            Distribution::Uniform(0.0, 1.0),
+            d,
+        ),
         Tensor::<3>::random([b, 10, 3], Distribution::Uniform(-1.0, 1.0), d),
     )
 }
@@ -49,7 +58,38 @@ fn network(c: &mut Criterion) {
             net = opt.step(1e-3, net.clone(), grads);
         })
     });
+    // A decision of a trained model: the whole window vs the per-frame
+    // encodings carried from the previous decision.
+    let mut policy = Policy::shipped().unwrap();
+    policy.epsilon = 0.0;
+    let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.15, 1, "robots/kobuki.urdf").unwrap();
+    let robot = gundamq::experiment::suite::load_robot(&s).unwrap();
+    let mut env = GridEnv::new(&s, &robot, policy.card.observation, RewardConfig::default()).unwrap();
+    let obs = env.reset(0).0.clone();
+    group.bench_function("policy decision B=1 whole window", |b| {
+        b.iter(|| black_box(policy.act(&obs)))
+    });
+    let mut memory = Memory::default();
+    policy.act_incremental(&mut memory, &obs);
+    group.bench_function("policy decision B=1 incremental", |b| {
+        b.iter(|| black_box(policy.act_incremental(&mut memory, &obs)))
+    });
     group.finish();
+
+    // Training throughput with one learning step per environment step:
+    // 128 steps of the default recipe, learning from step 64.
+    let mut slow = c.benchmark_group("gundamq training");
+    slow.sample_size(10);
+    slow.bench_function("128 env steps, 1 learning step each after 64", |b| {
+        b.iter(|| {
+            let dir = tempfile::tempdir().unwrap();
+            let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, 128, 0);
+            cfg.train_every = 1;
+            cfg.learning_starts = 64;
+            dqn::train(&cfg, &RunFiles::new(dir.path(), "bench"), false, "bench", &mut |_| {}).unwrap()
+        })
+    });
+    slow.finish();
 }
 
 criterion_group!(benches, network);

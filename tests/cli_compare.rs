@@ -44,7 +44,7 @@ fn compare_writes_every_output_with_one_row_per_algorithm_and_mode() {
     };
     let v = run(&a);
     let rows = v["rows"].as_array().unwrap();
-    assert_eq!(rows.len(), 7 * 2);
+    assert_eq!(rows.len(), 8 * 2);
     let names = [
         "bfs",
         "dijkstra",
@@ -53,6 +53,7 @@ fn compare_writes_every_output_with_one_row_per_algorithm_and_mode() {
         "dstar-lite",
         "rrt",
         "rrt-star",
+        "gundamq",
     ];
     for (i, row) in rows.iter().enumerate() {
         let mut keys: Vec<&str> = row.as_object().unwrap().keys().map(String::as_str).collect();
@@ -68,11 +69,11 @@ fn compare_writes_every_output_with_one_row_per_algorithm_and_mode() {
         .filter(|r| r["algo"] == "astar")
         .all(|r| r["success_rate"] == 1.0));
     let csv = std::fs::read_to_string(a.join("results.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 2 * 7 * 2 * 2);
+    assert_eq!(csv.lines().count(), 1 + 2 * 8 * 2 * 2);
     assert!(csv.starts_with("scenario,algo,mode,seed,success"));
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(a.join("results.json")).unwrap()).unwrap();
-    assert_eq!(json.as_array().unwrap().len(), 56);
+    assert_eq!(json.as_array().unwrap().len(), 64);
     for f in ["summary.md", "timings.csv", "maze.svg", "empty.svg"] {
         assert!(a.join(f).is_file(), "{f} missing");
     }
@@ -119,4 +120,67 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
     );
     fail(&["compare", "maze", "--modes", "quantum"], "unknown mode `quantum`");
     fail(&["compare", "dynamic:0.9"], "density must be in [0, 0.5)");
+}
+
+#[test]
+fn eval_reports_the_compare_metrics_as_one_json_object() {
+    let o = gundamq(&[
+        "eval",
+        "--map",
+        "random",
+        "--density",
+        "0.15",
+        "--seeds",
+        "0..3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
+    for k in ["episodes", "success_rate", "paper_sr", "mean_ratio", "mean_decision_ms"] {
+        assert!(v.get(k).is_some(), "{k} missing in {v}");
+    }
+    assert_eq!(v["episodes"], 3);
+    assert!(v["mean_decision_ms"].as_f64().unwrap() > 0.0);
+    let sr = v["success_rate"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&sr));
+    // The paper's four maps by default, in both modes.
+    let o = gundamq(&["eval", "--seeds", "1", "--mode", "grid,continuous", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
+    assert_eq!(v["episodes"], 8);
+    assert_eq!(v["scenarios"].as_array().unwrap().len(), 8);
+    let fail = |args: &[&str], needle: &str| {
+        let o = gundamq(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
+    };
+    fail(&["eval", "--model", "nowhere.bpk"], "nowhere.json");
+    fail(&["eval", "--seeds", "5..2"], "B must exceed A");
+    fail(
+        &["eval", "--map", "random", "--seeds", "1099511627776..1099511627780"],
+        "training maps",
+    );
+    fail(&["eval", "--map", "cave"], "only `random`");
+    fail(
+        &["compare", "maze", "--algos", "gundamq", "--model", "nowhere.bpk"],
+        "nowhere.json",
+    );
+}
+
+#[test]
+fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let o = gundamq(&["train", "--steps", "10", "--out", out, "--resume"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("no checkpoint to resume from"),
+        "{err}"
+    );
+    std::fs::create_dir_all(dir.path().join("gundamq-full.checkpoint")).unwrap();
+    let o = gundamq(&["train", "--steps", "10", "--out", out]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("--resume"), "{err}");
+    let o = gundamq(&["train", "--variant", "a4", "--out", out]);
+    assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("unknown variant"));
 }

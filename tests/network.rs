@@ -17,7 +17,11 @@ fn device(seed: u64) -> Device {
 
 fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
     (
-        Tensor::<5>::random([b, 10, 3, 16, 16], Distribution::Uniform(0.0, 1.0), d),
+        Tensor::<5>::random(
+            [b, 10, gundamq::env::CHANNELS, 16, 16],
+            Distribution::Uniform(0.0, 1.0),
+            d,
+        ),
         Tensor::<3>::random([b, 10, 3], Distribution::Uniform(-1.0, 1.0), d),
     )
 }
@@ -103,8 +107,8 @@ fn ablation_switches_remove_their_blocks() {
     assert!(a1.attention.is_none() && a1.temporal.is_some());
     assert!(a2.attention.is_some() && a2.temporal.is_none() && a2.plain.is_some());
     assert_eq!(a3.num_params(), full.num_params());
-    // A1 drops exactly the 1×1 convolution (3 weights + 1 bias).
-    assert_eq!(full.num_params() - a1.num_params(), 4);
+    // A1 drops exactly the 1×1 convolution (one weight per channel + 1 bias).
+    assert_eq!(full.num_params() - a1.num_params(), gundamq::env::CHANNELS + 1);
     assert!(a2.num_params() < full.num_params());
     let dqn = net(Variant::Dqn);
     assert!(dqn.head.value.is_none() && dqn.head.weight_hidden.is_none() && dqn.attention.is_none());
@@ -148,7 +152,7 @@ fn environment_observations_feed_the_network() {
     let second = env.step(0).0.clone();
     let d = device(5);
     let (f, v) = batch_tensors(&[&first, &second], &d);
-    assert_eq!(f.dims(), [2, 10, 3, 16, 16]);
+    assert_eq!(f.dims(), [2, 10, gundamq::env::CHANNELS, 16, 16]);
     let q = NetworkConfig::default().init(&d).unwrap().forward(f, v);
     assert_eq!(q.dims(), [2, 8]);
 }

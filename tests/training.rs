@@ -1,0 +1,183 @@
+//! Training end to end on a tiny map: it learns, resumes, and writes a
+//! model that `eval` loads; bad model files are clear errors.
+
+mod common;
+
+use gundamq::agent::dqn::{train, RunFiles, TrainConfig};
+use gundamq::agent::model::Policy;
+use gundamq::agent::network::{NetworkConfig, Variant};
+use gundamq::env::{Env, GridEnv, ObservationConfig, RewardConfig, ACTIONS};
+use gundamq::episode::learned::run_learned;
+use gundamq::episode::navigate::Mode;
+use gundamq::scenario::Scenario;
+use rand::{Rng, SeedableRng};
+use std::path::Path;
+
+/// A 4 m × 4 m room at 0.5 m cells with a 1 m block between start and goal.
+fn tiny() -> Scenario {
+    let text = format!(
+        "name = \"tiny\"\n[world]\nsize = [4.0, 4.0]\nresolution = 0.5\n[timing]\ntime_limit = 30.0\n\
+         [robot]\nurdf = {:?}\nstart = [0.75, 0.75, 0.0]\n[goal]\nposition = [3.25, 3.25]\ntolerance = 0.3\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [2.0, 2.0]\nsize = [1.0, 1.0]\n",
+        common::worlds::robot_path("kobuki.urdf").display().to_string()
+    );
+    Scenario::from_toml(&text, Path::new("tiny.toml")).unwrap()
+}
+
+/// A small network and a short schedule that fit the test budget.
+fn config(steps: usize) -> TrainConfig {
+    let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, steps, 3);
+    cfg.observation = ObservationConfig {
+        window: 8,
+        history: 4,
+        coarse: 2,
+    };
+    cfg.network = NetworkConfig {
+        window: 8,
+        history: 4,
+        conv1: 4,
+        conv2: 8,
+        embed: 16,
+        hidden: 16,
+        heads: 2,
+        ..Default::default()
+    };
+    cfg.batch_size = 32;
+    cfg.train_every = 1;
+    cfg.learning_starts = 200;
+    cfg.target_every = 100;
+    cfg.max_episode_steps = 40;
+    cfg.replay.capacity = 5_000;
+    cfg.curriculum.fixed = Some(Box::new(tiny()));
+    cfg
+}
+
+fn robot(s: &Scenario) -> gundamq::robot::DiffDrive {
+    gundamq::robot::DiffDrive::from_urdf(&s.robot.urdf).unwrap()
+}
+
+/// Success rate of uniformly random actions over `n` episodes.
+fn random_policy_success(n: usize) -> f64 {
+    let s = tiny();
+    let cfg = config(1);
+    let mut env = GridEnv::new(&s, &robot(&s), cfg.observation, RewardConfig::default()).unwrap();
+    env.max_steps = cfg.max_episode_steps;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let mut wins = 0;
+    for seed in 0..n as u64 {
+        let mut info = env.reset(seed).1;
+        while !(info.terminated || info.truncated) {
+            info = env.step(rng.random_range(0..ACTIONS)).1;
+        }
+        wins += (info.reached && !info.collision) as usize;
+    }
+    wins as f64 / n as f64
+}
+
+#[test]
+fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = RunFiles::new(dir.path(), "tiny");
+    let summary = train(&config(2_500), &files, false, "test", &mut |_| {}).unwrap();
+    assert_eq!(summary.state.step, 2_500);
+    let mut policy = Policy::load(&files.model).unwrap();
+    policy.epsilon = 0.0; // greedy
+    let s = tiny();
+    let r = robot(&s);
+    let greedy = (0..5)
+        .filter(|&seed| run_learned(&s, &r, &policy, Mode::Grid, seed).unwrap().success)
+        .count() as f64
+        / 5.0;
+    let random = random_policy_success(400);
+    assert!(random < 0.2, "random policy {random}");
+    assert!(
+        greedy >= 0.8 && greedy > random + 0.5,
+        "greedy {greedy} vs random {random}"
+    );
+    // The log has one row per episode, numbered from 1.
+    let log = std::fs::read_to_string(&files.episodes).unwrap();
+    assert_eq!(log.lines().count(), summary.state.episode + 1);
+}
+
+#[test]
+fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = RunFiles::new(dir.path(), "resume");
+    let mut first = config(600);
+    first.checkpoint_every = 300;
+    let a = train(&first, &files, false, "test", &mut |_| {}).unwrap();
+    assert!(files.checkpoint.join("state.json").exists());
+    let mut more = config(900);
+    more.checkpoint_every = 300;
+    // Same seed, mode and network, more steps: resume from step 600.
+    let b = train(&more, &files, true, "test", &mut |_| {}).unwrap();
+    assert_eq!(b.state.step, 900);
+    assert!(b.state.episode > a.state.episode);
+    let log = std::fs::read_to_string(&files.episodes).unwrap();
+    let episodes: Vec<usize> = log
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(episodes, (1..=b.state.episode).collect::<Vec<_>>());
+    let card = Policy::load(&files.model).unwrap().card;
+    assert_eq!((card.steps, card.episodes), (900, b.state.episode));
+    // A different seed cannot resume this run.
+    let mut other = config(1_200);
+    other.seed = 99;
+    let err = train(&other, &files, true, "test", &mut |_| {}).unwrap_err();
+    assert!(err.to_string().contains("same"), "{err}");
+}
+
+#[test]
+fn bad_model_files_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let files = RunFiles::new(dir.path(), "m");
+    let missing = Policy::load(&files.model).unwrap_err().to_string();
+    assert!(
+        missing.contains("m.json") && missing.contains("model card"),
+        "{missing}"
+    );
+    // A real card with garbage weights.
+    train(&config(80), &files, false, "test", &mut |_| {}).unwrap();
+    std::fs::write(&files.model, b"not a model").unwrap();
+    let garbage = Policy::load(&files.model).unwrap_err().to_string();
+    assert!(garbage.contains("m.bpk") && garbage.contains("burnpack"), "{garbage}");
+    // A card that does not parse.
+    std::fs::write(files.model.with_extension("json"), "{\"format\": 3}").unwrap();
+    let card = Policy::load(&files.model).unwrap_err().to_string();
+    assert!(card.contains("m.json") && card.contains("model card"), "{card}");
+}
+
+#[test]
+fn the_shipped_model_loads_and_acts() {
+    let policy = Policy::shipped().unwrap();
+    let obs = policy.observation();
+    assert_eq!(policy.q_values(&obs).len(), ACTIONS);
+    assert_eq!(policy.card.format, gundamq::agent::model::MODEL_FORMAT);
+}
+
+#[test]
+fn incremental_decisions_equal_full_window_decisions() {
+    let policy = Policy::shipped().unwrap();
+    let s = common::worlds::scenario("kobuki.urdf", [2.0, 2.0, 0.0], "[goal]\nposition = [15.0, 12.0]\n");
+    let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
+    let mut memory = gundamq::agent::model::Memory::default();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    for episode in 0..2 {
+        memory.clear();
+        let mut obs = env.reset(episode).0.clone();
+        for _ in 0..25 {
+            let full = policy.q_values(&obs);
+            let fast = policy.q_values_incremental(&mut memory, &obs);
+            for (a, b) in full.iter().zip(&fast) {
+                assert!((a - b).abs() <= 1e-4 * (1.0 + a.abs()), "{full:?} vs {fast:?}");
+            }
+            let (next, info) = env.step(rng.random_range(0..ACTIONS));
+            obs = next.clone();
+            if info.terminated || info.truncated {
+                break;
+            }
+        }
+    }
+}
