@@ -266,8 +266,8 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     }
     let _ = write!(
         md1,
-        "\n{} episodes: 4 maps × {} methods × 2 modes × seeds 0–{} (GundamQ, A*, Dijkstra, BFS are deterministic on a \
-         static map, so their seeds repeat one episode), plus RRT and RRT* over seeds 0–{}. Time: planning time per \
+        "\n{} episodes: 4 maps × {} methods × 2 modes × seeds 0–{} (A*, Dijkstra and BFS are deterministic on a static \
+         map, so their seeds repeat one episode; GundamQ's differ by the draws of its evaluation ε), plus RRT and RRT* over seeds 0–{}. Time: planning time per \
          plan (planners) or per decision (GundamQ). Smoothness: sum of absolute heading changes. std: of the length. \
          The paper's Std Dev is of its success rate.\n",
         t1.len() + t1_more.len(),
@@ -351,7 +351,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         .collect();
     let _ = write!(
         md2,
-        "\n{t2_records} episodes: each variant on the 4 maps (deterministic: one seed) and on random 20×20 maps at 15 % \
+        "\n{t2_records} episodes: each variant on the 4 maps (seed 0) and on random 20×20 maps at 15 % \
          density, seeds 0–{} (held out: training maps use seeds from 2^40), both modes. Steps: decisions per successful \
          episode (0.25 m moves in grid mode, 0.1 s headings in continuous mode); time: per decision. Models: {}.\n",
         random_seeds - 1,
@@ -837,7 +837,7 @@ fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport,
                 .collect()
         };
         let (g, a, r) = (series("gundamq"), series("astar"), series("rrt"));
-        let falls = |v: &[f64]| v.first() >= v.last();
+        let falls = |v: &[f64]| v.first() > v.last();
         let _ = writeln!(
             s,
             "- Table IV, {} mode: \"success falls with density for every method\" — {}; \"GundamQ beats A* and RRT at \
