@@ -98,6 +98,11 @@ fn pct(v: f64) -> String {
     format!("{:.1}", 100.0 * v)
 }
 
+/// The paper's value `i` of a row, or a dash where the paper has no row.
+fn paper_cell<const N: usize>(p: Option<[f64; N]>, i: usize) -> String {
+    p.map_or("–".into(), |v| format!("{}", v[i]))
+}
+
 fn paper_of<const N: usize>(table: &[(&str, [f64; N])], name: &str) -> Option<[f64; N]> {
     table.iter().find(|(n, _)| *n == name).map(|(_, v)| *v)
 }
@@ -223,7 +228,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         String::from("algo,mode,episodes,success,paper_sr,length,ratio,time_ms,smoothness,std,paper_sr_published\n");
     let push1 = |md: &mut String, csv: &mut String, r: &SummaryRow, label: &str| {
         let p = paper_of(&paper::TABLE1, &r.algo);
-        let pv = |i: usize| p.map_or("–".into(), |v| format!("{}", v[i]));
+        let pv = |i: usize| paper_cell(p, i);
         let _ = writeln!(
             md,
             "| {label} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} | ±{} |",
@@ -319,7 +324,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
             let success = ok.len() as f64 / n;
             let psr = eps.iter().map(|r| r.paper_sr).sum::<f64>() / n;
             let p = paper_of(&paper::TABLE2, v.name());
-            let pv = |i: usize| p.map_or("–".into(), |x| format!("{}", x[i]));
+            let pv = |i: usize| paper_cell(p, i);
             let _ = writeln!(
                 md2,
                 "| {} | {} | {} | {} | {} | {time:.3} | {} | {} | {} | {} |",
@@ -401,7 +406,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
             .collect();
         let time = (!ok.is_empty()).then(|| ok.iter().map(|e| e.sim_time).sum::<f64>() / ok.len() as f64);
         let p = paper_of(&paper::TABLE3, &r.algo);
-        let pv = |i: usize| p.map_or("–".into(), |x| format!("{}", x[i]));
+        let pv = |i: usize| paper_cell(p, i);
         let _ = writeln!(
             md3,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
