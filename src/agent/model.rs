@@ -143,17 +143,7 @@ impl Policy {
 
     /// Q-values of one observation.
     pub fn q_values(&self, obs: &Observation) -> Vec<f32> {
-        let (f, v) = sequence_tensors(
-            obs.frames.clone(),
-            obs.velocity.clone(),
-            [1, obs.history, obs.window],
-            &self.device,
-        );
-        self.net
-            .forward(f, v)
-            .into_data()
-            .try_to_vec::<f32>()
-            .expect("f32 Q-values")
+        super::dqn::q_values(&self.net, obs, &self.device)
     }
 
     /// The greedy action.

@@ -9,10 +9,9 @@
 //! The policy's evaluation ε (default 0.05, DQN's evaluation protocol)
 //! draws from the episode's seed, so an episode is still deterministic.
 
-use super::navigate::{cells_to_points, direction_changes, record, Episode, EpisodeRecord, Mode, Outcome, Reference};
+use super::navigate::{cells_to_points, record, Episode, EpisodeRecord, Mode, Motion, Outcome, Reference};
 use crate::agent::model::{Memory, Policy};
 use crate::env::{ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo};
-use crate::metrics::{cell_points, mean_second_difference, smoothness, wrap_angle};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::Result;
@@ -36,21 +35,15 @@ pub fn run_learned(
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
             let (cells, info, decisions, decision_ms) = greedy_episode(&mut env, policy, seed, |e| e.cell());
-            let mut moves = cells.clone();
-            moves.dedup();
-            let s = smoothness(&cell_points(&moves));
-            let displacements: Vec<[f64; 2]> = cells
-                .windows(2)
-                .map(|w| [w[1].x as f64 - w[0].x as f64, w[1].y as f64 - w[0].y as f64])
-                .collect();
+            let motion = Motion::of_cells(&cells);
             Outcome {
                 reached: info.reached,
                 collisions: info.collision as usize,
                 plans: decisions,
                 planning: decision_ms,
-                smoothness: s.total_turn,
-                direction_changes: s.direction_changes,
-                mean_jerk: mean_second_difference(&displacements),
+                smoothness: motion.smoothness,
+                direction_changes: motion.direction_changes,
+                mean_jerk: motion.mean_jerk,
                 sim_time: info.time,
                 trajectory: cells_to_points(&cells, scenario.resolution),
             }
@@ -59,19 +52,15 @@ pub fn run_learned(
             let mut env = ContinuousEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
             let (states, info, decisions, decision_ms) = greedy_episode(&mut env, policy, seed, |e| e.world().state());
             let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
-            let turn = states
-                .windows(2)
-                .map(|w| wrap_angle(w[1].theta - w[0].theta).abs())
-                .sum();
-            let accels: Vec<[f64; 2]> = states.iter().skip(1).map(|s| s.accel).collect();
+            let motion = Motion::of_states(&states, &trajectory);
             Outcome {
                 reached: info.reached,
                 collisions: env.world().collision_events(),
                 plans: decisions,
                 planning: decision_ms,
-                smoothness: turn,
-                direction_changes: direction_changes(&trajectory, 0.25),
-                mean_jerk: mean_second_difference(&accels),
+                smoothness: motion.smoothness,
+                direction_changes: motion.direction_changes,
+                mean_jerk: motion.mean_jerk,
                 sim_time: info.time,
                 trajectory,
             }

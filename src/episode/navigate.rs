@@ -347,11 +347,7 @@ fn continuous(
     let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
     let collisions = world.collision_events();
     let last = *states.last().expect("non-empty");
-    let turn: f64 = states
-        .windows(2)
-        .map(|w| wrap_angle(w[1].theta - w[0].theta).abs())
-        .sum();
-    let accels: Vec<[f64; 2]> = states.iter().skip(1).map(|s| s.accel).collect();
+    let motion = Motion::of_states(&states, &trajectory);
     Ok(record(
         Episode {
             scenario,
@@ -366,9 +362,9 @@ fn continuous(
             collisions,
             plans,
             planning,
-            smoothness: turn,
-            direction_changes: direction_changes(&trajectory, 0.25),
-            mean_jerk: mean_second_difference(&accels),
+            smoothness: motion.smoothness,
+            direction_changes: motion.direction_changes,
+            mean_jerk: motion.mean_jerk,
             sim_time: last.t,
             trajectory,
         },
@@ -512,13 +508,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     }
     let reached = here == goal;
     let trajectory = cells_to_points(&cells, res);
-    let mut moves: Vec<Cell> = cells.clone();
-    moves.dedup();
-    let s = smoothness(&crate::metrics::cell_points(&moves));
-    let displacements: Vec<[f64; 2]> = cells
-        .windows(2)
-        .map(|w| [w[1].x as f64 - w[0].x as f64, w[1].y as f64 - w[0].y as f64])
-        .collect();
+    let motion = Motion::of_cells(&cells);
     Ok(record(
         Episode {
             scenario,
@@ -533,9 +523,9 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             collisions,
             plans,
             planning,
-            smoothness: s.total_turn,
-            direction_changes: s.direction_changes,
-            mean_jerk: mean_second_difference(&displacements),
+            smoothness: motion.smoothness,
+            direction_changes: motion.direction_changes,
+            mean_jerk: motion.mean_jerk,
             sim_time: gw.time(),
             trajectory,
         },
@@ -566,6 +556,47 @@ fn empty_record(scenario: &Scenario, algo: Algorithm, seed: u64, r: &Reference, 
             trajectory: vec![start],
         },
     )
+}
+
+/// How an episode moved: the smoothness columns of its record.
+pub(crate) struct Motion {
+    pub smoothness: f64,
+    pub direction_changes: usize,
+    pub mean_jerk: f64,
+}
+
+impl Motion {
+    /// Grid mode: the turning of the distinct cells visited, and ‖Δ²‖ of
+    /// the cell displacements (waits included).
+    pub(crate) fn of_cells(cells: &[Cell]) -> Motion {
+        let mut moves = cells.to_vec();
+        moves.dedup();
+        let s = smoothness(&crate::metrics::cell_points(&moves));
+        let displacements: Vec<[f64; 2]> = cells
+            .windows(2)
+            .map(|w| [w[1].x as f64 - w[0].x as f64, w[1].y as f64 - w[0].y as f64])
+            .collect();
+        Motion {
+            smoothness: s.total_turn,
+            direction_changes: s.direction_changes,
+            mean_jerk: mean_second_difference(&displacements),
+        }
+    }
+
+    /// Continuous mode: the body's heading changes, the direction changes
+    /// of its path (`trajectory`, resampled every 0.25 m), and ‖Δ²‖ of the
+    /// measured accelerations.
+    pub(crate) fn of_states(states: &[crate::sim::RobotState], trajectory: &[[f64; 2]]) -> Motion {
+        let accels: Vec<[f64; 2]> = states.iter().skip(1).map(|s| s.accel).collect();
+        Motion {
+            smoothness: states
+                .windows(2)
+                .map(|w| wrap_angle(w[1].theta - w[0].theta).abs())
+                .sum(),
+            direction_changes: direction_changes(trajectory, 0.25),
+            mean_jerk: mean_second_difference(&accels),
+        }
+    }
 }
 
 /// Which episode a record is of.
