@@ -24,6 +24,11 @@ fn tiny() -> Scenario {
     Scenario::from_toml(&text, Path::new("tiny.toml")).unwrap()
 }
 
+/// burn seeds weight initialization through the device's one global RNG,
+/// so trainings running at once in this test process would interleave
+/// their draws and differ from run to run; each test trains alone.
+static ONE_TRAINING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// A small network and a short schedule that fit the test budget.
 fn config(steps: usize) -> TrainConfig {
     let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, steps, 3);
@@ -78,6 +83,7 @@ fn random_policy_success(n: usize) -> f64 {
 fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
     let dir = tempfile::tempdir().unwrap();
     let files = RunFiles::new(dir.path(), "tiny");
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let summary = train(&config(2_500), &files, false, "test", &mut |_| {}).unwrap();
     assert_eq!(summary.state.step, 2_500);
     let mut policy = Policy::load(&files.model).unwrap();
@@ -102,6 +108,7 @@ fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
 #[test]
 fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
     let dir = tempfile::tempdir().unwrap();
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let files = RunFiles::new(dir.path(), "resume");
     let mut first = config(600);
     first.checkpoint_every = 300;
@@ -132,6 +139,7 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
 #[test]
 fn bad_model_files_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let files = RunFiles::new(dir.path(), "m");
     let missing = Policy::load(&files.model).unwrap_err().to_string();
     assert!(
