@@ -28,7 +28,7 @@ fn grid_env_observations_and_transitions() {
     let mut env = grid_env();
     let (obs, info) = env.reset(0);
     assert_eq!(obs.frames.len(), 10 * CHANNELS * 16 * 16);
-    assert_eq!(obs.velocity.len(), 30);
+    assert_eq!(obs.vector.len(), 60);
     assert_eq!(info.distance, 6.0);
     // The wall is 3 cells east of the robot: static channel at window (8+3, 8).
     let w = 16;
@@ -141,4 +141,42 @@ fn same_seed_same_observations_in_both_modes() {
     for continuous in [false, true] {
         assert_eq!(run(continuous, 5), run(continuous, 5));
     }
+}
+
+/// The action mask read from the observation agrees with the grid's own
+/// move rule (target free, no corner cut) at every cell of a random walk
+/// over a generated 15 % map, and a masked move never collides.
+#[test]
+fn free_moves_from_the_observation_match_the_grids_move_rule() {
+    use gundamq::env::observation::free_moves;
+    use gundamq::grid::{Connectivity, MOVES_8};
+    use rand::{Rng, SeedableRng};
+    let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.15, 7, "robots/kobuki.urdf").unwrap();
+    let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let mut env = GridEnv::new(&s, &robot, ObservationConfig::default(), RewardConfig::default()).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+    let (obs, _) = env.reset(0);
+    let mut mask = free_moves(obs);
+    let (mut checked, mut blocked_seen) = (0, 0);
+    for _ in 0..2000 {
+        let here = env.cell();
+        let g = &env.world().static_grid;
+        for (a, m) in MOVES_8.iter().enumerate() {
+            let to = g.checked_cell(here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64);
+            let legal = to.is_some_and(|t| g.move_cost(here, t, Connectivity::Eight).is_some());
+            assert_eq!(mask[a], legal, "cell {here:?}, action {a}");
+            blocked_seen += !legal as usize;
+            checked += 1;
+        }
+        let free: Vec<usize> = (0..ACTIONS).filter(|&a| mask[a]).collect();
+        let a = free[rng.random_range(0..free.len())];
+        let (obs, info) = env.step(a);
+        assert!(!info.collision, "a free move collided at {here:?}");
+        mask = free_moves(obs);
+        if info.terminated || info.truncated {
+            mask = free_moves(env.reset(0).0);
+        }
+    }
+    assert_eq!(checked, 16_000);
+    assert!(blocked_seen > 500, "the walk met obstacles: {blocked_seen}");
 }

@@ -103,6 +103,11 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
     ] {
         let svg = std::fs::read_to_string(out.join("figures").join(f)).unwrap();
         assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"), "{f}");
+        // The PNG beside it: the signature, and an IHDR at least 200 px wide.
+        let png = std::fs::read(out.join("figures").join(f).with_extension("png")).unwrap();
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{f}");
+        let width = u32::from_be_bytes(png[16..20].try_into().unwrap());
+        assert!(width >= 200, "{f}: {width} px");
     }
     let fig5 = std::fs::read_to_string(out.join("figures/trajectories-dynamic-15.svg")).unwrap();
     assert!(fig5.contains("#d62728"), "appeared obstacles in red");

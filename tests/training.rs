@@ -6,6 +6,7 @@ mod common;
 use gundamq::agent::dqn::{train, RunFiles, TrainConfig};
 use gundamq::agent::model::Policy;
 use gundamq::agent::network::{NetworkConfig, Variant};
+use gundamq::env::observation::free_moves;
 use gundamq::env::{Env, GridEnv, ObservationConfig, RewardConfig, ACTIONS};
 use gundamq::episode::learned::run_learned;
 use gundamq::episode::navigate::Mode;
@@ -61,7 +62,9 @@ fn robot(s: &Scenario) -> gundamq::robot::DiffDrive {
     gundamq::robot::DiffDrive::from_urdf(&s.robot.urdf).unwrap()
 }
 
-/// Success rate of uniformly random actions over `n` episodes.
+/// Success rate over `n` episodes of uniformly random moves among those
+/// the observation shows free: the same action mask the trained policy
+/// acts under, so the comparison credits only what was learned.
 fn random_policy_success(n: usize) -> f64 {
     let s = tiny();
     let cfg = config(1);
@@ -70,9 +73,12 @@ fn random_policy_success(n: usize) -> f64 {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let mut wins = 0;
     for seed in 0..n as u64 {
-        let mut info = env.reset(seed).1;
+        let (obs, mut info) = env.reset(seed);
+        let mut free = free_moves(obs);
         while !(info.terminated || info.truncated) {
-            info = env.step(rng.random_range(0..ACTIONS)).1;
+            let choices: Vec<usize> = (0..ACTIONS).filter(|&a| free[a]).collect();
+            let (obs, i) = env.step(choices[rng.random_range(0..choices.len())]);
+            (free, info) = (free_moves(obs), i);
         }
         wins += (info.reached && !info.collision) as usize;
     }
@@ -87,6 +93,7 @@ fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
     let summary = train(&config(2_500), &files, false, "test", &mut |_| {}).unwrap();
     assert_eq!(summary.state.step, 2_500);
     let mut policy = Policy::load(&files.model).unwrap();
+    assert!(policy.card.action_mask, "trained masked, acts masked");
     policy.epsilon = 0.0; // greedy
     let s = tiny();
     let r = robot(&s);

@@ -20,12 +20,13 @@
 //! value as default where the paper gives one.
 
 use super::curriculum::Curriculum;
-use super::explore::{argmax, select_action, Epsilon, Temperature};
+use super::explore::{argmax, masked, select_action, Epsilon, Temperature};
 use super::frames::FrameRing;
 use super::model::{save_model, ModelCard, MODEL_FORMAT};
 use super::network::{sequence_tensors, GundamQNet, NetworkConfig, Variant};
 use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
-use crate::env::{AnyEnv, Env, Observation, ObservationConfig, RewardConfig, ACTIONS};
+use crate::env::observation::{free_moves, free_moves_in};
+use crate::env::{AnyEnv, Env, Observation, ObservationConfig, RewardConfig, ACTIONS, VECTOR};
 use crate::episode::navigate::Mode;
 use crate::experiment::suite::load_robot;
 use crate::render::write_file_atomic;
@@ -80,6 +81,21 @@ pub struct TrainConfig {
     /// Training episodes are truncated after this many steps (the
     /// scenario's own limit still applies when shorter).
     pub max_episode_steps: usize,
+    /// Whether a collision ends a *training* episode, as it ends every
+    /// evaluation episode. When false the penalty is paid and the episode
+    /// goes on (the refused grid move leaves the robot where it was), the
+    /// transition bootstrapping like any other: exploring episodes then
+    /// survive long enough to reach far goals. Evaluation is unchanged.
+    #[serde(default = "yes")]
+    pub collision_ends_episode: bool,
+    /// Act only over the moves the newest frame shows free (invalid-action
+    /// masking, `env::observation::free_moves`), in exploration, in the
+    /// greedy choice and in the Double-DQN target's argmax. Not in the
+    /// paper: without it ε's random moves end most long training episodes
+    /// against a wall (see `models/README.md`). Recorded in the model card;
+    /// the policy then acts masked in `eval` and `compare` too.
+    #[serde(default)]
+    pub action_mask: bool,
     /// Checkpoint at the first episode end after every this many steps.
     pub checkpoint_every: usize,
     pub replay: ReplayConfig,
@@ -126,6 +142,8 @@ impl TrainConfig {
             train_every: 4,
             target_every: 250,
             max_episode_steps: 300,
+            collision_ends_episode: true,
+            action_mask: true,
             checkpoint_every: 5_000,
             replay: ReplayConfig {
                 capacity: 50_000,
@@ -163,6 +181,10 @@ impl TrainConfig {
 
 fn one() -> usize {
     1
+}
+
+fn yes() -> bool {
+    true
 }
 
 /// One replayed transition: its state's newest frame is `frame` in the
@@ -341,22 +363,27 @@ pub fn train(
         };
         let episode_seed = rng.random::<u64>();
         let (obs, _) = env.reset(episode_seed);
-        let mut frame = ring.push(obs.latest(), latest_velocity(obs), true);
+        let mut frame = ring.push(obs.latest(), latest_vector(obs), true);
         let mut obs = obs.clone();
-        let (mut ret, mut steps, mut losses) = (0.0, 0usize, (0.0, 0usize));
+        let (mut ret, mut steps, mut losses, mut collided) = (0.0, 0usize, (0.0, 0usize), false);
         let mut epsilon;
         let outcome = loop {
             epsilon = cfg.epsilon.at(state.step);
-            let q = q_values(&acting, &obs, &device);
+            let mut q = q_values(&acting, &obs, &device);
+            if cfg.action_mask {
+                q = masked(&q, &free_moves(&obs));
+            }
             let action = select_action(&q, epsilon, temperature, &mut rng);
             let (next, info) = env.step(action);
-            let next_frame = ring.push(next.latest(), latest_velocity(next), false);
+            let next_frame = ring.push(next.latest(), latest_vector(next), false);
             obs.clone_from(next);
             steps += 1;
             state.step += 1;
-            let ended = info.terminated || info.truncated || state.step >= cfg.total_steps;
+            collided |= info.collision;
+            let terminated = info.terminated && (info.reached || cfg.collision_ends_episode);
+            let ended = terminated || info.truncated || state.step >= cfg.total_steps;
             let reward = (info.reward * cfg.reward_scale) as f32;
-            nstep.push(frame, action as u8, reward, ended, info.terminated, &mut complete);
+            nstep.push(frame, action as u8, reward, ended, terminated, &mut complete);
             for s in complete.drain(..) {
                 replay.push(s);
             }
@@ -386,12 +413,12 @@ pub fn train(
                     target = net.valid();
                 }
             }
-            if info.terminated || info.truncated || state.step >= cfg.total_steps {
+            if ended {
                 break info;
             }
         };
         state.episode += 1;
-        let success = outcome.reached && !outcome.collision;
+        let success = outcome.reached && !collided;
         state.recent.push_back(success as u8);
         if state.recent.len() > 100 {
             state.recent.pop_front();
@@ -412,7 +439,7 @@ pub fn train(
             steps,
             ret,
             outcome.reached as u8,
-            outcome.collision as u8,
+            collided as u8,
             success as u8,
             epsilon,
             temperature.min(1e3),
@@ -448,6 +475,7 @@ pub fn train(
         command: command.into(),
         wall_s: state.wall_s,
         machine: machine(),
+        action_mask: cfg.action_mask,
     };
     save_model(&net.valid(), &card, &files.model)?;
     Ok(TrainSummary { state, card })
@@ -472,15 +500,15 @@ fn draw_env(
     Err(last_err.unwrap_or_else(|| Error::invalid("curriculum", "50 draws in a row had no reachable goal")))
 }
 
-fn latest_velocity(obs: &Observation) -> &[f32] {
-    &obs.velocity[obs.velocity.len() - 3..]
+fn latest_vector(obs: &Observation) -> &[f32] {
+    &obs.vector[obs.vector.len() - VECTOR..]
 }
 
 /// Q-values of one observation (no autodiff).
 pub fn q_values(net: &GundamQNet, obs: &Observation, device: &Device) -> Vec<f32> {
     let (f, v) = sequence_tensors(
         obs.frames.clone(),
-        obs.velocity.clone(),
+        obs.vector.clone(),
         [1, obs.history, obs.window],
         device,
     );
@@ -498,7 +526,7 @@ struct LearnBuffers {
 
 impl LearnBuffers {
     fn new(batch: usize, t: usize, frame_len: usize) -> Self {
-        let bufs = |len: usize| (vec![0.0; batch * len * frame_len], vec![0.0; batch * len * 3]);
+        let bufs = |len: usize| (vec![0.0; batch * len * frame_len], vec![0.0; batch * len * VECTOR]);
         LearnBuffers {
             pair: bufs(t + 1),
             boot: bufs(t),
@@ -543,7 +571,7 @@ fn learn_step(
             s.frame + 1,
             t + 1,
             &mut f[k * (t + 1) * fl..(k + 1) * (t + 1) * fl],
-            &mut v[k * (t + 1) * 3..(k + 1) * (t + 1) * 3],
+            &mut v[k * (t + 1) * VECTOR..(k + 1) * (t + 1) * VECTOR],
         );
         // s_{t+n}: the T frames ending `horizon` after it.
         let (f, v) = &mut buf.boot;
@@ -551,7 +579,7 @@ fn learn_step(
             s.frame + s.horizon as u64,
             t,
             &mut f[k * t * fl..(k + 1) * t * fl],
-            &mut v[k * t * 3..(k + 1) * t * 3],
+            &mut v[k * t * VECTOR..(k + 1) * t * VECTOR],
         );
         mask[k * ACTIONS + s.action as usize] = 1.0;
         rewards[k] = s.reward;
@@ -582,7 +610,14 @@ fn learn_step(
     let values: Vec<f32> = q_boot_target.into_data().try_to_vec().expect("f32");
     let y: Vec<f32> = (0..b)
         .map(|k| {
-            let a = argmax(&online[k * ACTIONS..(k + 1) * ACTIONS]);
+            let q = &online[k * ACTIONS..(k + 1) * ACTIONS];
+            let a = if cfg.action_mask {
+                // The bootstrap window's newest frame decides what is free.
+                let newest = &buf.boot.0[(k * t + t - 1) * fl..(k * t + t) * fl];
+                argmax(&masked(q, &free_moves_in(newest, w)))
+            } else {
+                argmax(q)
+            };
             rewards[k] + discount[k] * values[k * ACTIONS + a]
         })
         .collect();

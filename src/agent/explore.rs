@@ -103,6 +103,20 @@ pub fn select_action(q: &[f32], epsilon: f64, temperature: f64, rng: &mut impl R
     }
 }
 
+/// `q` with the actions `mask` rules out set to −∞ (unchanged when the
+/// mask rules out every action: then nothing is known to be free and the
+/// network decides alone). Greedy and Boltzmann choices over the result
+/// only pick allowed actions.
+pub fn masked(q: &[f32], mask: &[bool]) -> Vec<f32> {
+    if !mask.iter().any(|&m| m) {
+        return q.to_vec();
+    }
+    q.iter()
+        .zip(mask)
+        .map(|(&v, &ok)| if ok { v } else { f32::NEG_INFINITY })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -136,5 +150,22 @@ mod tests {
         }
         // ε = 0: always greedy (first of the tied maxima).
         assert!((0..100).all(|_| select_action(&q, 0.0, 1.0, &mut rng) == 1));
+    }
+
+    #[test]
+    fn masked_actions_are_never_chosen() {
+        let q = masked(&[1.0, 2.0, 0.0, 2.0], &[true, false, true, false]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut counts = [0usize; 4];
+        for _ in 0..10_000 {
+            counts[select_action(&q, 1.0, 0.5, &mut rng)] += 1;
+        }
+        assert_eq!((counts[1], counts[3]), (0, 0));
+        // Softmax over the allowed pair: e^2 : e^0.
+        let p0 = counts[0] as f64 / 10_000.0;
+        assert!((p0 - 2f64.exp() / (2f64.exp() + 1.0)).abs() < 0.02, "{p0}");
+        assert_eq!(select_action(&q, 0.0, 0.5, &mut rng), 0);
+        // Nothing allowed: the mask is ignored.
+        assert_eq!(masked(&[1.0, 3.0], &[false, false]), vec![1.0, 3.0]);
     }
 }

@@ -13,15 +13,17 @@
 //!
 //! [`Observation::repeat_latest`]: crate::env::Observation::repeat_latest
 
+use crate::env::VECTOR;
+
 const UNIT: f32 = 240.0;
 
-/// A ring of frames and their velocities.
+/// A ring of frames and their per-frame vectors.
 #[derive(Clone, Debug)]
 pub struct FrameRing {
     frame_len: usize,
     capacity: usize,
     frames: Vec<u8>,
-    velocity: Vec<f32>,
+    vector: Vec<f32>,
     /// Global index of the first frame of each stored frame's episode.
     episode_start: Vec<u64>,
     /// Global index of the next frame.
@@ -35,7 +37,7 @@ impl FrameRing {
             frame_len,
             capacity,
             frames: vec![0; capacity * frame_len],
-            velocity: vec![0.0; capacity * 3],
+            vector: vec![0.0; capacity * VECTOR],
             episode_start: vec![0; capacity],
             next: 0,
             current_start: 0,
@@ -53,7 +55,7 @@ impl FrameRing {
 
     /// Stores a frame; `episode_start` marks the first frame of an episode.
     /// Returns its global index.
-    pub fn push(&mut self, frame: &[f32], velocity: &[f32], episode_start: bool) -> u64 {
+    pub fn push(&mut self, frame: &[f32], vector: &[f32], episode_start: bool) -> u64 {
         debug_assert_eq!(frame.len(), self.frame_len);
         let g = self.next;
         if episode_start {
@@ -64,7 +66,7 @@ impl FrameRing {
         for (d, &x) in dst.iter_mut().zip(frame) {
             *d = (x.clamp(0.0, 1.0) * UNIT).round() as u8;
         }
-        self.velocity[slot * 3..slot * 3 + 3].copy_from_slice(&velocity[..3]);
+        self.vector[slot * VECTOR..(slot + 1) * VECTOR].copy_from_slice(&vector[..VECTOR]);
         self.episode_start[slot] = self.current_start;
         self.next += 1;
         g
@@ -85,8 +87,8 @@ impl FrameRing {
     }
 
     /// Writes the `len` frames ending at `last` (oldest first) into
-    /// `frames` (`len × frame_len`) and `velocity` (`len × 3`).
-    pub fn window_into(&self, last: u64, len: usize, frames: &mut [f32], velocity: &mut [f32]) {
+    /// `frames` (`len × frame_len`) and `vector` (`len × VECTOR`).
+    pub fn window_into(&self, last: u64, len: usize, frames: &mut [f32], vector: &mut [f32]) {
         debug_assert!(self.holds_window(last, len));
         let start = self.episode_start[(last % self.capacity as u64) as usize];
         for k in 0..len {
@@ -96,7 +98,7 @@ impl FrameRing {
             for (d, &x) in frames[k * self.frame_len..(k + 1) * self.frame_len].iter_mut().zip(src) {
                 *d = x as f32 / UNIT;
             }
-            velocity[k * 3..k * 3 + 3].copy_from_slice(&self.velocity[slot * 3..slot * 3 + 3]);
+            vector[k * VECTOR..(k + 1) * VECTOR].copy_from_slice(&self.vector[slot * VECTOR..(slot + 1) * VECTOR]);
         }
     }
 }
@@ -120,23 +122,23 @@ mod tests {
             let mut obs = Observation::new(cfg);
             for step in 0..(3 + episode * 2) {
                 let v = (episode * 10 + step) as f32;
-                obs.push([v, -v, 0.5], |f| {
+                obs.push([v, -v, 0.5, 0.6, 0.8, v], |f| {
                     f[step % n] = 1.0;
                     f[(step + 1) % n] = (step % 16) as f32 / 16.0;
                 });
                 if step == 0 {
                     obs.repeat_latest();
                 }
-                let g = ring.push(obs.latest(), &obs.velocity[obs.velocity.len() - 3..], step == 0);
+                let g = ring.push(obs.latest(), &obs.vector[obs.vector.len() - VECTOR..], step == 0);
                 seen.push((g, obs.clone()));
             }
         }
-        let (mut f, mut v) = (vec![0.0; 4 * n], vec![0.0; 12]);
+        let (mut f, mut v) = (vec![0.0; 4 * n], vec![0.0; 4 * VECTOR]);
         for (g, obs) in &seen {
             if ring.holds_window(*g, 4) {
                 ring.window_into(*g, 4, &mut f, &mut v);
                 assert_eq!(f, obs.frames, "frame {g}");
-                assert_eq!(v, obs.velocity, "frame {g}");
+                assert_eq!(v, obs.vector, "frame {g}");
             }
         }
         assert!(!ring.holds(0) && ring.holds(ring.pushed() - 9));

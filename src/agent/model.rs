@@ -38,6 +38,11 @@ pub struct ModelCard {
     /// Training wall time, s, and the machine it ran on.
     pub wall_s: f64,
     pub machine: String,
+    /// Whether the policy acts only over the moves its observation shows
+    /// free ([`free_moves`](crate::env::observation::free_moves)), as it
+    /// was trained; models from before the mask existed act unmasked.
+    #[serde(default)]
+    pub action_mask: bool,
 }
 
 /// The `.json` beside a `.bpk` model file.
@@ -146,9 +151,19 @@ impl Policy {
         super::dqn::q_values(&self.net, obs, &self.device)
     }
 
-    /// The greedy action.
+    /// `q` restricted to the free moves of `obs` when the model was
+    /// trained with the action mask.
+    fn allowed(&self, q: Vec<f32>, obs: &Observation) -> Vec<f32> {
+        if self.card.action_mask {
+            super::explore::masked(&q, &crate::env::observation::free_moves(obs))
+        } else {
+            q
+        }
+    }
+
+    /// The greedy action (over the free moves when the model is masked).
     pub fn act(&self, obs: &Observation) -> usize {
-        super::explore::argmax(&self.q_values(obs))
+        super::explore::argmax(&self.allowed(self.q_values(obs), obs))
     }
 
     /// Q-values like [`q_values`](Self::q_values), reusing the per-frame
@@ -164,7 +179,7 @@ impl Policy {
                 let n = obs.frame_len();
                 let (f, v) = sequence_tensors(
                     obs.latest().to_vec(),
-                    obs.velocity[obs.velocity.len() - 3..].to_vec(),
+                    obs.vector[obs.vector.len() - crate::env::VECTOR..].to_vec(),
                     [1, 1, obs.window],
                     &self.device,
                 );
@@ -175,7 +190,7 @@ impl Policy {
             None => {
                 let (f, v) = sequence_tensors(
                     obs.frames.clone(),
-                    obs.velocity.clone(),
+                    obs.vector.clone(),
                     [1, obs.history, obs.window],
                     &self.device,
                 );
@@ -192,11 +207,13 @@ impl Policy {
     }
 
     /// The action through [`q_values_incremental`](Self::q_values_incremental):
-    /// greedy, or with probability [`epsilon`](Self::epsilon) uniformly random.
+    /// greedy, or with probability [`epsilon`](Self::epsilon) uniformly
+    /// random (among the free moves when the model is masked).
     pub fn act_incremental(&self, memory: &mut Memory, obs: &Observation) -> usize {
-        let q = self.q_values_incremental(memory, obs);
+        let q = self.allowed(self.q_values_incremental(memory, obs), obs);
         if self.epsilon > 0.0 && memory.rng.random_bool(self.epsilon.min(1.0)) {
-            return memory.rng.random_range(0..q.len());
+            let choices: Vec<usize> = (0..q.len()).filter(|&a| q[a] > f32::NEG_INFINITY).collect();
+            return choices[memory.rng.random_range(0..choices.len())];
         }
         super::explore::argmax(&q)
     }

@@ -1,7 +1,7 @@
 //! The GundamQ network (paper, "Method"), block by block, in burn 0.22.
 //!
 //! ```text
-//! frames [B,T,C,W,W] ─► SpatialAttention ─► Encoder (+ velocity) ─► e [B,T,E]
+//! frames [B,T,C,W,W] ─► SpatialAttention ─► Encoder (+ vector) ─► e [B,T,E]
 //!   e ─► short LSTM ──────────────┐
 //!   e ─► DS ─► long LSTM ─────────┴► MHA fusion ─► h [B,H]
 //!   h ─► WeightedDuelingHead ─► Q [B,A]
@@ -104,8 +104,11 @@ pub struct NetworkConfig {
     pub channels: usize,
     pub window: usize,
     pub history: usize,
-    /// Per-frame velocity inputs (v_x, v_y, ω).
-    pub velocity: usize,
+    /// How many numbers of the per-frame vector the network reads: 6
+    /// (velocity and goal vector, [`crate::env::VECTOR`]); models made
+    /// before the goal vector existed read the velocity's 3.
+    #[serde(alias = "velocity")]
+    pub vector: usize,
     pub conv1: usize,
     pub conv2: usize,
     pub embed: usize,
@@ -123,7 +126,7 @@ impl Default for NetworkConfig {
             channels: crate::env::CHANNELS,
             window: 16,
             history: 10,
-            velocity: 3,
+            vector: crate::env::VECTOR,
             conv1: 16,
             conv2: 32,
             embed: 64,
@@ -150,7 +153,7 @@ impl SpatialAttention {
 }
 
 /// Convolutional encoder: two stride-2 3×3 convolutions, then a projection
-/// of the features and the frame's velocity to the embedding.
+/// of the features and the frame's vector (velocity, goal) to the embedding.
 #[derive(Module, Debug)]
 pub struct Encoder {
     pub conv1: Conv2d,
@@ -159,12 +162,12 @@ pub struct Encoder {
 }
 
 impl Encoder {
-    /// `frames [N,C,W,W]`, `velocity [N,V]` → `[N,E]`.
-    pub fn forward(&self, frames: Tensor<4>, velocity: Tensor<2>) -> Tensor<2> {
+    /// `frames [N,C,W,W]`, `vector [N,V]` → `[N,E]`.
+    pub fn forward(&self, frames: Tensor<4>, vector: Tensor<2>) -> Tensor<2> {
         let x = activation::relu(self.conv1.forward(frames));
         let x = activation::relu(self.conv2.forward(x));
         let x: Tensor<2> = x.flatten(1, 3);
-        activation::relu(self.project.forward(Tensor::cat(vec![x, velocity], 1)))
+        activation::relu(self.project.forward(Tensor::cat(vec![x, vector], 1)))
     }
 }
 
@@ -245,6 +248,8 @@ pub struct GundamQNet {
     pub plain: Option<Lstm>,
     pub head: QHead,
     downsample: usize,
+    /// Leading numbers of the per-frame vector the encoder reads.
+    vector: usize,
 }
 
 impl NetworkConfig {
@@ -315,7 +320,7 @@ impl NetworkConfig {
                     .with_stride([2, 2])
                     .with_padding(pad())
                     .init(device),
-                project: LinearConfig::new(feat + self.velocity, self.embed).init(device),
+                project: LinearConfig::new(feat + self.vector, self.embed).init(device),
             },
             temporal: v.multi_scale().then(|| MultiScaleTemporal {
                 short: lstm(self.embed),
@@ -327,6 +332,7 @@ impl NetworkConfig {
             plain: (!v.multi_scale()).then(|| lstm(self.embed)),
             head,
             downsample: self.downsample,
+            vector: self.vector,
         })
     }
 }
@@ -334,28 +340,29 @@ impl NetworkConfig {
 impl GundamQNet {
     /// Per-frame embeddings `e [B,T,E]`: spatial attention and the encoder
     /// see each frame on its own.
-    pub fn encode(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<3> {
+    pub fn encode(&self, frames: Tensor<5>, vector: Tensor<3>) -> Tensor<3> {
         let [b, t, c, h, w] = frames.dims();
         let mut f = frames.reshape([b * t, c, h, w]);
         if let Some(att) = &self.attention {
             f = att.forward(f);
         }
-        let vel_dims = velocity.dims()[2];
-        let e = self.encoder.forward(f, velocity.reshape([b * t, vel_dims]));
+        let n = self.vector.min(vector.dims()[2]);
+        let vector = vector.narrow(2, 0, n).reshape([b * t, n]);
+        let e = self.encoder.forward(f, vector);
         let e_dims = e.dims()[1];
         e.reshape([b, t, e_dims])
     }
 
     /// The temporal feature `h [B,H]` of a batch of observation windows.
-    pub fn features(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<2> {
-        self.temporal_features(self.encode(frames, velocity))
+    pub fn features(&self, frames: Tensor<5>, vector: Tensor<3>) -> Tensor<2> {
+        self.temporal_features(self.encode(frames, vector))
     }
 
     /// Features of the windows `e[.., 0..T]` and `e[.., 1..T+1]` of
     /// `T+1`-frame sequences (a transition's state and next state), with
     /// every frame encoded once.
-    pub fn features_pair(&self, frames: Tensor<5>, velocity: Tensor<3>) -> (Tensor<2>, Tensor<2>) {
-        let e = self.encode(frames, velocity);
+    pub fn features_pair(&self, frames: Tensor<5>, vector: Tensor<3>) -> (Tensor<2>, Tensor<2>) {
+        let e = self.encode(frames, vector);
         let t = e.dims()[1] - 1;
         (
             self.temporal_features(e.clone().narrow(1, 0, t)),
@@ -377,9 +384,9 @@ impl GundamQNet {
         }
     }
 
-    /// Q-values `[B, A]` of `frames [B,T,C,W,W]` and `velocity [B,T,V]`.
-    pub fn forward(&self, frames: Tensor<5>, velocity: Tensor<3>) -> Tensor<2> {
-        self.head.forward(self.features(frames, velocity))
+    /// Q-values `[B, A]` of `frames [B,T,C,W,W]` and `vector [B,T,V]`.
+    pub fn forward(&self, frames: Tensor<5>, vector: Tensor<3>) -> Tensor<2> {
+        self.head.forward(self.features(frames, vector))
     }
 }
 
@@ -387,25 +394,25 @@ impl GundamQNet {
 pub fn batch_tensors(observations: &[&crate::env::Observation], device: &Device) -> (Tensor<5>, Tensor<3>) {
     let o = observations[0];
     let mut frames = Vec::with_capacity(observations.len() * o.frames.len());
-    let mut velocity = Vec::with_capacity(observations.len() * o.velocity.len());
+    let mut vector = Vec::with_capacity(observations.len() * o.vector.len());
     for obs in observations {
         frames.extend_from_slice(&obs.frames);
-        velocity.extend_from_slice(&obs.velocity);
+        vector.extend_from_slice(&obs.vector);
     }
-    sequence_tensors(frames, velocity, [observations.len(), o.history, o.window], device)
+    sequence_tensors(frames, vector, [observations.len(), o.history, o.window], device)
 }
 
 /// Input tensors from flat buffers of `[batch, length, window]` sequences
-/// (`frames` as `[B,T,CHANNELS,W,W]`, `velocity` as `[B,T,3]`).
+/// (`frames` as `[B,T,CHANNELS,W,W]`, `vector` as `[B,T,VECTOR]`).
 pub fn sequence_tensors(
     frames: Vec<f32>,
-    velocity: Vec<f32>,
+    vector: Vec<f32>,
     [b, t, w]: [usize; 3],
     device: &Device,
 ) -> (Tensor<5>, Tensor<3>) {
-    let c = crate::env::CHANNELS;
+    let (c, v) = (crate::env::CHANNELS, crate::env::VECTOR);
     (
         Tensor::<1>::from_data(TensorData::new(frames, [b * t * c * w * w]), device).reshape([b, t, c, w, w]),
-        Tensor::<1>::from_data(TensorData::new(velocity, [b * t * 3]), device).reshape([b, t, 3]),
+        Tensor::<1>::from_data(TensorData::new(vector, [b * t * v]), device).reshape([b, t, v]),
     )
 }

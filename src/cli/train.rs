@@ -33,9 +33,18 @@ pub struct TrainArgs {
     /// One learning step every N environment steps.
     #[arg(long)]
     pub train_every: Option<usize>,
+    /// Hard target-network update period, in learning steps.
+    #[arg(long)]
+    pub target_every: Option<usize>,
     /// The collision penalty R_c (default −5, the paper's; weighted by ω_c = 0.3).
     #[arg(long, allow_hyphen_values = true)]
     pub collision: Option<f64>,
+    /// Whether a collision ends a training episode (evaluation episodes always end).
+    #[arg(long)]
+    pub collision_ends: Option<bool>,
+    /// Act only over the moves the observation shows free (default true; false is the paper's unmasked agent).
+    #[arg(long)]
+    pub action_mask: Option<bool>,
     /// Discount γ (default 0.99, the paper's).
     #[arg(long)]
     pub gamma: Option<f64>,
@@ -52,8 +61,17 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(k) = args.train_every {
         cfg.train_every = k;
     }
+    if let Some(k) = args.target_every {
+        cfg.target_every = k;
+    }
     if let Some(c) = args.collision {
         cfg.reward.collision = c;
+    }
+    if let Some(b) = args.collision_ends {
+        cfg.collision_ends_episode = b;
+    }
+    if let Some(b) = args.action_mask {
+        cfg.action_mask = b;
     }
     if let Some(g) = args.gamma {
         cfg.gamma = g;

@@ -3,7 +3,7 @@
 //! period; observations are windows of the physics world's rasterization;
 //! the smoothness term uses the body's measured acceleration.
 
-use super::observation::{cell_index, fill_coarse};
+use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::control::heading::{action_heading, HeadingController};
 use crate::grid::Cell;
@@ -94,7 +94,9 @@ impl ContinuousEnv {
             (s.v * sn + s.v_lateral * cs) as f32,
             s.omega as f32,
         ];
-        self.obs.push(v, |frame| {
+        let g = self.scenario.goal.position;
+        let to_goal = goal_vector(g[0] - s.x, g[1] - s.y, self.obs.reach(self.scenario.resolution));
+        self.obs.push(frame_vector(v, to_goal), |frame| {
             for k in 0..w * w {
                 let (i, j) = (k % w, k / w);
                 for (c, layer) in [&win.static_layer, &win.moving, &win.goal].into_iter().enumerate() {

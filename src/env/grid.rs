@@ -3,7 +3,7 @@
 //! off the grid, or into (or being run over by) a moving obstacle is a
 //! collision and ends the episode.
 
-use super::observation::{cell_index, fill_coarse};
+use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
 use crate::robot::DiffDrive;
@@ -76,7 +76,13 @@ impl GridEnv {
         let (here, goal) = (self.here, self.goal);
         let world = &self.world;
         let coarse = self.obs.coarse;
-        self.obs.push(velocity, |frame| {
+        let res = self.scenario.resolution;
+        let to_goal = goal_vector(
+            (goal.x as f64 - here.x as f64) * res,
+            (goal.y as f64 - here.y as f64) * res,
+            self.obs.reach(res),
+        );
+        self.obs.push(frame_vector(velocity, to_goal), |frame| {
             for j in 0..w {
                 for i in 0..w {
                     let (x, y) = (here.x as i64 + i as i64 - half, here.y as i64 + j as i64 - half);

@@ -14,7 +14,7 @@ pub mod reward;
 
 pub use continuous::ContinuousEnv;
 pub use grid::GridEnv;
-pub use observation::{Observation, ObservationConfig, CHANNELS};
+pub use observation::{Observation, ObservationConfig, CHANNELS, VECTOR};
 pub use reward::{RewardConfig, RewardTerms};
 
 use crate::episode::navigate::Mode;

@@ -1,7 +1,8 @@
 //! Observations (DESIGN.md): the last `history` egocentric frames of the
-//! rasterized world — `CHANNELS` layers of `window × window` cells — and the
-//! robot's measured velocity `(v_x, v_y, ω)` per frame. No planner output
-//! goes in.
+//! rasterized world — `CHANNELS` layers of `window × window` cells — and a
+//! per-frame vector of `VECTOR` numbers: the robot's measured velocity
+//! `(v_x, v_y, ω)` and the goal's direction and distance (see
+//! [`goal_vector`]). No planner output goes in.
 //!
 //! Layers: 0 static obstacles, 1 moving obstacles, 2 goal (projected onto
 //! the border when outside), all at the scenario's resolution; then the
@@ -17,6 +18,30 @@
 
 /// Static, moving, goal, coarse static, coarse goal.
 pub const CHANNELS: usize = 5;
+
+/// Per-frame vector: v_x, v_y (m/s, world frame), ω (rad/s), then the
+/// goal's unit direction (world frame) and its distance over the coarse
+/// window's reach, capped at 1.
+pub const VECTOR: usize = 6;
+
+/// The goal part of the per-frame vector for a goal `(dx, dy)` metres
+/// away, `reach` metres being the coarse window's half-width: the one-hot
+/// goal pixel is projected onto the window's border once the goal is out
+/// of sight, and this keeps its exact direction and distance. It is the
+/// goal the map already shows, not a search result: the network still has
+/// to find the way.
+pub fn goal_vector(dx: f64, dy: f64, reach: f64) -> [f32; 3] {
+    let d = dx.hypot(dy);
+    if d < 1e-9 {
+        return [0.0; 3];
+    }
+    [(dx / d) as f32, (dy / d) as f32, (d / reach.max(1e-9)).min(1.0) as f32]
+}
+
+/// The whole per-frame vector.
+pub fn frame_vector(velocity: [f32; 3], goal: [f32; 3]) -> [f32; VECTOR] {
+    [velocity[0], velocity[1], velocity[2], goal[0], goal[1], goal[2]]
+}
 
 /// Window and history sizes; the paper's T = 10, a 16-cell window, and
 /// coarse layers of 4×4-cell blocks.
@@ -45,8 +70,8 @@ pub struct Observation {
     pub coarse: usize,
     /// `history × CHANNELS × window × window`, oldest first, row 0 at the bottom.
     pub frames: Vec<f32>,
-    /// `history × 3`: v_x, v_y (m/s, world frame), ω (rad/s).
-    pub velocity: Vec<f32>,
+    /// `history × VECTOR`: each frame's [`frame_vector`].
+    pub vector: Vec<f32>,
 }
 
 impl Observation {
@@ -56,12 +81,18 @@ impl Observation {
             history: cfg.history,
             coarse: cfg.coarse.max(1),
             frames: vec![0.0; cfg.history * Self::frame_len_of(cfg.window)],
-            velocity: vec![0.0; cfg.history * 3],
+            vector: vec![0.0; cfg.history * VECTOR],
         }
     }
 
     fn frame_len_of(window: usize) -> usize {
         CHANNELS * window * window
+    }
+
+    /// Half the coarse window's side in metres at cell size `resolution`:
+    /// the distance the goal vector is measured against.
+    pub fn reach(&self, resolution: f64) -> f64 {
+        (self.window * self.coarse) as f64 * resolution / 2.0
     }
 
     /// Floats per frame.
@@ -82,15 +113,15 @@ impl Observation {
 
     /// Drops the oldest frame and writes a new one through `fill` (handed
     /// a zeroed frame).
-    pub fn push(&mut self, velocity: [f32; 3], fill: impl FnOnce(&mut [f32])) {
+    pub fn push(&mut self, vector: [f32; VECTOR], fill: impl FnOnce(&mut [f32])) {
         let n = self.frame_len();
         self.frames.copy_within(n.., 0);
-        self.velocity.copy_within(3.., 0);
+        self.vector.copy_within(VECTOR.., 0);
         let last = self.history - 1;
         let frame = &mut self.frames[last * n..];
         frame.fill(0.0);
         fill(frame);
-        self.velocity[last * 3..].copy_from_slice(&velocity);
+        self.vector[last * VECTOR..].copy_from_slice(&vector);
     }
 
     /// Makes every frame of the history a copy of the newest one (after a reset).
@@ -101,13 +132,9 @@ impl Observation {
         for chunk in head.chunks_mut(n) {
             chunk.copy_from_slice(tail);
         }
-        let v = [
-            self.velocity[last * 3],
-            self.velocity[last * 3 + 1],
-            self.velocity[last * 3 + 2],
-        ];
-        for chunk in self.velocity.chunks_mut(3) {
-            chunk.copy_from_slice(&v);
+        let (head, tail) = self.vector.split_at_mut(last * VECTOR);
+        for chunk in head.chunks_mut(VECTOR) {
+            chunk.copy_from_slice(tail);
         }
     }
 }
@@ -153,6 +180,34 @@ pub fn fill_coarse(frame: &mut [f32], window: usize, coarse: usize, grid: &Occup
     frame[cell_index(window, 4, gx, gy)] = 1.0;
 }
 
+/// The moves of `MOVES_8` (action order) that the newest frame of `obs`
+/// shows free: the target cell neither static nor moving obstacle, and
+/// for a diagonal both side cells free too (the grid's corner rule). It
+/// reads only what the agent sees, so masking actions by it is the agent
+/// declining moves into what is in front of it, not planning.
+pub fn free_moves(obs: &Observation) -> [bool; crate::env::ACTIONS] {
+    free_moves_in(obs.latest(), obs.window)
+}
+
+/// [`free_moves`] of one `window`-sized frame.
+pub fn free_moves_in(frame: &[f32], w: usize) -> [bool; crate::env::ACTIONS] {
+    let half = (w / 2) as i64;
+    let free = |dx: i64, dy: i64| {
+        let (x, y) = (half + dx, half + dy);
+        if x < 0 || y < 0 || x >= w as i64 || y >= w as i64 {
+            return false;
+        }
+        let (x, y) = (x as usize, y as usize);
+        frame[cell_index(w, 0, x, y)] < 0.5 && frame[cell_index(w, 1, x, y)] < 0.5
+    };
+    let mut out = [false; crate::env::ACTIONS];
+    for (a, m) in crate::grid::MOVES_8.iter().enumerate() {
+        let (dx, dy) = (m.dx as i64, m.dy as i64);
+        out[a] = free(dx, dy) && (dx == 0 || dy == 0 || (free(dx, 0) && free(0, dy)));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -165,13 +220,22 @@ mod tests {
             coarse: 4,
         });
         for k in 0..4 {
-            o.push([k as f32, 0.0, 0.0], |f| f[0] = k as f32);
+            o.push(frame_vector([k as f32, 0.0, 0.0], [0.0, 1.0, 0.5]), |f| f[0] = k as f32);
         }
         assert_eq!((o.frame(0)[0], o.frame(1)[0], o.frame(2)[0]), (1.0, 2.0, 3.0));
-        assert_eq!(&o.velocity[..], &[1.0, 0.0, 0.0, 2.0, 0.0, 0.0, 3.0, 0.0, 0.0]);
+        let firsts: Vec<f32> = o.vector.chunks(VECTOR).map(|v| v[0]).collect();
+        assert_eq!(firsts, [1.0, 2.0, 3.0]);
+        assert_eq!(&o.vector[VECTOR..2 * VECTOR], &[2.0, 0.0, 0.0, 0.0, 1.0, 0.5]);
         o.repeat_latest();
-        assert!((0..3).all(|t| o.frame(t)[0] == 3.0));
+        assert!((0..3).all(|t| o.frame(t)[0] == 3.0 && o.vector[t * VECTOR] == 3.0));
         assert_eq!(o.frames.len(), 3 * CHANNELS * 4);
+    }
+
+    #[test]
+    fn goal_vector_is_the_unit_direction_and_the_capped_distance() {
+        assert_eq!(goal_vector(3.0, 4.0, 10.0), [0.6, 0.8, 0.5]);
+        assert_eq!(goal_vector(-30.0, 0.0, 10.0), [-1.0, 0.0, 1.0]);
+        assert_eq!(goal_vector(0.0, 0.0, 10.0), [0.0; 3]);
     }
 
     #[test]

@@ -125,6 +125,17 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         report.files.push(path);
         Ok(())
     };
+    // A figure as SVG and, beside it, PNG at 2 px per SVG unit.
+    let figure = |report: &mut ReproduceReport, name: &str, svg: &str| -> Result<()> {
+        write(report, name, svg)?;
+        let path = out.join(name).with_extension("png");
+        write_file_atomic(&path, &crate::render::png::svg_to_png(svg, 2.0)?)?;
+        report.files.push(path);
+        Ok(())
+    };
+    if !crate::render::png::fonts_found() {
+        log("no system fonts found: the PNG figures are drawn without their labels (the SVGs have them)");
+    }
 
     // ---- models
     let default_model = cfg.models.join("gundamq-default.bpk");
@@ -557,7 +568,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
             published,
         ],
     );
-    write(&mut report, "figures/success-rate.svg", &fig4)?;
+    figure(&mut report, "figures/success-rate.svg", &fig4)?;
     let density_series: Vec<Series> = density_points
         .iter()
         .enumerate()
@@ -577,15 +588,15 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         100.0,
         &density_series,
     );
-    write(&mut report, "figures/success-vs-density.svg", &density_svg)?;
+    figure(&mut report, "figures/success-vs-density.svg", &density_svg)?;
     for (spec, name) in maps.iter().zip(MAPS) {
         let mine: Vec<EpisodeRecord> = t1.iter().filter(|r| r.scenario == spec.name()).cloned().collect();
         let svg = scenario_svg(spec, &mine, &t1_methods, &MODES, 0)?;
-        write(&mut report, &format!("figures/trajectories-{name}.svg"), &svg)?;
+        figure(&mut report, &format!("figures/trajectories-{name}.svg"), &svg)?;
     }
     let dyn_spec = ScenarioSpec::Dynamic { density: 0.15 };
     let svg = scenario_svg(&dyn_spec, t3, &t3_methods, &MODES, 0)?;
-    write(&mut report, "figures/trajectories-dynamic-15.svg", &svg)?;
+    figure(&mut report, "figures/trajectories-dynamic-15.svg", &svg)?;
     let curve = training_curve(&cfg.models.join("gundamq-default.episodes.csv"));
     if let Some((ret, success, max_step)) = &curve {
         let top = ret.iter().map(|p| p[1]).fold(1.0f64, f64::max);
@@ -603,7 +614,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
                 points: ret.clone(),
             }],
         );
-        write(&mut report, "figures/training-return.svg", &svg)?;
+        figure(&mut report, "figures/training-return.svg", &svg)?;
         let svg = line_chart(
             "GundamQ training: success of the last 100 episodes (exploring)",
             "environment steps",
@@ -618,7 +629,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
                 points: success.clone(),
             }],
         );
-        write(&mut report, "figures/training-success.svg", &svg)?;
+        figure(&mut report, "figures/training-success.svg", &svg)?;
     }
 
     // ---- README
@@ -743,9 +754,9 @@ fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport,
                 `figures/trajectories-{maze,simple,complex,spiral}.svg` (Fig. 3), `figures/trajectories-dynamic-15.svg` \
                 (Fig. 5, obstacles that appeared during the run in red)");
     s.push_str(if i.curve {
-        ", `figures/training-return.svg`, `figures/training-success.svg`.\n\n"
+        ", `figures/training-return.svg`, `figures/training-success.svg`; each with a PNG beside it.\n\n"
     } else {
-        ".\n\n"
+        "; each with a PNG beside it.\n\n"
     });
 
     s.push_str("## The paper's claims against our measurements\n\n");

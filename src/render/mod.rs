@@ -2,6 +2,7 @@
 
 pub mod ascii;
 pub mod chart;
+pub mod png;
 pub mod svg;
 pub mod world_svg;
 
