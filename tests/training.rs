@@ -55,6 +55,7 @@ fn config(steps: usize) -> TrainConfig {
     cfg.max_episode_steps = 40;
     cfg.replay.capacity = 5_000;
     cfg.curriculum.fixed = Some(Box::new(tiny()));
+    cfg.validation.every = 0;
     cfg
 }
 
@@ -110,6 +111,36 @@ fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
     // The log has one row per episode, numbered from 1.
     let log = std::fs::read_to_string(&files.episodes).unwrap();
     assert_eq!(log.lines().count(), summary.state.episode + 1);
+}
+
+#[test]
+fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
+    let dir = tempfile::tempdir().unwrap();
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
+    let files = RunFiles::new(dir.path(), "validated");
+    let mut cfg = config(900);
+    cfg.validation.every = 300;
+    cfg.validation.maps = 2;
+    cfg.validation.density = 0.05;
+    cfg.curriculum.size = 6;
+    let summary = train(&cfg, &files, false, "test", &mut |_| {}).unwrap();
+    let best = summary.card.selected.clone().expect("a validated snapshot");
+    assert!(best.step >= 300 && best.step <= 900, "{best:?}");
+    assert_eq!(summary.card.steps, 900, "the card has the run's totals");
+    // Driving the same validation maps with the written model gives the
+    // recorded score exactly.
+    let mut policy = Policy::load(&files.model).unwrap();
+    assert_eq!(policy.card.selected.as_ref(), Some(&best));
+    policy.epsilon = cfg.validation.epsilon;
+    let (mut wins, mut sr) = (0, 0.0);
+    for seed in 1000..1002 {
+        let s = gundamq::agent::curriculum::base_scenario("random", 6.0, 0.05, seed, &cfg.curriculum.urdf).unwrap();
+        let rec = run_learned(&s, &robot(&s), &policy, Mode::Grid, seed).unwrap();
+        wins += rec.success as usize;
+        sr += rec.paper_sr;
+    }
+    assert_eq!(wins as f64 / 2.0, best.success_rate);
+    assert!((sr / 2.0 - best.paper_sr).abs() < 1e-12);
 }
 
 #[test]

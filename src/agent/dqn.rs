@@ -22,7 +22,7 @@
 use super::curriculum::Curriculum;
 use super::explore::{argmax, masked, select_action, Epsilon, Temperature};
 use super::frames::FrameRing;
-use super::model::{save_model, ModelCard, MODEL_FORMAT};
+use super::model::{save_model, ModelCard, Policy, Selection, MODEL_FORMAT};
 use super::network::{sequence_tensors, GundamQNet, NetworkConfig, Variant};
 use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
 use crate::env::observation::{free_moves, free_moves_in};
@@ -98,6 +98,9 @@ pub struct TrainConfig {
     pub action_mask: bool,
     /// Checkpoint at the first episode end after every this many steps.
     pub checkpoint_every: usize,
+    /// Model selection on held-out validation maps (see [`Validation`]).
+    #[serde(default)]
+    pub validation: Validation,
     pub replay: ReplayConfig,
     pub epsilon: Epsilon,
     pub temperature: Temperature,
@@ -145,6 +148,10 @@ impl TrainConfig {
             collision_ends_episode: true,
             action_mask: true,
             checkpoint_every: 5_000,
+            validation: Validation {
+                every: 5_000,
+                ..Default::default()
+            },
             replay: ReplayConfig {
                 capacity: 50_000,
                 beta_steps: total_steps / 4,
@@ -181,6 +188,48 @@ impl TrainConfig {
 
 fn one() -> usize {
     1
+}
+
+/// Model selection: DQN's greedy policy changes a lot between nearby
+/// snapshots (here from 0 % to 60 % success on the same maps), so the
+/// last snapshot is a lottery. At the first episode end after every
+/// `every` steps (0: never) the current network drives `maps` random maps
+/// of the curriculum's size at `density`, seeds `first_seed..` (held out
+/// from training, whose seeds are ≥ 2^40, and disjoint from the test seeds
+/// 0..100 the reports use), with evaluation ε `epsilon`; the best snapshot
+/// (success rate, then paper-SR) is the model written, and its card says
+/// where it was taken.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Validation {
+    pub every: usize,
+    pub maps: usize,
+    pub density: f64,
+    pub first_seed: u64,
+    pub epsilon: f64,
+}
+
+impl Default for Validation {
+    /// Off (the paper selects nothing; `TrainConfig::new` turns it on).
+    fn default() -> Self {
+        Validation {
+            every: 0,
+            maps: 20,
+            density: 0.15,
+            first_seed: 1000,
+            epsilon: super::model::EVAL_EPSILON,
+        }
+    }
+}
+
+impl Validation {
+    fn maps_label(&self, size: usize) -> String {
+        format!(
+            "random {size} m {:.0} %, seeds {}..{}",
+            self.density * 100.0,
+            self.first_seed,
+            self.first_seed + self.maps as u64
+        )
+    }
 }
 
 fn yes() -> bool {
@@ -247,6 +296,12 @@ pub struct TrainState {
     pub wall_s: f64,
     /// Outcomes of the last 100 episodes (1 = success).
     pub recent: VecDeque<u8>,
+    /// The best validated snapshot so far (its weights are the model file).
+    #[serde(default)]
+    pub best: Option<Selection>,
+    /// Step of the next validation.
+    #[serde(default)]
+    pub next_validation: usize,
 }
 
 /// What the progress callback sees.
@@ -259,6 +314,8 @@ pub struct Progress {
     pub epsilon: f64,
     pub loss: f64,
     pub steps_per_s: f64,
+    /// Success rate of the best validated snapshot so far.
+    pub best_validation: Option<f64>,
 }
 
 /// Where a run writes: `OUT/NAME.bpk` + `.json` (the model),
@@ -456,7 +513,13 @@ pub fn train(
             epsilon,
             loss: last_loss,
             steps_per_s: (state.step - steps_before) as f64 / started.elapsed().as_secs_f64().max(1e-9),
+            best_validation: state.best.as_ref().map(|b| b.success_rate),
         });
+        let due = state.next_validation.max(cfg.validation.every);
+        if cfg.validation.every > 0 && state.step >= due && state.step < cfg.total_steps {
+            validate_snapshot(cfg, &net.valid(), &mut state, files, command, &robot)?;
+            state.next_validation = (state.step / cfg.validation.every + 1) * cfg.validation.every;
+        }
         if state.step >= next_checkpoint || state.step >= cfg.total_steps {
             log.flush().map_err(|e| Error::io(&files.episodes, e))?;
             save_checkpoint(cfg, files, &net, &target, &opt, &state)?;
@@ -464,7 +527,26 @@ pub fn train(
             rng = ChaCha8Rng::seed_from_u64(cfg.seed ^ (state.step as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
         }
     }
-    let card = ModelCard {
+    let final_net = net.valid();
+    if cfg.validation.every > 0 {
+        validate_snapshot(cfg, &final_net, &mut state, files, command, &robot)?;
+        // The model file holds the best snapshot; its card gets the run's totals.
+        let best = Policy::load(&files.model)?;
+        let card = ModelCard {
+            selected: state.best.clone(),
+            ..model_card(cfg, &state, command)
+        };
+        save_model(&best.net, &card, &files.model)?;
+        return Ok(TrainSummary { state, card });
+    }
+    let card = model_card(cfg, &state, command);
+    save_model(&final_net, &card, &files.model)?;
+    Ok(TrainSummary { state, card })
+}
+
+/// The card of a model of this run at `state`.
+fn model_card(cfg: &TrainConfig, state: &TrainState, command: &str) -> ModelCard {
+    ModelCard {
         format: MODEL_FORMAT.into(),
         network: cfg.network,
         observation: cfg.observation,
@@ -476,9 +558,49 @@ pub fn train(
         wall_s: state.wall_s,
         machine: machine(),
         action_mask: cfg.action_mask,
+        selected: None,
+    }
+}
+
+/// Drives the validation maps with `net`; when it beats the best so far,
+/// writes it as the run's model (atomically) and records it in `state`.
+fn validate_snapshot(
+    cfg: &TrainConfig,
+    net: &GundamQNet,
+    state: &mut TrainState,
+    files: &RunFiles,
+    command: &str,
+    robot: &crate::robot::DiffDrive,
+) -> Result<()> {
+    let v = &cfg.validation;
+    let card = model_card(cfg, state, command);
+    let policy = Policy::from_net(card.clone(), net.clone(), v.epsilon);
+    let size = cfg.curriculum.size;
+    let (mut wins, mut sr) = (0usize, 0.0);
+    for k in 0..v.maps as u64 {
+        let seed = v.first_seed + k;
+        let scenario = super::curriculum::base_scenario("random", size as f64, v.density, seed, &cfg.curriculum.urdf)?;
+        let rec = crate::episode::learned::run_learned(&scenario, robot, &policy, cfg.mode, seed)?;
+        wins += rec.success as usize;
+        sr += rec.paper_sr;
+    }
+    let n = v.maps.max(1) as f64;
+    let score = Selection {
+        step: state.step,
+        success_rate: wins as f64 / n,
+        paper_sr: sr / n,
+        episodes: v.maps,
+        maps: v.maps_label(size),
     };
-    save_model(&net.valid(), &card, &files.model)?;
-    Ok(TrainSummary { state, card })
+    if state.best.as_ref().is_none_or(|b| score.beats(b)) {
+        let card = ModelCard {
+            selected: Some(score.clone()),
+            ..card
+        };
+        save_model(net, &card, &files.model)?;
+        state.best = Some(score);
+    }
+    Ok(())
 }
 
 /// Draws curriculum scenarios until the goal is reachable from the start.

@@ -43,6 +43,29 @@ pub struct ModelCard {
     /// was trained; models from before the mask existed act unmasked.
     #[serde(default)]
     pub action_mask: bool,
+    /// When training validated its snapshots: the one these weights are.
+    #[serde(default)]
+    pub selected: Option<Selection>,
+}
+
+/// A validated training snapshot: where it was taken and how it scored on
+/// the validation maps (held out from training and from the test seeds).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Selection {
+    /// Training step of the snapshot.
+    pub step: usize,
+    pub success_rate: f64,
+    pub paper_sr: f64,
+    pub episodes: usize,
+    /// The validation maps, e.g. `random 20 m 15 %, seeds 1000..1020`.
+    pub maps: String,
+}
+
+impl Selection {
+    /// Better: a higher success rate, then a higher paper-SR.
+    pub fn beats(&self, other: &Selection) -> bool {
+        (self.success_rate, self.paper_sr) > (other.success_rate, other.paper_sr)
+    }
 }
 
 /// The `.json` beside a `.bpk` model file.
@@ -130,6 +153,16 @@ impl Policy {
             epsilon: EVAL_EPSILON,
             device,
         })
+    }
+
+    /// A policy over a network in memory (validation during training).
+    pub fn from_net(card: ModelCard, net: GundamQNet, epsilon: f64) -> Policy {
+        Policy {
+            card,
+            net,
+            epsilon,
+            device: super::compute_device(),
+        }
     }
 
     /// The shipped `models/gundamq-default` (compiled into the binary).

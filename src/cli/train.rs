@@ -51,6 +51,9 @@ pub struct TrainArgs {
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
     #[arg(long)]
     pub n_step: Option<usize>,
+    /// Validate the network on held-out maps every N steps and keep the best snapshot (default 5000; 0: keep the last).
+    #[arg(long)]
+    pub validate_every: Option<usize>,
     /// Checkpoint every N steps (at the next episode end).
     #[arg(long)]
     pub checkpoint_every: Option<usize>,
@@ -78,6 +81,9 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     }
     if let Some(k) = args.n_step {
         cfg.n_step = k;
+    }
+    if let Some(k) = args.validate_every {
+        cfg.validation.every = k;
     }
     if let Some(k) = args.checkpoint_every {
         cfg.checkpoint_every = k.max(1);
@@ -109,8 +115,11 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     let mut last_line = std::time::Instant::now();
     let quiet = bar.is_hidden();
     let summary = train(&cfg, &files, args.resume, &command, &mut |p| {
+        let best = p
+            .best_validation
+            .map_or(String::new(), |v| format!(" · best validation {:.0}%", v * 100.0));
         let msg = format!(
-            "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s",
+            "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s{best}",
             p.episode,
             p.success_rate * 100.0,
             p.epsilon,
@@ -136,5 +145,14 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         files.model.display(),
         files.episodes.display()
     );
+    if let Some(b) = &summary.card.selected {
+        eprintln!(
+            "the model is the snapshot of step {} (validation: {:.0}% success, paper-SR {:.3} on {})",
+            b.step,
+            b.success_rate * 100.0,
+            b.paper_sr,
+            b.maps
+        );
+    }
     Ok(())
 }

@@ -8,6 +8,8 @@
 //! controller: each action is a heading held for one control period.
 //! The policy's evaluation ε (default 0.05, DQN's evaluation protocol)
 //! draws from the episode's seed, so an episode is still deterministic.
+//! A model trained with the action mask chooses (greedily and in its ε
+//! draws) only among the moves its newest frame shows free.
 
 use super::navigate::{cells_to_points, record, Episode, EpisodeRecord, Mode, Motion, Outcome, Reference};
 use crate::agent::model::{Memory, Policy};

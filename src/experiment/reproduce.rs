@@ -875,8 +875,10 @@ fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport,
          - Its SR formula read literally (distance travelled over optimal) rewards wandering; we report the honest \
          success rate and the formula read as valid progress side by side.\n\
          - GundamQ here is trained by `gundamq train` on a 2-core CPU within an hour; the paper's training budget and \
-         hardware are not stated. Its decisions see a 16×16 window (4 m at 0.25 m cells, plus a 16 m coarse view), not \
-         the map, so it can loop or corner itself where a planner sees the whole map.\n\
+         hardware are not stated. Its decisions see a 16×16 window (4 m at 0.25 m cells, plus a 16 m coarse view and the \
+         goal's straight-line direction), not the map, so it can loop or corner itself where a planner sees the whole \
+         map. It acts only over the moves its own window shows free (invalid-action masking, in training and \
+         evaluation; the paper does not say), so in grid mode it does not drive into static obstacles.\n\
          - Continuous mode is a Rapier physics world with a Kobuki from URDF; the grid-trained policy drives it through \
          a heading controller, which the paper does not have.\n",
     );
