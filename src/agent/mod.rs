@@ -6,6 +6,7 @@
 pub mod curriculum;
 pub mod dqn;
 pub mod explore;
+pub mod fast;
 pub mod frames;
 pub mod model;
 pub mod network;

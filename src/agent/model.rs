@@ -6,7 +6,8 @@
 //! weights load, and the training recipe (command, seed, steps, wall time)
 //! that produced it. Both are written atomically.
 
-use super::network::{sequence_tensors, GundamQNet, NetworkConfig};
+use super::fast::{FastMemory, FastNet};
+use super::network::{GundamQNet, NetworkConfig};
 use crate::env::{Observation, ObservationConfig};
 use crate::render::write_file_atomic;
 use crate::{Error, Result};
@@ -91,6 +92,8 @@ pub fn save_model(net: &GundamQNet, card: &ModelCard, path: &Path) -> Result<()>
 pub struct Policy {
     pub card: ModelCard,
     pub net: GundamQNet,
+    /// The same network as plain arrays, for incremental decisions.
+    fast: FastNet,
     /// Evaluation ε: the share of decisions that take a uniformly random
     /// action instead of the greedy one (DQN's evaluation protocol uses
     /// 0.05; 0 is purely greedy). The draws come from the episode's seed.
@@ -148,6 +151,7 @@ impl Policy {
             )
         })?;
         Ok(Policy {
+            fast: FastNet::of(&net, &card.network),
             card,
             net,
             epsilon: EVAL_EPSILON,
@@ -158,6 +162,7 @@ impl Policy {
     /// A policy over a network in memory (validation during training).
     pub fn from_net(card: ModelCard, net: GundamQNet, epsilon: f64) -> Policy {
         Policy {
+            fast: FastNet::of(&net, &card.network),
             card,
             net,
             epsilon,
@@ -199,44 +204,16 @@ impl Policy {
         super::explore::argmax(&self.allowed(self.q_values(obs), obs))
     }
 
-    /// Q-values like [`q_values`](Self::q_values), reusing the per-frame
-    /// encodings of the previous call: `memory` holds them, and each call
-    /// after the first of an episode encodes only the newest frame (the
-    /// observation must be the previous one shifted by one step). The
-    /// encoder sees each frame on its own, so this is exact; the LSTMs and
-    /// the fusion still run over the whole window, because the network was
+    /// Q-values like [`q_values`](Self::q_values), computed by the
+    /// plain-array copy of the network ([`FastNet`]) with `memory`
+    /// carrying each frame's embedding projections from the previous call:
+    /// each call after the first of an episode encodes only the newest
+    /// frame (the observation must be the previous one shifted by one
+    /// step). Exact: the encoder sees frames one by one; the LSTMs and the
+    /// fusion still run over the whole window, because the network was
     /// trained on windows that start from a zero LSTM state.
     pub fn q_values_incremental(&self, memory: &mut Memory, obs: &Observation) -> Vec<f32> {
-        let e = match memory.embeddings.take() {
-            Some(prev) => {
-                let n = obs.frame_len();
-                let (f, v) = sequence_tensors(
-                    obs.latest().to_vec(),
-                    obs.vector[obs.vector.len() - crate::env::VECTOR..].to_vec(),
-                    [1, 1, obs.window],
-                    &self.device,
-                );
-                debug_assert_eq!(f.dims()[2] * f.dims()[3] * f.dims()[4], n);
-                let t = prev.dims()[1];
-                Tensor::cat(vec![prev.narrow(1, 1, t - 1), self.net.encode(f, v)], 1)
-            }
-            None => {
-                let (f, v) = sequence_tensors(
-                    obs.frames.clone(),
-                    obs.vector.clone(),
-                    [1, obs.history, obs.window],
-                    &self.device,
-                );
-                self.net.encode(f, v)
-            }
-        };
-        memory.embeddings = Some(e.clone());
-        self.net
-            .head
-            .forward(self.net.temporal_features(e))
-            .into_data()
-            .try_to_vec::<f32>()
-            .expect("f32 Q-values")
+        self.fast.q_values(&mut memory.frames, obs)
     }
 
     /// The action through [`q_values_incremental`](Self::q_values_incremental):
@@ -256,7 +233,7 @@ impl Policy {
 /// encodings and the seeded draws of its evaluation ε.
 #[derive(Clone, Debug)]
 pub struct Memory {
-    embeddings: Option<Tensor<3>>,
+    frames: FastMemory,
     rng: rand_chacha::ChaCha8Rng,
 }
 
@@ -271,13 +248,13 @@ impl Memory {
     pub fn new(seed: u64) -> Self {
         use rand::SeedableRng;
         Memory {
-            embeddings: None,
+            frames: FastMemory::default(),
             rng: rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x6A5D_E7E5),
         }
     }
 
     /// Forgets the episode's encodings (call before its first decision).
     pub fn clear(&mut self) {
-        self.embeddings = None;
+        self.frames = FastMemory::default();
     }
 }
