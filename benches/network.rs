@@ -23,7 +23,7 @@ fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
             Distribution::Uniform(0.0, 1.0),
             d,
         ),
-        Tensor::<3>::random([b, 10, 3], Distribution::Uniform(-1.0, 1.0), d),
+        Tensor::<3>::random([b, 10, gundamq::env::VECTOR], Distribution::Uniform(-1.0, 1.0), d),
     )
 }
 
@@ -58,8 +58,9 @@ fn network(c: &mut Criterion) {
             net = opt.step(1e-3, net.clone(), grads);
         })
     });
-    // A decision of a trained model: the whole window vs the per-frame
-    // encodings carried from the previous decision.
+    // A decision of a trained model: burn over the whole window vs the
+    // plain-array copy with each frame's projections carried from the
+    // previous decision (what `eval` and `compare` use).
     let mut policy = Policy::shipped().unwrap();
     policy.epsilon = 0.0;
     let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.15, 1, "robots/kobuki.urdf").unwrap();
@@ -71,7 +72,7 @@ fn network(c: &mut Criterion) {
     });
     let mut memory = Memory::default();
     policy.act_incremental(&mut memory, &obs);
-    group.bench_function("policy decision B=1 incremental", |b| {
+    group.bench_function("policy decision B=1 incremental, plain arrays", |b| {
         b.iter(|| black_box(policy.act_incremental(&mut memory, &obs)))
     });
     group.finish();

@@ -22,7 +22,7 @@ fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
             Distribution::Uniform(0.0, 1.0),
             d,
         ),
-        Tensor::<3>::random([b, 10, 3], Distribution::Uniform(-1.0, 1.0), d),
+        Tensor::<3>::random([b, 10, gundamq::env::VECTOR], Distribution::Uniform(-1.0, 1.0), d),
     )
 }
 

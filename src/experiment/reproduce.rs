@@ -158,14 +158,14 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
             let t0 = Instant::now();
             let files = RunFiles::new(&out.join("models"), &format!("gundamq-{}", v.name()));
             let _ = std::fs::remove_dir_all(&files.checkpoint);
-            let command = format!("gundamq train --variant {} --steps {steps} --seed 0", v.name());
-            train(
-                &TrainConfig::new(Mode::Grid, v, steps, 0),
-                &files,
-                false,
-                &command,
-                &mut |_| {},
-            )?;
+            // Last snapshots, no validation: the protocol of models/ablation/.
+            let command = format!(
+                "gundamq train --variant {} --steps {steps} --seed 0 --validate-every 0",
+                v.name()
+            );
+            let mut train_cfg = TrainConfig::new(Mode::Grid, v, steps, 0);
+            train_cfg.validation.every = 0;
+            train(&train_cfg, &files, false, &command, &mut |_| {})?;
             report
                 .stages
                 .push((format!("train {}", v.name()), 0, t0.elapsed().as_secs_f64()));

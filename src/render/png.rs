@@ -12,6 +12,20 @@ fn fonts() -> Arc<usvg::fontdb::Database> {
     DB.get_or_init(|| {
         let mut db = usvg::fontdb::Database::new();
         db.load_system_fonts();
+        // The pictures ask for the generic `sans-serif`, which fontdb maps
+        // to Arial; point it at an installed sans face instead (DejaVu Sans
+        // on Debian), else at any face, so labels are not dropped.
+        let families: Vec<String> = db
+            .faces()
+            .filter_map(|f| f.families.first().map(|(name, _)| name.clone()))
+            .collect();
+        let sans = families
+            .iter()
+            .find(|n| n.contains("Sans") && !n.contains("Mono") && !n.contains("Serif"))
+            .or(families.first());
+        if let Some(name) = sans {
+            db.set_sans_serif_family(name.clone());
+        }
         Arc::new(db)
     })
     .clone()
@@ -72,6 +86,19 @@ mod tests {
             .filter(|&(x, y)| at(x, y) == [255, 0, 0, 255])
             .count();
         assert_eq!(red, 20 * 20);
+    }
+
+    #[test]
+    fn labels_are_drawn_when_the_machine_has_fonts() {
+        if !fonts_found() {
+            eprintln!("skipped: this machine has no fonts, labels cannot be drawn");
+            return;
+        }
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="80" height="20" font-family="sans-serif">
+            <text x="2" y="15" font-size="14">Label</text></svg>"#;
+        let (_, _, data) = pixels(&svg_to_png(svg, 1.0).unwrap());
+        let dark = data.chunks(4).filter(|p| p[0] < 128).count();
+        assert!(dark > 20, "the text left {dark} dark pixels");
     }
 
     #[test]
