@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's Tables I–IV and figures with our honest numbers beside the
-# paper's, written to report/ (README.md, table*.md/.csv, figures/*.svg).
+# paper's, written to report/ (README.md, table*.md/.csv, figures/*.svg
+# and *.png).
 # Usage: scripts/reproduce-paper.sh [--quick]
 #   --quick  fewer seeds: a smoke test in a few minutes, marked as such.
 # Ablation models missing from models/ablation/ are trained first with
@@ -9,5 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
-if [ -n "$(git status --porcelain 2>/dev/null)" ]; then commit="$commit+dirty"; fi
+# Dirty means the sources or models differ from the commit; the report
+# being regenerated does not count.
+if [ -n "$(git status --porcelain -- . ':!report' 2>/dev/null)" ]; then commit="$commit+dirty"; fi
 exec ./target/release/gundamq reproduce "$@" --commit "$commit" --out report

@@ -207,12 +207,12 @@ struct Attention {
 enum Temporal {
     /// Short and long LSTM fused by attention, read at the newest short step.
     MultiScale {
-        short: Lstm,
-        long: Lstm,
-        fusion: Attention,
+        short: Box<Lstm>,
+        long: Box<Lstm>,
+        fusion: Box<Attention>,
         downsample: usize,
     },
-    Plain(Lstm),
+    Plain(Box<Lstm>),
 }
 
 #[derive(Clone, Debug)]
@@ -266,18 +266,18 @@ impl FastNet {
     pub fn of(net: &GundamQNet, cfg: &super::network::NetworkConfig) -> FastNet {
         let temporal = match (&net.temporal, &net.plain) {
             (Some(ms), _) => Temporal::MultiScale {
-                short: Lstm::of(&ms.short),
-                long: Lstm::of(&ms.long),
-                fusion: Attention {
+                short: Box::new(Lstm::of(&ms.short)),
+                long: Box::new(Lstm::of(&ms.long)),
+                fusion: Box::new(Attention {
                     query: Dense::of(&ms.fusion.query),
                     key: Dense::of(&ms.fusion.key),
                     value: Dense::of(&ms.fusion.value),
                     output: Dense::of(&ms.fusion.output),
                     heads: ms.fusion.n_heads,
-                },
+                }),
                 downsample: cfg.downsample.max(1),
             },
-            (None, Some(l)) => Temporal::Plain(Lstm::of(l)),
+            (None, Some(l)) => Temporal::Plain(Box::new(Lstm::of(l))),
             (None, None) => unreachable!("every variant has a temporal block"),
         };
         let h = &net.head;
