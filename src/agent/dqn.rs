@@ -420,7 +420,7 @@ pub fn train(
         };
         let episode_seed = rng.random::<u64>();
         let (obs, _) = env.reset(episode_seed);
-        let mut frame = ring.push(obs.latest(), latest_vector(obs), true);
+        let mut frame = ring.push(obs.latest(), obs.latest_vector(), true);
         let mut obs = obs.clone();
         let (mut ret, mut steps, mut losses, mut collided) = (0.0, 0usize, (0.0, 0usize), false);
         let mut epsilon;
@@ -432,7 +432,7 @@ pub fn train(
             }
             let action = select_action(&q, epsilon, temperature, &mut rng);
             let (next, info) = env.step(action);
-            let next_frame = ring.push(next.latest(), latest_vector(next), false);
+            let next_frame = ring.push(next.latest(), next.latest_vector(), false);
             obs.clone_from(next);
             steps += 1;
             state.step += 1;
@@ -620,10 +620,6 @@ fn draw_env(
         }
     }
     Err(last_err.unwrap_or_else(|| Error::invalid("curriculum", "50 draws in a row had no reachable goal")))
-}
-
-fn latest_vector(obs: &Observation) -> &[f32] {
-    &obs.vector[obs.vector.len() - VECTOR..]
 }
 
 /// Q-values of one observation (no autodiff).

@@ -351,18 +351,14 @@ impl FastNet {
     /// Q-values of an observation window; `memory` carries the frames'
     /// projections between the steps of one episode (clear it at a reset).
     pub fn q_values(&self, memory: &mut FastMemory, obs: &crate::env::Observation) -> Vec<f32> {
-        let (t, v) = (self.history, crate::env::VECTOR);
+        let t = self.history;
         if memory.frames.len() == t {
             memory.frames.pop_front();
-            memory
-                .frames
-                .push_back(self.cache(obs.latest(), &obs.vector[(t - 1) * v..]));
+            memory.frames.push_back(self.cache(obs.latest(), obs.latest_vector()));
         } else {
             memory.frames.clear();
             for k in 0..t {
-                memory
-                    .frames
-                    .push_back(self.cache(obs.frame(k), &obs.vector[k * v..(k + 1) * v]));
+                memory.frames.push_back(self.cache(obs.frame(k), obs.vector_at(k)));
             }
         }
         let h = self.features(&memory.frames);

@@ -129,7 +129,7 @@ mod tests {
                 if step == 0 {
                     obs.repeat_latest();
                 }
-                let g = ring.push(obs.latest(), &obs.vector[obs.vector.len() - VECTOR..], step == 0);
+                let g = ring.push(obs.latest(), obs.latest_vector(), step == 0);
                 seen.push((g, obs.clone()));
             }
         }

@@ -150,13 +150,7 @@ impl Policy {
                 format!("weights do not fit the network its card describes: {e}"),
             )
         })?;
-        Ok(Policy {
-            fast: FastNet::of(&net, &card.network),
-            card,
-            net,
-            epsilon: EVAL_EPSILON,
-            device,
-        })
+        Ok(Policy::from_net(card, net, EVAL_EPSILON))
     }
 
     /// A policy over a network in memory (validation during training).

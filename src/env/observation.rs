@@ -111,6 +111,16 @@ impl Observation {
         self.frame(self.history - 1)
     }
 
+    /// Frame `t`'s vector (velocity and goal; 0 = oldest).
+    pub fn vector_at(&self, t: usize) -> &[f32] {
+        &self.vector[t * VECTOR..(t + 1) * VECTOR]
+    }
+
+    /// The newest frame's vector.
+    pub fn latest_vector(&self) -> &[f32] {
+        self.vector_at(self.history - 1)
+    }
+
     /// Drops the oldest frame and writes a new one through `fill` (handed
     /// a zeroed frame).
     pub fn push(&mut self, vector: [f32; VECTOR], fill: impl FnOnce(&mut [f32])) {
