@@ -180,3 +180,104 @@ fn free_moves_from_the_observation_match_the_grids_move_rule() {
     assert_eq!(checked, 16_000);
     assert!(blocked_seen > 500, "the walk met obstacles: {blocked_seen}");
 }
+
+/// The trail layers (5: entries per window cell, capped at 4; 6: share of
+/// each coarse block entered) equal a brute-force count of the cells a
+/// random walk entered, and a reset forgets them.
+#[test]
+fn trail_layers_count_the_cells_a_walk_entered() {
+    use gundamq::env::observation::{cell_index, free_moves};
+    use gundamq::env::trail::TRAIL_CAP;
+    use rand::{Rng, SeedableRng};
+    use std::collections::HashMap;
+    let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.10, 3, "robots/kobuki.urdf").unwrap();
+    let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let cfg = ObservationConfig {
+        trail: true,
+        ..Default::default()
+    };
+    let (w, c) = (cfg.window as i64, cfg.coarse as i64);
+    let mut env = GridEnv::new(&s, &robot, cfg, RewardConfig::default()).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let mut obs = env.reset(0).0.clone();
+    let mut entered: HashMap<(i64, i64), u16> = HashMap::from([((env.cell().x as i64, env.cell().y as i64), 1)]);
+    let mut steps = 0;
+    while steps < 400 {
+        let mask = free_moves(&obs);
+        let free: Vec<usize> = (0..ACTIONS).filter(|&a| mask[a]).collect();
+        let (next, info) = env.step(free[rng.random_range(0..free.len())]);
+        obs.clone_from(next);
+        if info.terminated || info.truncated {
+            break;
+        }
+        steps += 1;
+        let here = env.cell();
+        *entered.entry((here.x as i64, here.y as i64)).or_default() += 1;
+        if steps % 50 != 0 {
+            continue;
+        }
+        let (hx, hy) = (here.x as i64, here.y as i64);
+        let n = |x: i64, y: i64| entered.get(&(x, y)).copied().unwrap_or(0);
+        let f = obs.latest();
+        for j in 0..w {
+            for i in 0..w {
+                let k = |layer| cell_index(w as usize, layer, i as usize, j as usize);
+                let want = n(hx + i - w / 2, hy + j - w / 2).min(TRAIL_CAP) as f32 / TRAIL_CAP as f32;
+                assert_eq!(f[k(5)], want, "step {steps}, window cell ({i}, {j})");
+                let (bx, by) = (hx - w / 2 * c - c / 2 + i * c, hy - w / 2 * c - c / 2 + j * c);
+                let mut m = 0;
+                for y in by..by + c {
+                    for x in bx..bx + c {
+                        m += (n(x, y) > 0) as usize;
+                    }
+                }
+                assert_eq!(f[k(6)], m as f32 / (c * c) as f32, "step {steps}, block ({i}, {j})");
+            }
+        }
+    }
+    assert!(steps >= 200, "the walk ran {steps} steps");
+    assert!(entered.values().any(|&v| v > TRAIL_CAP), "the walk revisited cells");
+    let f = env.reset(0).0.latest();
+    let trail = &f[5 * (w * w) as usize..7 * (w * w) as usize];
+    let centre = cell_index(w as usize, 5, (w / 2) as usize, (w / 2) as usize);
+    assert_eq!(
+        f[centre],
+        1.0 / TRAIL_CAP as f32,
+        "after a reset only the start is entered"
+    );
+    assert_eq!(
+        trail.iter().filter(|&&v| v > 0.0).count(),
+        2,
+        "the start cell and its block"
+    );
+}
+
+/// In continuous mode a straight drive east enters each cell it crosses
+/// once, though it spends several control periods in each.
+#[test]
+fn continuous_trail_counts_entries_not_control_periods() {
+    use gundamq::env::observation::cell_index;
+    // Mid-cell (0.1 m cells) so a sideways drift of a hair changes no cell.
+    let s = common::worlds::scenario("kobuki.urdf", [3.05, 10.05, 0.0], "[goal]\nposition = [18.0, 10.0]\n");
+    let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let cfg = ObservationConfig {
+        trail: true,
+        ..Default::default()
+    };
+    let mut env = ContinuousEnv::new(&s, &robot, cfg, RewardConfig::default()).unwrap();
+    env.reset(0);
+    let mut obs = None;
+    for _ in 0..30 {
+        obs = Some(env.step(0).0.clone());
+    }
+    let obs = obs.unwrap();
+    let (f, w) = (obs.latest(), obs.window);
+    let moved = (env.world().state().x / s.resolution).floor() as usize - 30;
+    assert!(moved >= 3, "the robot drove {moved} cells");
+    let row: Vec<f32> = (0..w).map(|i| f[cell_index(w, 5, i, w / 2)]).collect();
+    // The window shows w/2 cells behind the robot's cell.
+    let want: Vec<f32> = (0..w)
+        .map(|i| if i <= w / 2 && w / 2 - i <= moved { 0.25 } else { 0.0 })
+        .collect();
+    assert_eq!(row, want, "each cell crossed entered once, {moved} cells driven");
+}

@@ -37,6 +37,7 @@ fn config(steps: usize) -> TrainConfig {
         window: 8,
         history: 4,
         coarse: 2,
+        ..Default::default()
     };
     cfg.network = NetworkConfig {
         window: 8,
@@ -193,6 +194,36 @@ fn bad_model_files_are_clear_errors() {
     std::fs::write(files.model.with_extension("json"), "{\"format\": 3}").unwrap();
     let card = Policy::load(&files.model).unwrap_err().to_string();
     assert!(card.contains("m.json") && card.contains("model card"), "{card}");
+    // A card whose observation lacks the trail layers its network reads.
+    let mut with_trail = config(80);
+    with_trail.observation.trail = true;
+    with_trail.network.channels = with_trail.observation.channels();
+    train(&with_trail, &files, false, "test", &mut |_| {}).unwrap();
+    let card_file = files.model.with_extension("json");
+    let text = std::fs::read_to_string(&card_file).unwrap();
+    assert!(text.contains("\"trail\": true"), "{text}");
+    std::fs::write(&card_file, text.replace("\"trail\": true", "\"trail\": false")).unwrap();
+    let layers = Policy::load(&files.model).unwrap_err().to_string();
+    assert!(
+        layers.contains("m.json") && layers.contains("5 layers") && layers.contains("reads 7"),
+        "{layers}"
+    );
+}
+
+/// Models made before the goal vector and the trail (3-number vector, five
+/// layers, no `trail` in the card) still load and drive their own
+/// observation.
+#[test]
+fn models_from_before_the_trail_still_load_and_act() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models/compare-n1/gundamq-n1.bpk");
+    let policy = Policy::load(&path).unwrap();
+    assert_eq!((policy.card.network.channels, policy.card.network.vector), (5, 3));
+    assert!(!policy.card.observation.trail);
+    let s = common::worlds::scenario("kobuki.urdf", [2.0, 2.0, 0.0], "[goal]\nposition = [15.0, 12.0]\n");
+    let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
+    let (obs, _) = env.reset(0);
+    assert_eq!(obs.frame_len(), 5 * 16 * 16);
+    assert!(policy.act(obs) < ACTIONS);
 }
 
 #[test]

@@ -127,6 +127,7 @@ impl TrainConfig {
             mode,
             network: NetworkConfig {
                 variant,
+                channels: observation.channels(),
                 window: observation.window,
                 history: observation.history,
                 ..Default::default()
@@ -167,6 +168,7 @@ impl TrainConfig {
     pub fn validate(&self) -> Result<()> {
         let bad = |f: &str, r: &str| Err(Error::invalid(f, r));
         self.network.validate()?;
+        super::model::check_shapes(&self.observation, &self.network).map_err(|r| Error::invalid("network", r))?;
         if self.total_steps == 0 {
             return bad("--steps", "must be at least 1");
         }

@@ -4,7 +4,8 @@
 //! length `T` costs `T×` less memory than storing each observation.
 //!
 //! Frames are kept as `u8` in units of 1/240: the layers hold 0, 1 and the
-//! coarse layer's shares k/16 (4×4 blocks) or k/4 (2×2), all exact in
+//! coarse and trail layers' shares k/16 (4×4 blocks) or k/4 (2×2) and the
+//! trail's visits k/4, all exact in
 //! that unit; other block sizes are rounded to the nearest 1/240.
 //!
 //! A window that reaches back past its episode's first frame repeats that
@@ -114,6 +115,7 @@ mod tests {
             window: 2,
             history: 4,
             coarse: 4,
+            trail: false,
         };
         let n = Observation::new(cfg).frame_len();
         let mut ring = FrameRing::new(9, n);

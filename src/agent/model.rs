@@ -101,6 +101,26 @@ pub struct Policy {
     device: Device,
 }
 
+/// Whether a network reads the frames an observation config makes: the
+/// same window, history and layer count; the reason when it does not.
+pub fn check_shapes(obs: &ObservationConfig, net: &NetworkConfig) -> std::result::Result<(), String> {
+    if obs.window != net.window || obs.history != net.history {
+        return Err(format!(
+            "the observation's window/history ({}/{}) differ from the network's ({}/{})",
+            obs.window, obs.history, net.window, net.history
+        ));
+    }
+    if obs.channels() != net.channels {
+        return Err(format!(
+            "the observation has {} layers (trail {}) but the network reads {}",
+            obs.channels(),
+            obs.trail,
+            net.channels
+        ));
+    }
+    Ok(())
+}
+
 /// The evaluation ε of [`Policy::load`] and [`Policy::shipped`].
 pub const EVAL_EPSILON: f64 = 0.05;
 
@@ -134,12 +154,7 @@ impl Policy {
                 format!("format `{}` is not {MODEL_FORMAT}", card.format),
             ));
         }
-        if card.observation.window != card.network.window || card.observation.history != card.network.history {
-            return Err(Error::invalid(
-                &card_file,
-                "observation window/history differ from the network's",
-            ));
-        }
+        check_shapes(&card.observation, &card.network).map_err(|r| Error::invalid(&card_file, r))?;
         let device = super::compute_device();
         let net = card.network.init(&device)?;
         let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights))

@@ -403,14 +403,15 @@ pub fn batch_tensors(observations: &[&crate::env::Observation], device: &Device)
 }
 
 /// Input tensors from flat buffers of `[batch, length, window]` sequences
-/// (`frames` as `[B,T,CHANNELS,W,W]`, `vector` as `[B,T,VECTOR]`).
+/// (`frames` as `[B,T,C,W,W]`, C read off the length, `vector` as `[B,T,VECTOR]`).
 pub fn sequence_tensors(
     frames: Vec<f32>,
     vector: Vec<f32>,
     [b, t, w]: [usize; 3],
     device: &Device,
 ) -> (Tensor<5>, Tensor<3>) {
-    let (c, v) = (crate::env::CHANNELS, crate::env::VECTOR);
+    let v = crate::env::VECTOR;
+    let c = frames.len() / (b * t * w * w).max(1);
     (
         Tensor::<1>::from_data(TensorData::new(frames, [b * t * c * w * w]), device).reshape([b, t, c, w, w]),
         Tensor::<1>::from_data(TensorData::new(vector, [b * t * v]), device).reshape([b, t, v]),

@@ -45,6 +45,9 @@ pub struct TrainArgs {
     /// Act only over the moves the observation shows free (default true; false is the paper's unmasked agent).
     #[arg(long)]
     pub action_mask: Option<bool>,
+    /// Add the robot's trail (layers 5 and 6: the cells it entered this episode) to the observation (default false).
+    #[arg(long)]
+    pub trail: Option<bool>,
     /// Discount γ (default 0.99, the paper's).
     #[arg(long)]
     pub gamma: Option<f64>,
@@ -75,6 +78,10 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     }
     if let Some(b) = args.action_mask {
         cfg.action_mask = b;
+    }
+    if let Some(b) = args.trail {
+        cfg.observation.trail = b;
+        cfg.network.channels = cfg.observation.channels();
     }
     if let Some(g) = args.gamma {
         cfg.gamma = g;

@@ -4,6 +4,7 @@
 //! the smoothness term uses the body's measured acceleration.
 
 use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
+use super::trail::{fill_trail, Trail};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::control::heading::{action_heading, HeadingController};
 use crate::grid::Cell;
@@ -25,11 +26,15 @@ pub struct ContinuousEnv {
     obs: Observation,
     steps: usize,
     history: History,
+    trail: Trail,
 }
 
 impl ContinuousEnv {
     pub fn new(scenario: &Scenario, robot: &DiffDrive, obs: ObservationConfig, reward: RewardConfig) -> Result<Self> {
         let world = PhysicsWorld::new(scenario, robot, scenario.seed)?;
+        let raster = Rasterizer::new(scenario, robot.footprint_radius)?;
+        let g = raster.static_grid();
+        let trail = Trail::new(g.width(), g.height());
         Ok(ContinuousEnv {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -37,11 +42,12 @@ impl ContinuousEnv {
             controller: HeadingController::default(),
             max_steps: (scenario.timing.time_limit / scenario.timing.control_period).ceil() as usize,
             world,
-            raster: Rasterizer::new(scenario, robot.footprint_radius)?,
+            raster,
             window: Window::default(),
             obs: Observation::new(obs),
             steps: 0,
             history: History::default(),
+            trail,
         })
     }
 
@@ -87,6 +93,11 @@ impl ContinuousEnv {
         let grid = self.raster.static_grid();
         let (here, goal) = (self.cell_of([s.x, s.y]), self.cell_of(self.scenario.goal.position));
         let coarse = self.obs.coarse;
+        let trail = self.obs.channels > super::CHANNELS;
+        if trail {
+            self.trail.visit(here);
+        }
+        let visits = &self.trail;
         let heading = s.theta - s.omega * self.scenario.timing.dt / 2.0;
         let (sn, cs) = heading.sin_cos();
         let v = [
@@ -106,6 +117,9 @@ impl ContinuousEnv {
                 }
             }
             fill_coarse(frame, w, coarse, grid, here, goal);
+            if trail {
+                fill_trail(frame, w, coarse, visits, here);
+            }
         });
     }
 }
@@ -114,6 +128,7 @@ impl Env for ContinuousEnv {
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
         self.world = PhysicsWorld::new(&self.scenario, &self.robot, seed).expect("built once already");
         self.steps = 0;
+        self.trail.clear();
         let s = self.world.state();
         let d = self.distance(&s);
         self.history.reset(d);

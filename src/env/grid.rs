@@ -4,6 +4,7 @@
 //! collision and ends the episode.
 
 use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
+use super::trail::{fill_trail, Trail};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
 use crate::robot::DiffDrive;
@@ -26,6 +27,7 @@ pub struct GridEnv {
     tick: f64,
     steps: usize,
     history: History,
+    trail: Trail,
 }
 
 impl GridEnv {
@@ -41,6 +43,7 @@ impl GridEnv {
             .nearest_free(cell(scenario.goal.position))
             .ok_or_else(|| none("goal.position"))?;
         let tick = world.tick(robot.limits.max_linear_speed);
+        let trail = Trail::new(g.width(), g.height());
         Ok(GridEnv {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -54,6 +57,7 @@ impl GridEnv {
             tick,
             steps: 0,
             history: History::default(),
+            trail,
         })
     }
 
@@ -77,6 +81,11 @@ impl GridEnv {
         let world = &self.world;
         let coarse = self.obs.coarse;
         let res = self.scenario.resolution;
+        let trail = self.obs.channels > super::CHANNELS;
+        if trail {
+            self.trail.visit(here);
+        }
+        let visits = &self.trail;
         let to_goal = goal_vector(
             (goal.x as f64 - here.x as f64) * res,
             (goal.y as f64 - here.y as f64) * res,
@@ -102,6 +111,9 @@ impl GridEnv {
             let (gx, gy) = goal_in_window(goal.x as i64 - here.x as i64, goal.y as i64 - here.y as i64, w);
             frame[cell_index(w, 2, gx, gy)] = 1.0;
             fill_coarse(frame, w, coarse, &world.static_grid, here, goal);
+            if trail {
+                fill_trail(frame, w, coarse, visits, here);
+            }
         });
     }
 }
@@ -111,6 +123,7 @@ impl Env for GridEnv {
         self.world.reset(seed);
         self.here = self.start;
         self.steps = 0;
+        self.trail.clear();
         let d = manhattan(self.here, self.goal);
         self.history.reset(d);
         self.observe([0.0; 3]);

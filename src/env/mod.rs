@@ -11,11 +11,13 @@ pub mod continuous;
 pub mod grid;
 pub mod observation;
 pub mod reward;
+pub mod trail;
 
 pub use continuous::ContinuousEnv;
 pub use grid::GridEnv;
-pub use observation::{Observation, ObservationConfig, CHANNELS, VECTOR};
+pub use observation::{Observation, ObservationConfig, CHANNELS, CHANNELS_WITH_TRAIL, VECTOR};
 pub use reward::{RewardConfig, RewardTerms};
+pub use trail::Trail;
 
 use crate::episode::navigate::Mode;
 use crate::robot::DiffDrive;

@@ -1,5 +1,6 @@
 //! Observations (DESIGN.md): the last `history` egocentric frames of the
-//! rasterized world — `CHANNELS` layers of `window × window` cells — and a
+//! rasterized world — `CHANNELS` layers of `window × window` cells (7 with
+//! the trail) — and a
 //! per-frame vector of `VECTOR` numbers: the robot's measured velocity
 //! `(v_x, v_y, ω)` and the goal's direction and distance (see
 //! [`goal_vector`]). No planner output goes in.
@@ -12,12 +13,18 @@
 //! a 16-cell window sees 4 m, too little to find the way round a 1 m-cell
 //! wall or out of a maze's dead end; the coarse layers show 16 m at the
 //! same input size. They are static map and goal only — no search result.
+//! With `trail` on, layers 5 and 6 are the robot's own trail this episode
+//! at both scales ([`super::trail`]); it is off by default, because it
+//! did not help at our training budget (models/README.md).
 //!
 //! Storage is flat and reused: `frames[t][c][y][x]`, oldest frame first;
 //! pushing a frame shifts the history in place (no allocation per step).
 
-/// Static, moving, goal, coarse static, coarse goal.
+/// Static, moving, goal, coarse static, coarse goal: the default frame.
 pub const CHANNELS: usize = 5;
+
+/// The frame with the trail pair (trail, coarse trail) after them.
+pub const CHANNELS_WITH_TRAIL: usize = 7;
 
 /// Per-frame vector: v_x, v_y (m/s, world frame), ω (rad/s), then the
 /// goal's unit direction (world frame) and its distance over the coarse
@@ -43,13 +50,17 @@ pub fn frame_vector(velocity: [f32; 3], goal: [f32; 3]) -> [f32; VECTOR] {
     [velocity[0], velocity[1], velocity[2], goal[0], goal[1], goal[2]]
 }
 
-/// Window and history sizes; the paper's T = 10, a 16-cell window, and
-/// coarse layers of 4×4-cell blocks.
+/// Window and history sizes; the paper's T = 10, a 16-cell window,
+/// coarse layers of 4×4-cell blocks, and the trail layers.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct ObservationConfig {
     pub window: usize,
     pub history: usize,
     pub coarse: usize,
+    /// Layers 5 and 6, the robot's trail ([`super::trail`]); off by
+    /// default, and cards written before it existed read as `false`.
+    #[serde(default)]
+    pub trail: bool,
 }
 
 impl Default for ObservationConfig {
@@ -58,6 +69,18 @@ impl Default for ObservationConfig {
             window: 16,
             history: 10,
             coarse: 4,
+            trail: false,
+        }
+    }
+}
+
+impl ObservationConfig {
+    /// Layers per frame.
+    pub fn channels(&self) -> usize {
+        if self.trail {
+            CHANNELS_WITH_TRAIL
+        } else {
+            CHANNELS
         }
     }
 }
@@ -68,7 +91,9 @@ pub struct Observation {
     pub window: usize,
     pub history: usize,
     pub coarse: usize,
-    /// `history × CHANNELS × window × window`, oldest first, row 0 at the bottom.
+    /// Layers per frame ([`ObservationConfig::channels`]).
+    pub channels: usize,
+    /// `history × channels × window × window`, oldest first, row 0 at the bottom.
     pub frames: Vec<f32>,
     /// `history × VECTOR`: each frame's [`frame_vector`].
     pub vector: Vec<f32>,
@@ -80,13 +105,10 @@ impl Observation {
             window: cfg.window,
             history: cfg.history,
             coarse: cfg.coarse.max(1),
-            frames: vec![0.0; cfg.history * Self::frame_len_of(cfg.window)],
+            channels: cfg.channels(),
+            frames: vec![0.0; cfg.history * cfg.channels() * cfg.window * cfg.window],
             vector: vec![0.0; cfg.history * VECTOR],
         }
-    }
-
-    fn frame_len_of(window: usize) -> usize {
-        CHANNELS * window * window
     }
 
     /// Half the coarse window's side in metres at cell size `resolution`:
@@ -97,7 +119,7 @@ impl Observation {
 
     /// Floats per frame.
     pub fn frame_len(&self) -> usize {
-        Self::frame_len_of(self.window)
+        self.channels * self.window * self.window
     }
 
     /// Frame `t` (0 = oldest).
@@ -228,6 +250,7 @@ mod tests {
             window: 2,
             history: 3,
             coarse: 4,
+            trail: false,
         });
         for k in 0..4 {
             o.push(frame_vector([k as f32, 0.0, 0.0], [0.0, 1.0, 0.5]), |f| f[0] = k as f32);
