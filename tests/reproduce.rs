@@ -55,12 +55,12 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
     numeric(&t1, 2..11, "table1");
 
     let t2 = csv(&out.join("table2.csv"));
-    for v in ["full", "a1", "a2", "a3"] {
+    for v in ["full", "a1", "a2", "a3", "dqn", "d3qn"] {
         for mode in ["grid", "continuous"] {
             assert!(t2.iter().any(|r| r[0] == v && r[1] == mode), "table2 lacks {v} {mode}");
         }
     }
-    assert_eq!(t2.len(), 1 + 8);
+    assert_eq!(t2.len(), 1 + 12);
     numeric(&t2, 2..8, "table2");
 
     let t3 = csv(&out.join("table3.csv"));

@@ -3,9 +3,9 @@
 //!
 //! - Table I: the four static maps, GundamQ vs A*, Dijkstra, BFS, RRT, RRT*
 //!   (RRT-family over 5 seeds as in the paper, and over more beside).
-//! - Table II: the ablations A1–A3 against the full network, all trained by
-//!   `gundamq train` with the same budget (`models/ablation/`, trained here
-//!   when missing).
+//! - Table II: the ablations A1–A3 against the full network, and the DQN
+//!   and D3QN + PER baselines, all trained by `gundamq train` with the same
+//!   budget and protocol (`models/ablation/`, trained here when missing).
 //! - Table III: the dynamic protocol at 15 % density, GundamQ vs A*
 //!   (replanning), RRT, Adaptive A* and D* Lite.
 //! - Table IV: success vs density 5 / 15 / 25 / 35 % in the dynamic protocol.
@@ -28,6 +28,17 @@ use crate::{Error, Result};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// Table II's rows: the full network, its three ablations, and the two
+/// baselines of the same code.
+const TABLE2_VARIANTS: [Variant; 6] = [
+    Variant::Full,
+    Variant::A1,
+    Variant::A2,
+    Variant::A3,
+    Variant::Dqn,
+    Variant::D3qn,
+];
 use std::time::Instant;
 
 /// What to run.
@@ -145,7 +156,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         Policy::shipped()?
     });
     let mut variants = Vec::new();
-    for v in [Variant::Full, Variant::A1, Variant::A2, Variant::A3] {
+    for v in TABLE2_VARIANTS {
         let path = cfg.models.join("ablation").join(format!("gundamq-{}.bpk", v.name()));
         let path = if path.exists() {
             path
@@ -300,7 +311,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         size: 20,
     };
     let mut md2 = String::from(
-        "## Table II — ablations (the four maps and held-out random 15 % maps)\n\n\
+        "## Table II — ablations and baselines (the four maps and held-out random 15 % maps)\n\n\
          | variant | mode | episodes | steps | (paper) | time ms | (paper) | success % | paper-SR % | SR % (paper) |\n\
          |---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
     );
@@ -363,7 +374,17 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     }
     let cards: Vec<String> = variants
         .iter()
-        .map(|(v, p)| format!("{} ({} steps, {:.0} s)", v.name(), p.card.steps, p.card.wall_s))
+        .map(|(v, p)| {
+            let chosen = p.card.selected.as_ref().map_or(String::from("last snapshot"), |s| {
+                format!("snapshot of step {} (validation {} %)", s.step, pct(s.success_rate))
+            });
+            format!(
+                "{} ({} steps, {:.0} s, {chosen})",
+                v.name(),
+                p.card.steps,
+                p.card.wall_s
+            )
+        })
         .collect();
     let _ = write!(
         md2,
