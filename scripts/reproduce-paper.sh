@@ -13,4 +13,5 @@ commit="$(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
 # Dirty means the sources or models differ from the commit; the report
 # being regenerated does not count.
 if [ -n "$(git status --porcelain -- . ':!report' 2>/dev/null)" ]; then commit="$commit+dirty"; fi
-exec ./target/release/gundamq reproduce "$@" --commit "$commit" --out report
+# cargo built into CARGO_TARGET_DIR when it is set (as .ci/run sets it).
+exec "${CARGO_TARGET_DIR:-target}/release/gundamq" reproduce "$@" --commit "$commit" --out report
