@@ -80,9 +80,17 @@ fn legend(out: &mut String, series: &[Series]) {
         let y = TOP + 10.0 + 18.0 * i as f64;
         let x = W - RIGHT + 14.0;
         let dash = if s.dashed { r#" stroke-dasharray="6 4""# } else { "" };
+        // A long name would run past the picture's edge in wide fonts
+        // (DejaVu Sans, the PNGs'): squeeze it into the room there is.
+        let room = RIGHT - 44.0 - 6.0;
+        let fit = if s.name.chars().count() as f64 * 7.0 > room {
+            format!(r#" textLength="{room}" lengthAdjust="spacingAndGlyphs""#)
+        } else {
+            String::new()
+        };
         let _ = writeln!(
             out,
-            r#"<line x1="{x}" y1="{y}" x2="{}" y2="{y}" stroke="{}" stroke-width="6"{dash}/><text x="{}" y="{}" font-size="12">{}</text>"#,
+            r#"<line x1="{x}" y1="{y}" x2="{}" y2="{y}" stroke="{}" stroke-width="6"{dash}/><text x="{}" y="{}" font-size="12"{fit}>{}</text>"#,
             x + 24.0,
             s.colour,
             x + 30.0,
@@ -209,5 +217,33 @@ mod tests {
         );
         let line = line_chart("t", "x", "y", [0.0, 1.0], 1.0, &[s]);
         assert!(line.contains("<polyline points=\"60.0,360.0 590.0,40.0\""), "{line}");
+    }
+
+    #[test]
+    fn long_legend_names_are_fitted_inside_the_picture() {
+        let series = |name| Series {
+            name,
+            colour: "red",
+            dashed: false,
+            values: vec![Some(0.5)],
+            points: vec![],
+        };
+        let svg = bar_chart(
+            "t",
+            "y",
+            1.0,
+            &["x"],
+            &[series("gundamq grid"), series("gundamq continuous")],
+        );
+        let texts: Vec<&str> = svg.lines().filter(|l| l.contains("stroke-width=\"6\"")).collect();
+        assert!(!texts[0].contains("textLength"), "{}", texts[0]);
+        // The text starts at W − RIGHT + 44 and is squeezed to end 6 px inside the edge.
+        let start = W - RIGHT + 44.0;
+        assert!(texts[1].contains(&format!(r#"x="{start}""#)), "{}", texts[1]);
+        assert!(
+            texts[1].contains(&format!(r#"textLength="{}""#, W - 6.0 - start)),
+            "{}",
+            texts[1]
+        );
     }
 }
