@@ -186,23 +186,9 @@ pub fn cell_index(window: usize, c: usize, x: usize, y: usize) -> usize {
 /// its projection onto the border.
 pub fn fill_coarse(frame: &mut [f32], window: usize, coarse: usize, grid: &OccupancyGrid, here: Cell, goal: Cell) {
     let c = coarse as i64;
-    let half = (window / 2) as i64;
-    // Block (half, half) holds the robot's cell near its centre.
-    let x0 = here.x as i64 - half * c - c / 2;
-    let y0 = here.y as i64 - half * c - c / 2;
-    let share = 1.0 / (c * c) as f32;
-    for j in 0..window {
-        for i in 0..window {
-            let (bx, by) = (x0 + i as i64 * c, y0 + j as i64 * c);
-            let mut blocked = 0usize;
-            for y in by..by + c {
-                for x in bx..bx + c {
-                    blocked += grid.checked_cell(x, y).is_none_or(|cell| grid.is_blocked(cell)) as usize;
-                }
-            }
-            frame[cell_index(window, 3, i, j)] = blocked as f32 * share;
-        }
-    }
+    fill_block_shares(frame, window, coarse, here, 3, |x, y| {
+        grid.checked_cell(x, y).is_none_or(|cell| grid.is_blocked(cell))
+    });
     let block = |d: i64| (d + c / 2).div_euclid(c);
     let (gx, gy) = goal_in_window(
         block(goal.x as i64 - here.x as i64),
@@ -210,6 +196,37 @@ pub fn fill_coarse(frame: &mut [f32], window: usize, coarse: usize, grid: &Occup
         window,
     );
     frame[cell_index(window, 4, gx, gy)] = 1.0;
+}
+
+/// Writes layer `layer` of a frame centred on cell `here`: window cell
+/// `(i, j)` gets the share of the `coarse × coarse` block of grid cells it
+/// covers for which `hit(x, y)` holds. Block `(window/2, window/2)` holds
+/// the robot's cell near its centre.
+pub fn fill_block_shares(
+    frame: &mut [f32],
+    window: usize,
+    coarse: usize,
+    here: Cell,
+    layer: usize,
+    hit: impl Fn(i64, i64) -> bool,
+) {
+    let c = coarse as i64;
+    let half = (window / 2) as i64;
+    let x0 = here.x as i64 - half * c - c / 2;
+    let y0 = here.y as i64 - half * c - c / 2;
+    let share = 1.0 / (c * c) as f32;
+    for j in 0..window {
+        for i in 0..window {
+            let (bx, by) = (x0 + i as i64 * c, y0 + j as i64 * c);
+            let mut n = 0usize;
+            for y in by..by + c {
+                for x in bx..bx + c {
+                    n += hit(x, y) as usize;
+                }
+            }
+            frame[cell_index(window, layer, i, j)] = n as f32 * share;
+        }
+    }
 }
 
 /// The moves of `MOVES_8` (action order) that the newest frame of `obs`

@@ -68,7 +68,7 @@ impl Trail {
 /// the window and coarse-block geometry of the other layers
 /// ([`super::observation::fill_coarse`]).
 pub fn fill_trail(frame: &mut [f32], window: usize, coarse: usize, trail: &Trail, here: Cell) {
-    use super::observation::cell_index;
+    use super::observation::{cell_index, fill_block_shares};
     let half = (window / 2) as i64;
     let cap = TRAIL_CAP as f32;
     for j in 0..window {
@@ -77,22 +77,7 @@ pub fn fill_trail(frame: &mut [f32], window: usize, coarse: usize, trail: &Trail
             frame[cell_index(window, 5, i, j)] = trail.visits(x, y).min(TRAIL_CAP) as f32 / cap;
         }
     }
-    let c = coarse as i64;
-    let x0 = here.x as i64 - half * c - c / 2;
-    let y0 = here.y as i64 - half * c - c / 2;
-    let share = 1.0 / (c * c) as f32;
-    for j in 0..window {
-        for i in 0..window {
-            let (bx, by) = (x0 + i as i64 * c, y0 + j as i64 * c);
-            let mut entered = 0usize;
-            for y in by..by + c {
-                for x in bx..bx + c {
-                    entered += (trail.visits(x, y) > 0) as usize;
-                }
-            }
-            frame[cell_index(window, 6, i, j)] = entered as f32 * share;
-        }
-    }
+    fill_block_shares(frame, window, coarse, here, 6, |x, y| trail.visits(x, y) > 0);
 }
 
 #[cfg(test)]

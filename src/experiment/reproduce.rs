@@ -28,17 +28,6 @@ use crate::{Error, Result};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-
-/// Table II's rows: the full network, its three ablations, and the two
-/// baselines of the same code.
-const TABLE2_VARIANTS: [Variant; 6] = [
-    Variant::Full,
-    Variant::A1,
-    Variant::A2,
-    Variant::A3,
-    Variant::Dqn,
-    Variant::D3qn,
-];
 use std::time::Instant;
 
 /// What to run.
@@ -156,7 +145,8 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         Policy::shipped()?
     });
     let mut variants = Vec::new();
-    for v in TABLE2_VARIANTS {
+    // Table II's rows: the full network, its three ablations, the two baselines.
+    for v in Variant::ALL {
         let path = cfg.models.join("ablation").join(format!("gundamq-{}.bpk", v.name()));
         let path = if path.exists() {
             path
