@@ -22,7 +22,7 @@
 use super::curriculum::Curriculum;
 use super::explore::{argmax, masked, select_action, Epsilon, Temperature};
 use super::frames::FrameRing;
-use super::model::{save_model, ModelCard, Policy, Selection, MODEL_FORMAT};
+use super::model::{save_card, save_model, ModelCard, Policy, Selection, MODEL_FORMAT};
 use super::network::{sequence_tensors, GundamQNet, NetworkConfig, Variant};
 use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
 use crate::env::observation::{free_moves, free_moves_in};
@@ -532,13 +532,13 @@ pub fn train(
     let final_net = net.valid();
     if cfg.validation.every > 0 {
         validate_snapshot(cfg, &final_net, &mut state, files, command, &robot)?;
-        // The model file holds the best snapshot; its card gets the run's totals.
-        let best = Policy::load(&files.model)?;
+        // The model file holds the best snapshot's weights already; only
+        // its card changes, to the run's totals.
         let card = ModelCard {
             selected: state.best.clone(),
             ..model_card(cfg, &state, command)
         };
-        save_model(&best.net, &card, &files.model)?;
+        save_card(&card, &files.model)?;
         return Ok(TrainSummary { state, card });
     }
     let card = model_card(cfg, &state, command);

@@ -82,9 +82,13 @@ pub fn save_model(net: &GundamQNet, card: &ModelCard, path: &Path) -> Result<()>
         .into_bytes()
         .map_err(|e| Error::invalid(path.display().to_string(), format!("cannot encode the network: {e}")))?;
     write_file_atomic(path, &bytes)?;
+    save_card(card, path)
+}
+
+/// Writes only the card `NAME.json` of the model `path` (atomically).
+pub fn save_card(card: &ModelCard, path: &Path) -> Result<()> {
     let json = serde_json::to_string_pretty(card).expect("a card serializes");
-    write_file_atomic(&card_path(path), json.as_bytes())?;
-    Ok(())
+    write_file_atomic(&card_path(path), json.as_bytes())
 }
 
 /// A network with its card, acting greedily.

@@ -26,7 +26,8 @@ pub struct ContinuousEnv {
     obs: Observation,
     steps: usize,
     history: History,
-    trail: Trail,
+    /// The robot's trail, kept only when the observation has its layers.
+    trail: Option<Trail>,
 }
 
 impl ContinuousEnv {
@@ -34,7 +35,7 @@ impl ContinuousEnv {
         let world = PhysicsWorld::new(scenario, robot, scenario.seed)?;
         let raster = Rasterizer::new(scenario, robot.footprint_radius)?;
         let g = raster.static_grid();
-        let trail = Trail::new(g.width(), g.height());
+        let trail = obs.trail.then(|| Trail::new(g.width(), g.height()));
         Ok(ContinuousEnv {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -93,11 +94,10 @@ impl ContinuousEnv {
         let grid = self.raster.static_grid();
         let (here, goal) = (self.cell_of([s.x, s.y]), self.cell_of(self.scenario.goal.position));
         let coarse = self.obs.coarse;
-        let trail = self.obs.channels > super::CHANNELS;
-        if trail {
-            self.trail.visit(here);
+        if let Some(t) = &mut self.trail {
+            t.visit(here);
         }
-        let visits = &self.trail;
+        let trail = self.trail.as_ref();
         let heading = s.theta - s.omega * self.scenario.timing.dt / 2.0;
         let (sn, cs) = heading.sin_cos();
         let v = [
@@ -117,8 +117,8 @@ impl ContinuousEnv {
                 }
             }
             fill_coarse(frame, w, coarse, grid, here, goal);
-            if trail {
-                fill_trail(frame, w, coarse, visits, here);
+            if let Some(t) = trail {
+                fill_trail(frame, w, coarse, t, here);
             }
         });
     }
@@ -128,7 +128,9 @@ impl Env for ContinuousEnv {
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
         self.world = PhysicsWorld::new(&self.scenario, &self.robot, seed).expect("built once already");
         self.steps = 0;
-        self.trail.clear();
+        if let Some(t) = &mut self.trail {
+            t.clear();
+        }
         let s = self.world.state();
         let d = self.distance(&s);
         self.history.reset(d);

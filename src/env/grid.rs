@@ -27,7 +27,8 @@ pub struct GridEnv {
     tick: f64,
     steps: usize,
     history: History,
-    trail: Trail,
+    /// The robot's trail, kept only when the observation has its layers.
+    trail: Option<Trail>,
 }
 
 impl GridEnv {
@@ -43,7 +44,7 @@ impl GridEnv {
             .nearest_free(cell(scenario.goal.position))
             .ok_or_else(|| none("goal.position"))?;
         let tick = world.tick(robot.limits.max_linear_speed);
-        let trail = Trail::new(g.width(), g.height());
+        let trail = obs.trail.then(|| Trail::new(g.width(), g.height()));
         Ok(GridEnv {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -81,11 +82,10 @@ impl GridEnv {
         let world = &self.world;
         let coarse = self.obs.coarse;
         let res = self.scenario.resolution;
-        let trail = self.obs.channels > super::CHANNELS;
-        if trail {
-            self.trail.visit(here);
+        if let Some(t) = &mut self.trail {
+            t.visit(here);
         }
-        let visits = &self.trail;
+        let trail = self.trail.as_ref();
         let to_goal = goal_vector(
             (goal.x as f64 - here.x as f64) * res,
             (goal.y as f64 - here.y as f64) * res,
@@ -111,8 +111,8 @@ impl GridEnv {
             let (gx, gy) = goal_in_window(goal.x as i64 - here.x as i64, goal.y as i64 - here.y as i64, w);
             frame[cell_index(w, 2, gx, gy)] = 1.0;
             fill_coarse(frame, w, coarse, &world.static_grid, here, goal);
-            if trail {
-                fill_trail(frame, w, coarse, visits, here);
+            if let Some(t) = trail {
+                fill_trail(frame, w, coarse, t, here);
             }
         });
     }
@@ -123,7 +123,9 @@ impl Env for GridEnv {
         self.world.reset(seed);
         self.here = self.start;
         self.steps = 0;
-        self.trail.clear();
+        if let Some(t) = &mut self.trail {
+            t.clear();
+        }
         let d = manhattan(self.here, self.goal);
         self.history.reset(d);
         self.observe([0.0; 3]);
