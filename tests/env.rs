@@ -281,3 +281,50 @@ fn continuous_trail_counts_entries_not_control_periods() {
         .collect();
     assert_eq!(row, want, "each cell crossed entered once, {moved} cells driven");
 }
+
+/// A grid-trained policy's move in continuous mode: each action ends with
+/// the robot inside the neighbouring cell in that direction, near its
+/// centre, having taken about the time the cruise speed needs for the
+/// distance (rest to rest), and a reversal stops on the previous target first.
+#[test]
+fn cell_moves_drive_the_grid_move_on_the_physics_robot() {
+    use gundamq::env::ActionMeaning;
+    use gundamq::grid::MOVES_8;
+    let mut s = common::worlds::scenario("kobuki.urdf", [2.125, 2.125, 0.0], "");
+    s.resolution = 0.25;
+    s.timing.time_limit = 200.0;
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let mut env = ContinuousEnv::new(&s, &r, ObservationConfig::default(), RewardConfig::default()).unwrap();
+    env.actions = ActionMeaning::CellMove;
+    env.reset(0);
+    // E ×6, NE ×3, N ×4, S ×2 (a reversal), W ×3, SE.
+    let plan = [0, 0, 0, 0, 0, 0, 1, 1, 1, 2, 2, 2, 2, 6, 6, 4, 4, 4, 7];
+    let mut cell = env.decision_cell();
+    assert_eq!((cell.x, cell.y), (8, 8));
+    let mut periods = 0;
+    for &a in &plan {
+        let (_, info) = env.step(a);
+        assert!(!info.collision && !info.terminated && !info.truncated, "{info:?}");
+        let m = MOVES_8[a];
+        let expected = ((cell.x as i64 + m.dx as i64) as usize, (cell.y as i64 + m.dy as i64) as usize);
+        cell = env.decision_cell();
+        assert_eq!((cell.x, cell.y), expected, "action {a}");
+        let p = env.world().state();
+        let centre = ((cell.x as f64 + 0.5) * 0.25, (cell.y as f64 + 0.5) * 0.25);
+        assert!(
+            (p.x - centre.0).hypot(p.y - centre.1) <= env.cell_step.decision_distance(&r) + 0.02,
+            "{p:?} far from {centre:?}"
+        );
+        assert_eq!(info.steps, periods + env.periods().len());
+        periods = info.steps;
+    }
+    // 6 + 4 + 2 + 3 straight cells of 0.25 m and 3 + 1 diagonal ones at
+    // the cruise speed (the Kobuki's 0.7 m/s): 5.2 m in 7.4 s. The stops
+    // and turns on the spot before the 90°, 135° and 180° turns, and the
+    // first start, add 1–3 s each.
+    let v = env.cell_step.speed(&r);
+    assert_eq!(v, 0.7);
+    let driven = (15.0 * 0.25 + 4.0 * 0.25 * 2f64.sqrt()) / v;
+    let t = periods as f64 * s.timing.control_period;
+    assert!(t > driven && t < driven + 10.0, "{t} s for {driven} s of driving");
+}

@@ -258,3 +258,44 @@ fn incremental_decisions_equal_full_window_decisions() {
         }
     }
 }
+
+/// The loop escape changes the choice only through the penalty: a penalty
+/// on the greedy move makes the policy take its second-best free move, and
+/// none leaves the greedy move.
+#[test]
+fn a_penalty_on_the_greedy_move_turns_the_policy_to_its_next_best() {
+    let mut policy = Policy::shipped().unwrap();
+    policy.epsilon = 0.0;
+    let s = common::worlds::scenario("kobuki.urdf", [2.0, 2.0, 0.0], "[goal]\nposition = [15.0, 12.0]\n");
+    let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
+    let obs = env.reset(0).0.clone();
+    let free = free_moves(&obs);
+    let q = policy.q_values(&obs);
+    let mut order: Vec<usize> = (0..ACTIONS).filter(|&a| free[a]).collect();
+    order.sort_by(|&a, &b| q[b].total_cmp(&q[a]));
+    let mut memory = gundamq::agent::model::Memory::default();
+    assert_eq!(policy.act_incremental_with(&mut memory, &obs, &[0.0; ACTIONS]), order[0]);
+    let mut penalty = [0.0; ACTIONS];
+    penalty[order[0]] = q[order[0]] - q[order[1]] + 1.0;
+    memory.clear();
+    assert_eq!(policy.act_incremental_with(&mut memory, &obs, &penalty), order[1]);
+}
+
+/// The shipped model with its defaults (evaluation ε 0.05, loop escape on)
+/// drives the paper's spiral map to the goal in both modes without a
+/// collision; in continuous mode each of its moves is a cell move.
+#[test]
+fn the_shipped_model_solves_the_spiral_in_both_modes() {
+    let policy = Policy::shipped().unwrap();
+    assert_eq!(policy.revisit_penalty, gundamq::agent::model::REVISIT_PENALTY);
+    let s = gundamq::experiment::suite::ScenarioSpec::parse("spiral").unwrap().scenario(0).unwrap();
+    let r = gundamq::experiment::suite::load_robot(&s).unwrap();
+    for mode in [Mode::Grid, Mode::Continuous] {
+        let e = run_learned(&s, &r, &policy, mode, 0).unwrap();
+        assert!(e.success && e.collisions == 0, "{mode:?}: {e:?}");
+    }
+    let mut alone = policy.clone();
+    alone.revisit_penalty = 0.0;
+    let e = run_learned(&s, &r, &alone, Mode::Grid, 0).unwrap();
+    assert!(!e.success, "without the loop escape the shipped network times out on the spiral at seed 0");
+}

@@ -45,6 +45,10 @@ pub struct CompareArgs {
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
+    /// GundamQ's loop escape: Q-value subtracted per earlier entry into the cell a move leads to
+    /// (and per mean entry into its 1 m block); 0 = the network alone.
+    #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
+    pub revisit_penalty: f32,
     /// Print exactly one JSON object with the summary rows.
     #[arg(long)]
     pub json: bool,
@@ -72,6 +76,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         cfg.policy = Some(std::sync::Arc::new(super::load_policy(
             args.model.as_deref(),
             args.epsilon,
+            args.revisit_penalty,
         )?));
     }
     cfg.nav.replanning = !args.no_replan;

@@ -34,6 +34,10 @@ pub struct EvalArgs {
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
+    /// GundamQ's loop escape: Q-value subtracted per earlier entry into the cell a move leads to
+    /// (and per mean entry into its 1 m block); 0 = the network alone.
+    #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
+    pub revisit_penalty: f32,
     /// Print exactly one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -59,7 +63,7 @@ fn parse_seeds(s: &str) -> anyhow::Result<(u64, u64)> {
 }
 
 pub fn run(args: EvalArgs) -> anyhow::Result<()> {
-    let policy = super::load_policy(args.model.as_deref(), args.epsilon)?;
+    let policy = super::load_policy(args.model.as_deref(), args.epsilon, args.revisit_penalty)?;
     let (first, count) = parse_seeds(&args.seeds)?;
     let mut specs: Vec<ScenarioSpec> = args
         .scenarios

@@ -56,14 +56,22 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 }
 
 /// The model `--model` names, or the shipped default compiled into the binary.
-pub fn load_policy(model: Option<&std::path::Path>, epsilon: f64) -> anyhow::Result<gundamq::agent::model::Policy> {
+pub fn load_policy(
+    model: Option<&std::path::Path>,
+    epsilon: f64,
+    revisit_penalty: f32,
+) -> anyhow::Result<gundamq::agent::model::Policy> {
     if !(0.0..=1.0).contains(&epsilon) {
         anyhow::bail!("--epsilon must be in [0, 1], got {epsilon}");
+    }
+    if !(revisit_penalty >= 0.0 && revisit_penalty.is_finite()) {
+        anyhow::bail!("--revisit-penalty must be a finite number ≥ 0, got {revisit_penalty}");
     }
     let mut policy = match model {
         Some(path) => gundamq::agent::model::Policy::load(path)?,
         None => gundamq::agent::model::Policy::shipped()?,
     };
     policy.epsilon = epsilon;
+    policy.revisit_penalty = revisit_penalty;
     Ok(policy)
 }

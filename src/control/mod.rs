@@ -1,5 +1,6 @@
 //! Controllers: what turns the robot's measured state into wheel commands.
 
+pub mod cell_step;
 mod goal_seek;
 pub mod heading;
 pub mod pure_pursuit;

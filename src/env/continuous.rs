@@ -1,23 +1,51 @@
 //! The environment in continuous mode, over [`PhysicsWorld`]: each action
 //! is a heading the [`HeadingController`] steers toward for one control
-//! period; observations are windows of the physics world's rasterization;
-//! the smoothness term uses the body's measured acceleration.
+//! period (DESIGN.md), or, for a policy trained in grid mode, the grid's
+//! move driven by the [`CellStep`] controller ([`ActionMeaning`]);
+//! observations are windows of the physics world's rasterization; the
+//! smoothness term uses the body's measured acceleration, per control
+//! period.
 
 use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
 use super::trail::{fill_trail, Trail};
-use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
+use super::{Env, History, Observation, ObservationConfig, RewardConfig, RewardTerms, StepInfo, Transition};
+use crate::control::cell_step::CellStep;
 use crate::control::heading::{action_heading, HeadingController};
-use crate::grid::Cell;
-use crate::robot::DiffDrive;
+use crate::grid::{Cell, MOVES_8};
+use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::Scenario;
 use crate::sim::{PhysicsWorld, Rasterizer, RobotState, Window};
 use crate::Result;
+
+/// What one action of continuous mode does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ActionMeaning {
+    /// DESIGN.md's: steer toward the action's heading for one control period.
+    #[default]
+    Heading,
+    /// The grid's move: drive to the centre of the neighbouring cell in the
+    /// action's direction, over several control periods. The next decision
+    /// falls due where the robot must start braking to stop on that centre;
+    /// it starts from that target cell and observes around it (the robot is
+    /// arriving there). Before a turn of 90° or more the robot first stops
+    /// on the previous target. Why: a grid-trained policy means "one cell"
+    /// by an action; held for one period, a heading moves the robot a third
+    /// of a cell and arcs across the corners the grid move (and its mask)
+    /// ruled out: 68 of 100 held-out episodes ended in a collision.
+    CellMove,
+}
+
+/// Control periods one cell move may take at most (it ends early on
+/// arrival, a collision, the goal or the time limit).
+pub const MAX_PERIODS_PER_MOVE: usize = 40;
 
 pub struct ContinuousEnv {
     pub scenario: Scenario,
     pub robot: DiffDrive,
     pub reward: RewardConfig,
     pub controller: HeadingController,
+    pub actions: ActionMeaning,
+    pub cell_step: CellStep,
     /// Truncate after this many steps (default: the time limit in control periods).
     pub max_steps: usize,
     world: PhysicsWorld,
@@ -28,6 +56,15 @@ pub struct ContinuousEnv {
     history: History,
     /// The robot's trail, kept only when the observation has its layers.
     trail: Option<Trail>,
+    /// The last cell move's action and target point.
+    previous: Option<(usize, [f64; 2])>,
+    /// The last cell move's target cell, where the robot is about to
+    /// arrive: the next move starts from it and the observation is centred
+    /// on it. `None` before the first move, or when the robot ended a move
+    /// away from its target.
+    committed: Option<Cell>,
+    /// The state after each control period of the last step.
+    periods: Vec<RobotState>,
 }
 
 impl ContinuousEnv {
@@ -41,6 +78,8 @@ impl ContinuousEnv {
             robot: robot.clone(),
             reward,
             controller: HeadingController::default(),
+            actions: ActionMeaning::default(),
+            cell_step: CellStep::default(),
             max_steps: (scenario.timing.time_limit / scenario.timing.control_period).ceil() as usize,
             world,
             raster,
@@ -49,11 +88,39 @@ impl ContinuousEnv {
             steps: 0,
             history: History::default(),
             trail,
+            previous: None,
+            committed: None,
+            periods: Vec::with_capacity(2 * MAX_PERIODS_PER_MOVE),
         })
     }
 
     pub fn world(&self) -> &PhysicsWorld {
         &self.world
+    }
+
+    /// The robot's state after each control period of the last step (one
+    /// for [`ActionMeaning::Heading`], several for a cell move).
+    pub fn periods(&self) -> &[RobotState] {
+        &self.periods
+    }
+
+    /// The static C-space grid's cell holding the robot.
+    pub fn cell(&self) -> Cell {
+        let s = self.world.state();
+        self.cell_of([s.x, s.y])
+    }
+
+    /// The cell the next decision starts from and observes around: the
+    /// last cell move's target while the robot is arriving there, else the
+    /// robot's own cell.
+    pub fn decision_cell(&self) -> Cell {
+        self.committed.unwrap_or_else(|| self.cell())
+    }
+
+    /// The static C-space grid's width and height, cells.
+    pub fn grid_size(&self) -> (usize, usize) {
+        let g = self.raster.static_grid();
+        (g.width(), g.height())
     }
 
     /// The static C-space grid's cell holding `p` (clamped to the grid).
@@ -88,11 +155,13 @@ impl ContinuousEnv {
 
     fn observe(&mut self) {
         let s = self.world.state();
-        self.raster.window(&self.world, self.obs.window, &mut self.window);
+        let here = self.decision_cell();
+        let centre = (here.x as i64, here.y as i64);
+        self.raster.window_around(&self.world, centre, self.obs.window, &mut self.window);
         let w = self.obs.window;
         let win = &self.window;
         let grid = self.raster.static_grid();
-        let (here, goal) = (self.cell_of([s.x, s.y]), self.cell_of(self.scenario.goal.position));
+        let goal = self.cell_of(self.scenario.goal.position);
         let coarse = self.obs.coarse;
         if let Some(t) = &mut self.trail {
             t.visit(here);
@@ -128,6 +197,9 @@ impl Env for ContinuousEnv {
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
         self.world = PhysicsWorld::new(&self.scenario, &self.robot, seed).expect("built once already");
         self.steps = 0;
+        self.previous = None;
+        self.committed = None;
+        self.periods.clear();
         if let Some(t) = &mut self.trail {
             t.clear();
         }
@@ -149,18 +221,32 @@ impl Env for ContinuousEnv {
     }
 
     fn step(&mut self, action: usize) -> (&Observation, StepInfo) {
-        let before = self.world.state();
-        let cmd = self
-            .controller
-            .command(before.theta, action_heading(action), &self.robot);
+        self.periods.clear();
+        let info = match self.actions {
+            ActionMeaning::Heading => {
+                let theta = self.world.state().theta;
+                let cmd = self.controller.command(theta, action_heading(action), &self.robot);
+                self.period(cmd)
+            }
+            ActionMeaning::CellMove => self.cell_move(action % MOVES_8.len()),
+        };
+        self.observe();
+        (&self.obs, info)
+    }
+}
+
+impl ContinuousEnv {
+    /// Holds `cmd` for one control period and rewards it.
+    fn period(&mut self, cmd: WheelSpeeds) -> StepInfo {
         self.world.set_wheel_speeds(cmd);
         let s = self.world.control_step();
+        self.periods.push(s);
         self.steps += 1;
         let g = self.scenario.goal;
         let collision = s.collision;
         let reached = !collision && (s.x - g.position[0]).hypot(s.y - g.position[1]) <= g.tolerance;
         let d = self.distance(&s);
-        let info = self.history.finish(
+        self.history.finish(
             &self.reward,
             Transition {
                 distance: d,
@@ -172,8 +258,66 @@ impl Env for ContinuousEnv {
                 time_limit: self.scenario.timing.time_limit,
                 max_steps: self.max_steps,
             },
-        );
-        self.observe();
-        (&self.obs, info)
+        )
     }
+
+    /// [`ActionMeaning::CellMove`]: the periods of one move, their rewards
+    /// summed; the last period's info otherwise.
+    fn cell_move(&mut self, action: usize) -> StepInfo {
+        let mut total = StepInfo::default();
+        let step = self.cell_step;
+        if let Some((before, target)) = self.previous {
+            let turn = (action + 8 - before) % 8;
+            if turn.min(8 - turn) >= 2 {
+                for _ in 0..MAX_PERIODS_PER_MOVE {
+                    let s = self.world.state();
+                    if (s.x - target[0]).hypot(s.y - target[1]) < 0.03 && s.v.abs() < 0.05 {
+                        break;
+                    }
+                    let cmd = step.command(&s, target, true, &self.robot);
+                    if accumulate(&mut total, self.period(cmd)) {
+                        return total;
+                    }
+                }
+            }
+        }
+        let (here, m, r) = (self.decision_cell(), MOVES_8[action], self.scenario.resolution);
+        let (tx, ty) = (here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64);
+        let target = [(tx as f64 + 0.5) * r, (ty as f64 + 0.5) * r];
+        let near = step.decision_distance(&self.robot);
+        for k in 0..MAX_PERIODS_PER_MOVE {
+            let s = self.world.state();
+            if k > 0 && (s.x - target[0]).hypot(s.y - target[1]) <= near {
+                break;
+            }
+            let cmd = step.command(&s, target, false, &self.robot);
+            if accumulate(&mut total, self.period(cmd)) {
+                break;
+            }
+        }
+        self.previous = Some((action, target));
+        let s = self.world.state();
+        let arriving = (s.x - target[0]).hypot(s.y - target[1]) <= near + 1e-6;
+        let g = self.raster.static_grid();
+        self.committed = (arriving && tx >= 0 && ty >= 0 && (tx as usize) < g.width() && (ty as usize) < g.height())
+            .then(|| Cell::new(tx as usize, ty as usize));
+        total
+    }
+}
+
+/// Adds period `i`'s reward to `total`, which otherwise takes `i`'s info;
+/// whether the episode ended.
+fn accumulate(total: &mut StepInfo, i: StepInfo) -> bool {
+    let t = total.terms;
+    *total = StepInfo {
+        reward: total.reward + i.reward,
+        terms: RewardTerms {
+            progress: t.progress + i.terms.progress,
+            collision: t.collision + i.terms.collision,
+            smoothness: t.smoothness + i.terms.smoothness,
+            terminal: t.terminal + i.terms.terminal,
+        },
+        ..i
+    };
+    i.terminated || i.truncated
 }

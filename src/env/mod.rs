@@ -13,7 +13,7 @@ pub mod observation;
 pub mod reward;
 pub mod trail;
 
-pub use continuous::ContinuousEnv;
+pub use continuous::{ActionMeaning, ContinuousEnv};
 pub use grid::GridEnv;
 pub use observation::{Observation, ObservationConfig, CHANNELS, CHANNELS_WITH_TRAIL, VECTOR};
 pub use reward::{RewardConfig, RewardTerms};

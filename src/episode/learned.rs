@@ -4,16 +4,19 @@
 //! ratio, smoothness and jerk), with the decision time in place of the
 //! planning time.
 //!
-//! In continuous mode the grid-trained policy drives through the heading
-//! controller: each action is a heading held for one control period.
+//! In continuous mode a grid-trained policy's action is the grid's move,
+//! driven on the physics robot by the cell-step controller
+//! ([`ActionMeaning::CellMove`]); a policy trained in continuous mode keeps
+//! the heading held for one control period it was trained with.
 //! The policy's evaluation ε (default 0.05, DQN's evaluation protocol)
 //! draws from the episode's seed, so an episode is still deterministic.
 //! A model trained with the action mask chooses (greedily and in its ε
 //! draws) only among the moves its newest frame shows free.
 
 use super::navigate::{cells_to_points, record, Episode, EpisodeRecord, Mode, Motion, Outcome, Reference};
-use crate::agent::model::{Memory, Policy};
-use crate::env::{ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo};
+use crate::agent::model::{revisit_penalties, Memory, Policy};
+use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo, Trail};
+use crate::grid::Cell;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::Result;
@@ -36,7 +39,17 @@ pub fn run_learned(
     let outcome = match mode {
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            let (cells, info, decisions, decision_ms) = greedy_episode(&mut env, policy, seed, |e| e.cell());
+            let g = &env.world().static_grid;
+            let trail = Trail::new(g.width(), g.height());
+            let (cells, info, decisions, decision_ms) = greedy_episode(
+                &mut env,
+                policy,
+                seed,
+                trail,
+                scenario.resolution,
+                |e, out| out.push(e.cell()),
+                |e| e.cell(),
+            );
             let motion = Motion::of_cells(&cells);
             Outcome {
                 reached: info.reached,
@@ -52,7 +65,22 @@ pub fn run_learned(
         }
         Mode::Continuous => {
             let mut env = ContinuousEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            let (states, info, decisions, decision_ms) = greedy_episode(&mut env, policy, seed, |e| e.world().state());
+            if policy.card.trained_mode == Mode::Grid.name() {
+                env.actions = ActionMeaning::CellMove;
+            }
+            let (w, h) = env.grid_size();
+            let (states, info, decisions, decision_ms) = greedy_episode(
+                &mut env,
+                policy,
+                seed,
+                Trail::new(w, h),
+                scenario.resolution,
+                |e, out| match e.periods() {
+                    [] => out.push(e.world().state()),
+                    periods => out.extend_from_slice(periods),
+                },
+                |e| e.decision_cell(),
+            );
             let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
             let motion = Motion::of_states(&states, &trajectory);
             Outcome {
@@ -82,28 +110,38 @@ pub fn run_learned(
 }
 
 /// Runs `policy` greedily from `reset(seed)` to the episode's end; returns
-/// `at(env)` before the first and after every step, the last step's info,
-/// the number of decisions and their total time, ms.
+/// what `at(env, trace)` pushed after the reset and after every step, the last step's info,
+/// the number of decisions and their total time, ms. `trail` records the
+/// robot's `cell(env)` for the policy's loop escape (unused when off),
+/// whose blocks are 1 m (`resolution` is the grid's cell size, m).
 fn greedy_episode<E: Env, T>(
     env: &mut E,
     policy: &Policy,
     seed: u64,
-    at: impl Fn(&E) -> T,
+    mut trail: Trail,
+    resolution: f64,
+    at: impl Fn(&E, &mut Vec<T>),
+    cell: impl Fn(&E) -> Cell,
 ) -> (Vec<T>, StepInfo, usize, f64) {
     let mut memory = Memory::new(seed);
+    let block = (1.0 / resolution).round().max(1.0) as usize;
     let (obs, mut info) = env.reset(seed);
     let mut obs = obs.clone();
-    let mut trace = vec![at(env)];
+    let mut trace = Vec::new();
+    at(env, &mut trace);
     let (mut decisions, mut ms) = (0, 0.0);
     while !(info.terminated || info.truncated || info.reached) {
         let t0 = Instant::now();
-        let a = policy.act_incremental(&mut memory, &obs);
+        let here = cell(env);
+        trail.visit(here);
+        let penalty = revisit_penalties(&trail, here, policy.revisit_penalty, block);
+        let a = policy.act_incremental_with(&mut memory, &obs, &penalty);
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;
         let (next, i) = env.step(a);
         obs.clone_from(next);
         info = i;
-        trace.push(at(env));
+        at(env, &mut trace);
     }
     (trace, info, decisions, ms)
 }

@@ -214,7 +214,14 @@ impl Rasterizer {
     pub fn window(&self, world: &PhysicsWorld, size: usize, out: &mut Window) {
         let s = world.state();
         let r = self.resolution;
-        let (rx, ry) = ((s.x / r).floor() as i64, (s.y / r).floor() as i64);
+        self.window_around(world, ((s.x / r).floor() as i64, (s.y / r).floor() as i64), size, out);
+    }
+
+    /// [`window`](Self::window) centred on cell `(rx, ry)` instead of the
+    /// robot's own cell (a cell move's target, which the robot is about
+    /// to reach when its next decision falls due).
+    pub fn window_around(&self, world: &PhysicsWorld, (rx, ry): (i64, i64), size: usize, out: &mut Window) {
+        let r = self.resolution;
         let half = (size / 2) as i64;
         let origin = (rx - half, ry - half);
         out.reset(size, origin);
