@@ -306,7 +306,10 @@ fn cell_moves_drive_the_grid_move_on_the_physics_robot() {
         let (_, info) = env.step(a);
         assert!(!info.collision && !info.terminated && !info.truncated, "{info:?}");
         let m = MOVES_8[a];
-        let expected = ((cell.x as i64 + m.dx as i64) as usize, (cell.y as i64 + m.dy as i64) as usize);
+        let expected = (
+            (cell.x as i64 + m.dx as i64) as usize,
+            (cell.y as i64 + m.dy as i64) as usize,
+        );
         cell = env.decision_cell();
         assert_eq!((cell.x, cell.y), expected, "action {a}");
         let p = env.world().state();

@@ -133,6 +133,8 @@ fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
     let mut policy = Policy::load(&files.model).unwrap();
     assert_eq!(policy.card.selected.as_ref(), Some(&best));
     policy.epsilon = cfg.validation.epsilon;
+    // Validation selects on the network alone, without the loop escape.
+    policy.revisit_penalty = 0.0;
     let (mut wins, mut sr) = (0, 0.0);
     for seed in 1000..1002 {
         let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.05, seed, &cfg.curriculum.urdf).unwrap();
@@ -274,7 +276,10 @@ fn a_penalty_on_the_greedy_move_turns_the_policy_to_its_next_best() {
     let mut order: Vec<usize> = (0..ACTIONS).filter(|&a| free[a]).collect();
     order.sort_by(|&a, &b| q[b].total_cmp(&q[a]));
     let mut memory = gundamq::agent::model::Memory::default();
-    assert_eq!(policy.act_incremental_with(&mut memory, &obs, &[0.0; ACTIONS]), order[0]);
+    assert_eq!(
+        policy.act_incremental_with(&mut memory, &obs, &[0.0; ACTIONS]),
+        order[0]
+    );
     let mut penalty = [0.0; ACTIONS];
     penalty[order[0]] = q[order[0]] - q[order[1]] + 1.0;
     memory.clear();
@@ -288,7 +293,10 @@ fn a_penalty_on_the_greedy_move_turns_the_policy_to_its_next_best() {
 fn the_shipped_model_solves_the_spiral_in_both_modes() {
     let policy = Policy::shipped().unwrap();
     assert_eq!(policy.revisit_penalty, gundamq::agent::model::REVISIT_PENALTY);
-    let s = gundamq::experiment::suite::ScenarioSpec::parse("spiral").unwrap().scenario(0).unwrap();
+    let s = gundamq::experiment::suite::ScenarioSpec::parse("spiral")
+        .unwrap()
+        .scenario(0)
+        .unwrap();
     let r = gundamq::experiment::suite::load_robot(&s).unwrap();
     for mode in [Mode::Grid, Mode::Continuous] {
         let e = run_learned(&s, &r, &policy, mode, 0).unwrap();
@@ -297,5 +305,8 @@ fn the_shipped_model_solves_the_spiral_in_both_modes() {
     let mut alone = policy.clone();
     alone.revisit_penalty = 0.0;
     let e = run_learned(&s, &r, &alone, Mode::Grid, 0).unwrap();
-    assert!(!e.success, "without the loop escape the shipped network times out on the spiral at seed 0");
+    assert!(
+        !e.success,
+        "without the loop escape the shipped network times out on the spiral at seed 0"
+    );
 }

@@ -349,7 +349,12 @@ mod tests {
             let entries = |f: &dyn Fn(i64, i64) -> bool| path.iter().filter(|&&(i, j)| f(i, j)).count() as f32;
             let own = entries(&|i, j| (i, j) == (x, y));
             let block = entries(&|i, j| i / 4 == x / 4 && j / 4 == y / 4) / 16.0;
-            assert!((p[a] - 0.5 * (own + block)).abs() < 1e-6, "action {a}: {} vs {}", p[a], 0.5 * (own + block));
+            assert!(
+                (p[a] - 0.5 * (own + block)).abs() < 1e-6,
+                "action {a}: {} vs {}",
+                p[a],
+                0.5 * (own + block)
+            );
         }
         // East of (6, 6) is (7, 6), never entered, in block (1, 1) with 7 entries.
         assert!((p[0] - 0.5 * 7.0 / 16.0).abs() < 1e-6);

@@ -59,7 +59,11 @@ impl CellStep {
         let (dx, dy) = (target[0] - s.x, target[1] - s.y);
         let d = dx.hypot(dy);
         let lim = robot.limits;
-        let e = if d < 1e-3 { 0.0 } else { wrap_angle(dy.atan2(dx) - s.theta) };
+        let e = if d < 1e-3 {
+            0.0
+        } else {
+            wrap_angle(dy.atan2(dx) - s.theta)
+        };
         // 0.8 of the limits: the drive ramps toward the command one physics step late.
         let brake = (2.0 * 0.8 * lim.max_angular_acceleration * e.abs()).sqrt();
         let omega = e.signum() * (self.heading_gain * e.abs()).min(brake).min(lim.max_angular_speed);

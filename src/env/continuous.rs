@@ -157,7 +157,8 @@ impl ContinuousEnv {
         let s = self.world.state();
         let here = self.decision_cell();
         let centre = (here.x as i64, here.y as i64);
-        self.raster.window_around(&self.world, centre, self.obs.window, &mut self.window);
+        self.raster
+            .window_around(&self.world, centre, self.obs.window, &mut self.window);
         let w = self.obs.window;
         let win = &self.window;
         let grid = self.raster.static_grid();
