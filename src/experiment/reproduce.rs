@@ -380,8 +380,12 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         md2,
         "\n{t2_records} episodes: each variant on the 4 maps (seed 0) and on random 20×20 maps at 15 % \
          density, seeds 0–{} (held out: training maps use seeds from 2^40), both modes. Steps: decisions per successful \
-         episode (0.25 m moves in grid mode, 0.1 s headings in continuous mode); time: per decision. Models: {}.\n",
+         episode (0.25 m moves in grid mode, cell moves in continuous mode); time: per decision. Every variant \
+         decides with the loop escape (revisit penalty {}); the last snapshot of a 25 000-step run is a lottery \
+         (the full network's is 7 % on validation, the shipped validated one 55 %), so these rows cannot rank \
+         variants that close. Models: {}.\n",
         random_seeds - 1,
+        crate::agent::model::REVISIT_PENALTY,
         cards.join(", ")
     );
     write(&mut report, "table2.md", &md2)?;
@@ -890,8 +894,14 @@ fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport,
          goal's straight-line direction), not the map, so it can loop or corner itself where a planner sees the whole \
          map. It acts only over the moves its own window shows free (invalid-action masking, in training and \
          evaluation; the paper does not say), so in grid mode it does not drive into static obstacles.\n\
-         - Continuous mode is a Rapier physics world with a Kobuki from URDF; the grid-trained policy drives it through \
-         a heading controller, which the paper does not have.\n",
+         - Every GundamQ row decides with a loop escape the paper does not have: each move's Q-value is lowered by \
+         the robot's earlier entries into the cell it leads to and that cell's 1 m block (its own trail this \
+         episode; no map knowledge). The network alone loops in front of concave obstacles; \
+         `gundamq eval --revisit-penalty 0` measures it, and `models/README.md` has both figures.\n\
+         - Continuous mode is a Rapier physics world with a Kobuki from URDF; the grid-trained policy's move is \
+         driven there by a cell-step controller (to the neighbouring cell's centre, braking to stop before sharp \
+         turns), which the paper does not have. Stopping and turning on the spot costs time the grid clock does \
+         not charge.\n",
     );
     s
 }
