@@ -272,7 +272,7 @@ impl ContinuousEnv {
             if turn.min(8 - turn) >= 2 {
                 for _ in 0..MAX_PERIODS_PER_MOVE {
                     let s = self.world.state();
-                    if (s.x - target[0]).hypot(s.y - target[1]) < 0.03 && s.v.abs() < 0.05 {
+                    if distance_to(&s, target) < 0.03 && s.v.abs() < 0.05 {
                         break;
                     }
                     let cmd = step.command(&s, target, true, &self.robot);
@@ -288,7 +288,7 @@ impl ContinuousEnv {
         let near = step.decision_distance(&self.robot);
         for k in 0..MAX_PERIODS_PER_MOVE {
             let s = self.world.state();
-            if k > 0 && (s.x - target[0]).hypot(s.y - target[1]) <= near {
+            if k > 0 && distance_to(&s, target) <= near {
                 break;
             }
             let cmd = step.command(&s, target, false, &self.robot);
@@ -297,13 +297,15 @@ impl ContinuousEnv {
             }
         }
         self.previous = Some((action, target));
-        let s = self.world.state();
-        let arriving = (s.x - target[0]).hypot(s.y - target[1]) <= near + 1e-6;
-        let g = self.raster.static_grid();
-        self.committed = (arriving && tx >= 0 && ty >= 0 && (tx as usize) < g.width() && (ty as usize) < g.height())
-            .then(|| Cell::new(tx as usize, ty as usize));
+        let arriving = distance_to(&self.world.state(), target) <= near + 1e-6;
+        self.committed = self.raster.static_grid().checked_cell(tx, ty).filter(|_| arriving);
         total
     }
+}
+
+/// The robot's distance from point `p`, m.
+fn distance_to(s: &RobotState, p: [f64; 2]) -> f64 {
+    (s.x - p[0]).hypot(s.y - p[1])
 }
 
 /// Adds period `i`'s reward to `total`, which otherwise takes `i`'s info;
