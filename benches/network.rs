@@ -10,10 +10,12 @@ use burn::prelude::*;
 use burn::tensor::Distribution;
 use criterion::{criterion_group, criterion_main, Criterion};
 use gundamq::agent::dqn::{self, RunFiles, TrainConfig};
+use gundamq::agent::escape::{revisit_penalties, Neighbourhood};
 use gundamq::agent::model::{Memory, Policy};
 use gundamq::agent::network::{NetworkConfig, Variant};
-use gundamq::env::{Env, GridEnv, RewardConfig};
+use gundamq::env::{Env, GridEnv, RewardConfig, Trail};
 use gundamq::episode::navigate::Mode;
+use gundamq::grid::Cell;
 use std::hint::black_box;
 
 fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
@@ -74,6 +76,18 @@ fn network(c: &mut Criterion) {
     policy.act_incremental(&mut memory, &obs);
     group.bench_function("policy decision B=1 incremental, plain arrays", |b| {
         b.iter(|| black_box(policy.act_incremental(&mut memory, &obs)))
+    });
+    // The loop escape's share of a decision: its penalties over a trail of
+    // a swept 10 m × 10 m region (every cell entered), at 0.25 m cells.
+    let mut trail = Trail::new(80, 80);
+    for y in 0..40 {
+        for x in 0..40 {
+            trail.visit(Cell::new(x, y));
+        }
+    }
+    let near = Neighbourhood::for_resolution(0.25);
+    group.bench_function("loop escape penalties (8 moves)", |b| {
+        b.iter(|| black_box(revisit_penalties(&trail, black_box(Cell::new(20, 20)), 1.0, &near)))
     });
     group.finish();
 

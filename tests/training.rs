@@ -287,26 +287,29 @@ fn a_penalty_on_the_greedy_move_turns_the_policy_to_its_next_best() {
 }
 
 /// The shipped model with its defaults (evaluation ε 0.05, loop escape on)
-/// drives the paper's spiral map to the goal in both modes without a
-/// collision; in continuous mode each of its moves is a cell move.
+/// drives the paper's spiral map to the goal without a collision: in grid
+/// mode at every one of seeds 0–4, in continuous mode (each move a cell
+/// move) at four of them or more. Without the escape the same network
+/// reaches the goal at one seed at most.
 #[test]
 fn the_shipped_model_solves_the_spiral_in_both_modes() {
     let policy = Policy::shipped().unwrap();
     assert_eq!(policy.revisit_penalty, gundamq::agent::model::REVISIT_PENALTY);
-    let s = gundamq::experiment::suite::ScenarioSpec::parse("spiral")
-        .unwrap()
-        .scenario(0)
-        .unwrap();
+    let spec = gundamq::experiment::suite::ScenarioSpec::parse("spiral").unwrap();
+    let s = spec.scenario(0).unwrap();
     let r = gundamq::experiment::suite::load_robot(&s).unwrap();
-    for mode in [Mode::Grid, Mode::Continuous] {
-        let e = run_learned(&s, &r, &policy, mode, 0).unwrap();
-        assert!(e.success && e.collisions == 0, "{mode:?}: {e:?}");
-    }
+    let successes = |policy: &Policy, mode: Mode| {
+        (0..5)
+            .map(|seed| run_learned(&s, &r, policy, mode, seed).unwrap())
+            .inspect(|e| assert_eq!(e.collisions, 0, "{mode:?} seed {}: {e:?}", e.seed))
+            .filter(|e| e.success)
+            .count()
+    };
+    assert_eq!(successes(&policy, Mode::Grid), 5, "grid mode, seeds 0–4");
+    let continuous = successes(&policy, Mode::Continuous);
+    assert!(continuous >= 4, "continuous mode: {continuous} of 5 seeds");
     let mut alone = policy.clone();
     alone.revisit_penalty = 0.0;
-    let e = run_learned(&s, &r, &alone, Mode::Grid, 0).unwrap();
-    assert!(
-        !e.success,
-        "without the loop escape the shipped network times out on the spiral at seed 0"
-    );
+    let without = successes(&alone, Mode::Grid);
+    assert!(without <= 1, "without the loop escape: {without} of 5 seeds");
 }

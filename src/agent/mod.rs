@@ -1,10 +1,12 @@
 //! The learning agent: the GundamQ network ([`network`]), prioritized
 //! replay ([`replay`]) over frames stored once ([`frames`]), adaptive
 //! exploration ([`explore`]), the training maps ([`curriculum`]), the
-//! whole training algorithm ([`dqn`]) and trained models ([`model`]).
+//! whole training algorithm ([`dqn`]) and trained models ([`model`]) and their loop escape at decision time
+//! ([`escape`]).
 
 pub mod curriculum;
 pub mod dqn;
+pub mod escape;
 pub mod explore;
 pub mod fast;
 pub mod frames;

@@ -8,8 +8,7 @@
 
 use super::fast::{FastMemory, FastNet};
 use super::network::{GundamQNet, NetworkConfig};
-use crate::env::{Observation, ObservationConfig, Trail, ACTIONS};
-use crate::grid::Cell;
+use crate::env::{Observation, ObservationConfig, ACTIONS};
 use crate::render::write_file_atomic;
 use crate::{Error, Result};
 use burn::module::Module;
@@ -105,8 +104,8 @@ pub struct Policy {
     pub epsilon: f64,
     /// Loop escape at decision time: subtracted from an action's Q-value
     /// per earlier entry into the cell it leads to this episode, and per
-    /// mean entry into that cell's 1 m block (0 = off: the network's choice
-    /// alone). See [`revisit_penalties`].
+    /// weighted mean entry around that cell (0 = off: the network's choice
+    /// alone). See [`revisit_penalties`](super::escape::revisit_penalties).
     pub revisit_penalty: f32,
     device: Device,
 }
@@ -134,14 +133,7 @@ pub fn check_shapes(obs: &ObservationConfig, net: &NetworkConfig) -> std::result
 /// The evaluation ε of [`Policy::load`] and [`Policy::shipped`].
 pub const EVAL_EPSILON: f64 = 0.05;
 
-/// The loop escape's penalty per earlier visit in [`Policy::load`] and
-/// [`Policy::shipped`] ([`revisit_penalties`]). Chosen on tuning maps no
-/// report uses (random 15 % seeds 2000–2099, and maze / complex layouts
-/// at seeds 1–10, 5 episodes each), grid success random / maze+complex:
-/// 0 → 45 % / 12 %, 0.1 → 90 / 61, 0.3 → 95 / 77, 1 → 95 / 80, 3 → 96 /
-/// 75, 10 → 86 / 79 (continuous: 42 / 9 at 0, 83 / 41 at 1, the best).
-/// The held-out test seeds 0–99 were scored only after the choice.
-pub const REVISIT_PENALTY: f32 = 1.0;
+pub use super::escape::REVISIT_PENALTY;
 
 impl Policy {
     /// Loads `FILE.bpk` and its `FILE.json`; errors name the file and say what is wrong.
@@ -257,7 +249,7 @@ impl Policy {
 
     /// [`act_incremental`](Self::act_incremental) with `penalty[a]`
     /// subtracted from action `a`'s Q-value before the greedy choice
-    /// (the loop escape's [`revisit_penalties`]).
+    /// (the loop escape's [`revisit_penalties`](super::escape::revisit_penalties)).
     pub fn act_incremental_with(&self, memory: &mut Memory, obs: &Observation, penalty: &[f32; ACTIONS]) -> usize {
         let mut q = self.allowed(self.q_values_incremental(memory, obs), obs);
         for (v, p) in q.iter_mut().zip(penalty) {
@@ -269,34 +261,6 @@ impl Policy {
         }
         super::explore::argmax(&q)
     }
-}
-
-/// The loop escape's penalty per action: `per_visit` times the robot's
-/// earlier entries (recorded in `trail`, its own odometry this episode, no
-/// map knowledge) into the cell each of the eight moves from `here` leads
-/// to, plus the mean entries per cell of that cell's `block × block` block.
-///
-/// Why: the greedy policy's failures on held-out maps are two-cell loops
-/// in front of concave obstacles. With the cell term the worn pair loses
-/// to a fresh neighbour after a few passes; the block term makes a large
-/// pocket, once swept, cost more than the open space beyond it, so the
-/// robot leaves it instead of sweeping it cell by cell.
-pub fn revisit_penalties(trail: &Trail, here: Cell, per_visit: f32, block: usize) -> [f32; ACTIONS] {
-    let mut out = [0.0; ACTIONS];
-    if per_visit == 0.0 {
-        return out;
-    }
-    let b = block.max(1) as i64;
-    for (o, m) in out.iter_mut().zip(crate::grid::MOVES_8.iter()) {
-        let (x, y) = (here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64);
-        let (bx, by) = (x.div_euclid(b) * b, y.div_euclid(b) * b);
-        let worn: u32 = (by..by + b)
-            .flat_map(|j| (bx..bx + b).map(move |i| (i, j)))
-            .map(|(i, j)| trail.visits(i, j) as u32)
-            .sum();
-        *o = per_visit * (trail.visits(x, y) as f32 + worn as f32 / (b * b) as f32);
-    }
-    out
 }
 
 /// What a policy carries between decisions of one episode: the per-frame
@@ -326,38 +290,5 @@ impl Memory {
     /// Forgets the episode's encodings (call before its first decision).
     pub fn clear(&mut self) {
         self.frames = FastMemory::default();
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Against a brute-force count over a list of entries: the cell's own
-    /// entries plus the mean entries per cell of its 4 × 4 block.
-    #[test]
-    fn revisit_penalties_count_cell_and_block_entries() {
-        let mut trail = Trail::new(12, 12);
-        let path: [(i64, i64); 8] = [(5, 5), (6, 5), (5, 5), (6, 5), (6, 6), (7, 7), (6, 6), (2, 3)];
-        for &(x, y) in &path {
-            trail.visit(Cell::new(x as usize, y as usize));
-        }
-        let here = Cell::new(6, 6);
-        let p = revisit_penalties(&trail, here, 0.5, 4);
-        for (a, m) in crate::grid::MOVES_8.iter().enumerate() {
-            let (x, y) = (6 + m.dx as i64, 6 + m.dy as i64);
-            let entries = |f: &dyn Fn(i64, i64) -> bool| path.iter().filter(|&&(i, j)| f(i, j)).count() as f32;
-            let own = entries(&|i, j| (i, j) == (x, y));
-            let block = entries(&|i, j| i / 4 == x / 4 && j / 4 == y / 4) / 16.0;
-            assert!(
-                (p[a] - 0.5 * (own + block)).abs() < 1e-6,
-                "action {a}: {} vs {}",
-                p[a],
-                0.5 * (own + block)
-            );
-        }
-        // East of (6, 6) is (7, 6), never entered, in block (1, 1) with 7 entries.
-        assert!((p[0] - 0.5 * 7.0 / 16.0).abs() < 1e-6);
-        assert_eq!(revisit_penalties(&trail, here, 0.0, 4), [0.0; ACTIONS]);
     }
 }

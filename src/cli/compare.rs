@@ -46,7 +46,7 @@ pub struct CompareArgs {
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
     /// GundamQ's loop escape: Q-value subtracted per earlier entry into the cell a move leads to
-    /// (and per mean entry into its 1 m block); 0 = the network alone.
+    /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone.
     #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
     pub revisit_penalty: f32,
     /// Print exactly one JSON object with the summary rows.

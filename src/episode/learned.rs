@@ -14,7 +14,8 @@
 //! draws) only among the moves its newest frame shows free.
 
 use super::navigate::{cells_to_points, record, Episode, EpisodeRecord, Mode, Motion, Outcome, Reference};
-use crate::agent::model::{revisit_penalties, Memory, Policy};
+use crate::agent::escape::{revisit_penalties, Neighbourhood};
+use crate::agent::model::{Memory, Policy};
 use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo, Trail};
 use crate::grid::Cell;
 use crate::robot::DiffDrive;
@@ -112,8 +113,8 @@ pub fn run_learned(
 /// Runs `policy` greedily from `reset(seed)` to the episode's end; returns
 /// what `at(env, trace)` pushed after the reset and after every step, the last step's info,
 /// the number of decisions and their total time, ms. `trail` records the
-/// robot's `cell(env)` for the policy's loop escape (unused when off),
-/// whose blocks are 1 m (`resolution` is the grid's cell size, m).
+/// robot's `cell(env)` for the policy's loop escape (unused when off) on
+/// cells of `resolution` m.
 fn greedy_episode<E: Env, T>(
     env: &mut E,
     policy: &Policy,
@@ -124,7 +125,7 @@ fn greedy_episode<E: Env, T>(
     cell: impl Fn(&E) -> Cell,
 ) -> (Vec<T>, StepInfo, usize, f64) {
     let mut memory = Memory::new(seed);
-    let block = (1.0 / resolution).round().max(1.0) as usize;
+    let near = Neighbourhood::for_resolution(resolution);
     let (obs, mut info) = env.reset(seed);
     let mut obs = obs.clone();
     let mut trace = Vec::new();
@@ -134,7 +135,7 @@ fn greedy_episode<E: Env, T>(
         let t0 = Instant::now();
         let here = cell(env);
         trail.visit(here);
-        let penalty = revisit_penalties(&trail, here, policy.revisit_penalty, block);
+        let penalty = revisit_penalties(&trail, here, policy.revisit_penalty, &near);
         let a = policy.act_incremental_with(&mut memory, &obs, &penalty);
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;

@@ -895,8 +895,8 @@ fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport,
          map. It acts only over the moves its own window shows free (invalid-action masking, in training and \
          evaluation; the paper does not say), so in grid mode it does not drive into static obstacles.\n\
          - Every GundamQ row decides with a loop escape the paper does not have: each move's Q-value is lowered by \
-         the robot's earlier entries into the cell it leads to and that cell's 1 m block (its own trail this \
-         episode; no map knowledge). The network alone loops in front of concave obstacles; \
+         the robot's earlier entries into the cell it leads to and the Gaussian-weighted mean entries around it \
+         (σ = 1.5 m; its own trail this episode; no map knowledge). The network alone loops in front of concave obstacles; \
          `gundamq eval --revisit-penalty 0` measures it, and `models/README.md` has both figures.\n\
          - Continuous mode is a Rapier physics world with a Kobuki from URDF; the grid-trained policy's move is \
          driven there by a cell-step controller (to the neighbouring cell's centre, braking to stop before sharp \
