@@ -80,10 +80,43 @@ impl Neighbourhood {
     }
 }
 
+/// One episode's loop escape: the robot's trail, the goal, the settings.
+#[derive(Clone, Debug)]
+pub struct LoopEscape {
+    pub trail: Trail,
+    pub goal: Cell,
+    /// [`revisit_penalties`]'s `per_visit` (0 = off).
+    pub per_visit: f32,
+    pub near: Neighbourhood,
+}
+
+impl LoopEscape {
+    /// A fresh escape over a `width × height` grid of `resolution` m cells
+    /// with the default neighbourhood.
+    pub fn new(width: usize, height: usize, resolution: f64, goal: Cell, per_visit: f32) -> Self {
+        LoopEscape {
+            trail: Trail::new(width, height),
+            goal,
+            per_visit,
+            near: Neighbourhood::for_resolution(resolution),
+        }
+    }
+
+    /// Records that the robot decides in `here` and returns the eight
+    /// moves' penalties.
+    pub fn penalties(&mut self, here: Cell) -> [f32; ACTIONS] {
+        self.trail.visit(here);
+        revisit_penalties(&self.trail, here, self.goal, self.per_visit, &self.near)
+    }
+}
+
 /// The loop escape's penalty per action: `per_visit` × (the earlier
 /// entries into the cell each of the eight moves from `here` leads to +
-/// `near.weight` × the Gaussian-weighted mean entries around that cell).
-/// Cells off the grid count as never entered.
+/// `near.weight` × the Gaussian-weighted mean entries around that cell),
+/// except the move into `goal`, which costs nothing: the escape is there to
+/// leave loops, not to turn the robot away from the goal it has found, in a
+/// neighbourhood it has worn looking for it. Cells off the grid count as
+/// never entered.
 ///
 /// ```
 /// use gundamq::agent::escape::{revisit_penalties, Neighbourhood};
@@ -95,11 +128,12 @@ impl Neighbourhood {
 ///     trail.visit(Cell::new(x, 20)); // a corridor swept eastwards
 /// }
 /// let near = Neighbourhood::for_resolution(0.25);
-/// let p = revisit_penalties(&trail, Cell::new(19, 20), 1.0, &near);
+/// let goal = Cell::new(39, 39);
+/// let p = revisit_penalties(&trail, Cell::new(19, 20), goal, 1.0, &near);
 /// // Back west (action 4) into the swept cells costs more than on east (0).
 /// assert!(p[4] > p[0] + 1.0);
 /// ```
-pub fn revisit_penalties(trail: &Trail, here: Cell, per_visit: f32, near: &Neighbourhood) -> [f32; ACTIONS] {
+pub fn revisit_penalties(trail: &Trail, here: Cell, goal: Cell, per_visit: f32, near: &Neighbourhood) -> [f32; ACTIONS] {
     let mut out = [0.0; ACTIONS];
     if per_visit == 0.0 {
         return out;
@@ -132,7 +166,13 @@ pub fn revisit_penalties(trail: &Trail, here: Cell, per_visit: f32, near: &Neigh
             .enumerate()
             .map(|(k, w)| w * across[(dy + 1) as usize + k][col])
             .sum();
-        *o = per_visit * (trail.visits(hx + dx, hy + dy) as f32 + near.weight * mean);
+        let (x, y) = (hx + dx, hy + dy);
+        let into_goal = (x, y) == (goal.x as i64, goal.y as i64);
+        *o = if into_goal {
+            0.0
+        } else {
+            per_visit * (trail.visits(x, y) as f32 + near.weight * mean)
+        };
     }
     out
 }
@@ -164,12 +204,13 @@ mod tests {
         }
         let (sigma, res, weight) = (0.5, 0.25, 3.0);
         let near = Neighbourhood::new(sigma, res, weight);
+        let far = Cell::new(29, 29);
         assert_eq!(near.radius, 6);
         let s = sigma / res;
         let g = |d: i64| (-((d * d) as f64) / (2.0 * s * s)).exp();
         let norm: f64 = (-6..=6i64).flat_map(|i| (-6..=6i64).map(move |j| g(i) * g(j))).sum();
         for here in [Cell::new(6, 6), Cell::new(1, 1), Cell::new(10, 6)] {
-            let p = revisit_penalties(&trail, here, 0.5, &near);
+            let p = revisit_penalties(&trail, here, far, 0.5, &near);
             for (a, m) in MOVES_8.iter().enumerate() {
                 let (x, y) = (here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64);
                 let own = path.iter().filter(|&&c| c == (x, y)).count() as f64;
@@ -187,14 +228,15 @@ mod tests {
             }
         }
         // (12, 6) lies 7 cells east of (5, 6): outside the 3σ cut of (5, 6).
-        assert_eq!(revisit_penalties(&trail, Cell::new(6, 6), 0.0, &near), [0.0; ACTIONS]);
+        assert_eq!(revisit_penalties(&trail, Cell::new(6, 6), far, 0.0, &near), [0.0; ACTIONS]);
     }
 
     #[test]
     fn an_empty_trail_costs_nothing_and_worn_cells_cost_more() {
         let near = Neighbourhood::for_resolution(0.25);
+        let far = Cell::new(19, 19);
         let mut trail = Trail::new(20, 20);
-        assert_eq!(revisit_penalties(&trail, Cell::new(10, 10), 1.0, &near), [0.0; ACTIONS]);
+        assert_eq!(revisit_penalties(&trail, Cell::new(10, 10), far, 1.0, &near), [0.0; ACTIONS]);
         // A swept region west of (10, 10): the moves west cost more than east.
         for y in 5..15 {
             for x in 0..10 {
@@ -202,10 +244,15 @@ mod tests {
             }
         }
         trail.visit(Cell::new(10, 10));
-        let p = revisit_penalties(&trail, Cell::new(10, 10), 1.0, &near);
+        let p = revisit_penalties(&trail, Cell::new(10, 10), far, 1.0, &near);
         let (east, west) = (p[0], p[4]);
         assert!(MOVES_8[0].dx == 1 && MOVES_8[4].dx == -1, "MOVES_8 order changed");
         assert!(west > east && east > 0.0, "west {west}, east {east}");
         assert!(p.iter().all(|&v| v >= 0.0));
+        // With the goal in the swept region's edge cell (9, 10), the move
+        // west into it costs nothing; the others are unchanged.
+        let q = revisit_penalties(&trail, Cell::new(10, 10), Cell::new(9, 10), 1.0, &near);
+        assert_eq!(q[4], 0.0);
+        assert_eq!((q[0], q[3], q[5]), (p[0], p[3], p[5]));
     }
 }

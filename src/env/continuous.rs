@@ -117,6 +117,11 @@ impl ContinuousEnv {
         self.committed.unwrap_or_else(|| self.cell())
     }
 
+    /// The goal's cell.
+    pub fn goal_cell(&self) -> Cell {
+        self.cell_of(self.scenario.goal.position)
+    }
+
     /// The static C-space grid's width and height, cells.
     pub fn grid_size(&self) -> (usize, usize) {
         let g = self.raster.static_grid();

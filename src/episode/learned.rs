@@ -14,9 +14,9 @@
 //! draws) only among the moves its newest frame shows free.
 
 use super::navigate::{cells_to_points, record, Episode, EpisodeRecord, Mode, Motion, Outcome, Reference};
-use crate::agent::escape::{revisit_penalties, Neighbourhood};
+use crate::agent::escape::LoopEscape;
 use crate::agent::model::{Memory, Policy};
-use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo, Trail};
+use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo};
 use crate::grid::Cell;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
@@ -41,13 +41,12 @@ pub fn run_learned(
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
             let g = &env.world().static_grid;
-            let trail = Trail::new(g.width(), g.height());
+            let escape = LoopEscape::new(g.width(), g.height(), scenario.resolution, env.goal(), policy.revisit_penalty);
             let (cells, info, decisions, decision_ms) = greedy_episode(
                 &mut env,
                 policy,
                 seed,
-                trail,
-                scenario.resolution,
+                escape,
                 |e, out| out.push(e.cell()),
                 |e| e.cell(),
             );
@@ -70,12 +69,12 @@ pub fn run_learned(
                 env.actions = ActionMeaning::CellMove;
             }
             let (w, h) = env.grid_size();
+            let escape = LoopEscape::new(w, h, scenario.resolution, env.goal_cell(), policy.revisit_penalty);
             let (states, info, decisions, decision_ms) = greedy_episode(
                 &mut env,
                 policy,
                 seed,
-                Trail::new(w, h),
-                scenario.resolution,
+                escape,
                 |e, out| match e.periods() {
                     [] => out.push(e.world().state()),
                     periods => out.extend_from_slice(periods),
@@ -112,20 +111,18 @@ pub fn run_learned(
 
 /// Runs `policy` greedily from `reset(seed)` to the episode's end; returns
 /// what `at(env, trace)` pushed after the reset and after every step, the last step's info,
-/// the number of decisions and their total time, ms. `trail` records the
-/// robot's `cell(env)` for the policy's loop escape (unused when off) on
-/// cells of `resolution` m.
+/// the number of decisions and their total time, ms. `escape` records the
+/// robot's `cell(env)` at each decision for the policy's loop escape
+/// (penalties of 0 when off).
 fn greedy_episode<E: Env, T>(
     env: &mut E,
     policy: &Policy,
     seed: u64,
-    mut trail: Trail,
-    resolution: f64,
+    mut escape: LoopEscape,
     at: impl Fn(&E, &mut Vec<T>),
     cell: impl Fn(&E) -> Cell,
 ) -> (Vec<T>, StepInfo, usize, f64) {
     let mut memory = Memory::new(seed);
-    let near = Neighbourhood::for_resolution(resolution);
     let (obs, mut info) = env.reset(seed);
     let mut obs = obs.clone();
     let mut trace = Vec::new();
@@ -134,8 +131,7 @@ fn greedy_episode<E: Env, T>(
     while !(info.terminated || info.truncated || info.reached) {
         let t0 = Instant::now();
         let here = cell(env);
-        trail.visit(here);
-        let penalty = revisit_penalties(&trail, here, policy.revisit_penalty, &near);
+        let penalty = escape.penalties(here);
         let a = policy.act_incremental_with(&mut memory, &obs, &penalty);
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;
