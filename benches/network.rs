@@ -87,7 +87,15 @@ fn network(c: &mut Criterion) {
     }
     let near = Neighbourhood::for_resolution(0.25);
     group.bench_function("loop escape penalties (8 moves)", |b| {
-        b.iter(|| black_box(revisit_penalties(&trail, black_box(Cell::new(20, 20)), Cell::new(79, 79), 1.0, &near)))
+        b.iter(|| {
+            black_box(revisit_penalties(
+                &trail,
+                black_box(Cell::new(20, 20)),
+                Cell::new(79, 79),
+                1.0,
+                &near,
+            ))
+        })
     });
     group.finish();
 

@@ -133,7 +133,13 @@ impl LoopEscape {
 /// // Back west (action 4) into the swept cells costs more than on east (0).
 /// assert!(p[4] > p[0] + 1.0);
 /// ```
-pub fn revisit_penalties(trail: &Trail, here: Cell, goal: Cell, per_visit: f32, near: &Neighbourhood) -> [f32; ACTIONS] {
+pub fn revisit_penalties(
+    trail: &Trail,
+    here: Cell,
+    goal: Cell,
+    per_visit: f32,
+    near: &Neighbourhood,
+) -> [f32; ACTIONS] {
     let mut out = [0.0; ACTIONS];
     if per_visit == 0.0 {
         return out;
@@ -228,7 +234,10 @@ mod tests {
             }
         }
         // (12, 6) lies 7 cells east of (5, 6): outside the 3σ cut of (5, 6).
-        assert_eq!(revisit_penalties(&trail, Cell::new(6, 6), far, 0.0, &near), [0.0; ACTIONS]);
+        assert_eq!(
+            revisit_penalties(&trail, Cell::new(6, 6), far, 0.0, &near),
+            [0.0; ACTIONS]
+        );
     }
 
     #[test]
@@ -236,7 +245,10 @@ mod tests {
         let near = Neighbourhood::for_resolution(0.25);
         let far = Cell::new(19, 19);
         let mut trail = Trail::new(20, 20);
-        assert_eq!(revisit_penalties(&trail, Cell::new(10, 10), far, 1.0, &near), [0.0; ACTIONS]);
+        assert_eq!(
+            revisit_penalties(&trail, Cell::new(10, 10), far, 1.0, &near),
+            [0.0; ACTIONS]
+        );
         // A swept region west of (10, 10): the moves west cost more than east.
         for y in 5..15 {
             for x in 0..10 {

@@ -41,7 +41,13 @@ pub fn run_learned(
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
             let g = &env.world().static_grid;
-            let escape = LoopEscape::new(g.width(), g.height(), scenario.resolution, env.goal(), policy.revisit_penalty);
+            let escape = LoopEscape::new(
+                g.width(),
+                g.height(),
+                scenario.resolution,
+                env.goal(),
+                policy.revisit_penalty,
+            );
             let (cells, info, decisions, decision_ms) = greedy_episode(
                 &mut env,
                 policy,
