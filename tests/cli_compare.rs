@@ -183,4 +183,10 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
     assert!(!o.status.success() && err.contains("--resume"), "{err}");
     let o = gundamq(&["train", "--variant", "a4", "--out", out]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("unknown variant"));
+    let o = gundamq(&["train", "--escape=-1", "--out", out]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("escape: must be a finite number ≥ 0"),
+        "{err}"
+    );
 }

@@ -20,6 +20,7 @@
 //! value as default where the paper gives one.
 
 use super::curriculum::Curriculum;
+use super::escape::LoopEscape;
 use super::explore::{argmax, masked, select_action, Epsilon, Temperature};
 use super::frames::FrameRing;
 use super::model::{save_card, save_model, ModelCard, Policy, Selection, MODEL_FORMAT};
@@ -96,6 +97,13 @@ pub struct TrainConfig {
     /// the policy then acts masked in `eval` and `compare` too.
     #[serde(default)]
     pub action_mask: bool,
+    /// The loop escape in the behaviour policy ([`super::escape`]): its
+    /// per-visit penalty is subtracted from the Q-values that exploration
+    /// and the greedy choice act on, and validation drives with it, as
+    /// `eval` does (0 = off, the paper's agent and the shipped recipe's).
+    /// The learning targets are unchanged: Q-learning stays off-policy.
+    #[serde(default)]
+    pub escape: f32,
     /// Checkpoint at the first episode end after every this many steps.
     pub checkpoint_every: usize,
     /// Model selection on held-out validation maps (see [`Validation`]).
@@ -148,6 +156,7 @@ impl TrainConfig {
             max_episode_steps: 300,
             collision_ends_episode: true,
             action_mask: true,
+            escape: 0.0,
             checkpoint_every: 5_000,
             validation: Validation {
                 every: 5_000,
@@ -180,6 +189,9 @@ impl TrainConfig {
         }
         if !(0.0..=1.0).contains(&self.gamma) {
             return bad("gamma", "must be in [0, 1]");
+        }
+        if !(self.escape >= 0.0 && self.escape.is_finite()) {
+            return bad("escape", "must be a finite number ≥ 0");
         }
         if self.replay.capacity < self.batch_size {
             return bad("replay.capacity", "must hold at least one batch");
@@ -424,6 +436,8 @@ pub fn train(
         let (obs, _) = env.reset(episode_seed);
         let mut frame = ring.push(obs.latest(), obs.latest_vector(), true);
         let mut obs = obs.clone();
+        let (w, h) = env.grid_size();
+        let mut escape = LoopEscape::new(w, h, draw.scenario.resolution, env.goal_cell(), cfg.escape);
         let (mut ret, mut steps, mut losses, mut collided) = (0.0, 0usize, (0.0, 0usize), false);
         let mut epsilon;
         let outcome = loop {
@@ -431,6 +445,11 @@ pub fn train(
             let mut q = q_values(&acting, &obs, &device);
             if cfg.action_mask {
                 q = masked(&q, &free_moves(&obs));
+            }
+            if cfg.escape > 0.0 {
+                for (v, p) in q.iter_mut().zip(escape.penalties(env.cell())) {
+                    *v -= p;
+                }
             }
             let action = select_action(&q, epsilon, temperature, &mut rng);
             let (next, info) = env.step(action);
@@ -576,7 +595,8 @@ fn validate_snapshot(
 ) -> Result<()> {
     let v = &cfg.validation;
     let card = model_card(cfg, state, command);
-    let policy = Policy::from_net(card.clone(), net.clone(), v.epsilon);
+    let mut policy = Policy::from_net(card.clone(), net.clone(), v.epsilon);
+    policy.revisit_penalty = cfg.escape;
     let size = cfg.curriculum.size;
     let (mut wins, mut sr) = (0usize, 0.0);
     for k in 0..v.maps as u64 {

@@ -45,6 +45,9 @@ pub struct TrainArgs {
     /// Act only over the moves the observation shows free (default true; false is the paper's unmasked agent).
     #[arg(long)]
     pub action_mask: Option<bool>,
+    /// The loop escape in the behaviour policy and validation: per-visit penalty (default 0: off, as in the paper).
+    #[arg(long)]
+    pub escape: Option<f32>,
     /// Add the robot's trail (layers 5 and 6: the cells it entered this episode) to the observation (default false).
     #[arg(long)]
     pub trail: Option<bool>,
@@ -78,6 +81,9 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     }
     if let Some(b) = args.action_mask {
         cfg.action_mask = b;
+    }
+    if let Some(c) = args.escape {
+        cfg.escape = c;
     }
     if let Some(b) = args.trail {
         cfg.observation.trail = b;

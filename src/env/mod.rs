@@ -133,6 +133,30 @@ impl AnyEnv {
         }
     }
 
+    /// The cell a decision is taken in (the robot's, or in continuous mode
+    /// the cell move's target it is arriving at).
+    pub fn cell(&self) -> crate::grid::Cell {
+        match self {
+            AnyEnv::Grid(e) => e.cell(),
+            AnyEnv::Continuous(e) => e.decision_cell(),
+        }
+    }
+
+    pub fn goal_cell(&self) -> crate::grid::Cell {
+        match self {
+            AnyEnv::Grid(e) => e.goal(),
+            AnyEnv::Continuous(e) => e.goal_cell(),
+        }
+    }
+
+    /// The static C-space grid's width and height, cells.
+    pub fn grid_size(&self) -> (usize, usize) {
+        match self {
+            AnyEnv::Grid(e) => (e.world().static_grid.width(), e.world().static_grid.height()),
+            AnyEnv::Continuous(e) => e.grid_size(),
+        }
+    }
+
     /// Whether the goal can be reached from the start on the static C-space grid.
     pub fn goal_reachable(&self) -> bool {
         match self {
