@@ -105,6 +105,8 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         .name
         .clone()
         .unwrap_or_else(|| format!("gundamq-{}", args.variant.name()));
+    // Bad settings are reported before anything on disk is looked at.
+    cfg.validate()?;
     let files = RunFiles::new(&args.out, &name);
     if !args.resume && files.checkpoint.exists() {
         anyhow::bail!(
