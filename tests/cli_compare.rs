@@ -189,4 +189,10 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
         !o.status.success() && err.contains("escape: must be a finite number ≥ 0"),
         "{err}"
     );
+    let o = gundamq(&["train", "--validate-escape=NaN", "--out", out]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("validation.escape: must be a finite number ≥ 0"),
+        "{err}"
+    );
 }

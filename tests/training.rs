@@ -124,26 +124,37 @@ fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
     cfg.validation.every = 300;
     cfg.validation.maps = 2;
     cfg.validation.density = 0.05;
+    cfg.validation.structured = 1;
+    cfg.validation.escape = 1.0;
     let summary = train(&cfg, &files, false, "test", &mut |_| {}).unwrap();
     let best = summary.card.selected.clone().expect("a validated snapshot");
     assert!(best.step >= 300 && best.step <= 900, "{best:?}");
     assert_eq!(summary.card.steps, 900, "the card has the run's totals");
-    // Driving the same validation maps with the written model gives the
-    // recorded score exactly.
+    assert_eq!(best.episodes, 4);
+    assert!(best.maps.contains("maze and complex, seeds 1000..1001") && best.maps.contains("loop escape 1"));
+    // Driving the same validation maps (two random, one maze, one complex
+    // layout) with the written model and the validation's loop escape
+    // gives the recorded score exactly.
     let mut policy = Policy::load(&files.model).unwrap();
     assert_eq!(policy.card.selected.as_ref(), Some(&best));
     policy.epsilon = cfg.validation.epsilon;
-    // Validation selects on the network alone, without the loop escape.
-    policy.revisit_penalty = 0.0;
+    policy.revisit_penalty = 1.0;
+    let base = gundamq::agent::curriculum::base_scenario;
+    let urdf = &cfg.curriculum.urdf;
+    let maps = [
+        (base("random", 20.0, 0.05, 1000, urdf).unwrap(), 1000),
+        (base("random", 20.0, 0.05, 1001, urdf).unwrap(), 1001),
+        (base("maze", 15.0, 0.0, 1000, urdf).unwrap(), 1000),
+        (base("complex", 20.0, 0.0, 1000, urdf).unwrap(), 1000),
+    ];
     let (mut wins, mut sr) = (0, 0.0);
-    for seed in 1000..1002 {
-        let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.05, seed, &cfg.curriculum.urdf).unwrap();
-        let rec = run_learned(&s, &robot(&s), &policy, Mode::Grid, seed).unwrap();
+    for (s, seed) in &maps {
+        let rec = run_learned(s, &robot(s), &policy, Mode::Grid, *seed).unwrap();
         wins += rec.success as usize;
         sr += rec.paper_sr;
     }
-    assert_eq!(wins as f64 / 2.0, best.success_rate);
-    assert!((sr / 2.0 - best.paper_sr).abs() < 1e-12);
+    assert_eq!(wins as f64 / 4.0, best.success_rate);
+    assert!((sr / 4.0 - best.paper_sr).abs() < 1e-12);
 }
 
 #[test]

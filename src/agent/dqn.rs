@@ -19,7 +19,7 @@
 //! Every hyperparameter is a field of [`TrainConfig`], with the paper's
 //! value as default where the paper gives one.
 
-use super::curriculum::Curriculum;
+use super::curriculum::{base_scenario, Curriculum};
 use super::escape::LoopEscape;
 use super::explore::{argmax, masked, select_action, Epsilon, Temperature};
 use super::frames::FrameRing;
@@ -31,6 +31,7 @@ use crate::env::{AnyEnv, Env, Observation, ObservationConfig, RewardConfig, ACTI
 use crate::episode::navigate::Mode;
 use crate::experiment::suite::load_robot;
 use crate::render::write_file_atomic;
+use crate::scenario::Scenario;
 use crate::{Error, Result};
 use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
@@ -99,9 +100,9 @@ pub struct TrainConfig {
     pub action_mask: bool,
     /// The loop escape in the behaviour policy ([`super::escape`]): its
     /// per-visit penalty is subtracted from the Q-values that exploration
-    /// and the greedy choice act on, and validation drives with it, as
-    /// `eval` does (0 = off, the paper's agent and the shipped recipe's).
-    /// The learning targets are unchanged: Q-learning stays off-policy.
+    /// and the greedy choice act on (0 = off, the paper's agent). The
+    /// learning targets are unchanged: Q-learning stays off-policy.
+    /// Validation has its own ([`Validation::escape`]).
     #[serde(default)]
     pub escape: f32,
     /// Checkpoint at the first episode end after every this many steps.
@@ -190,8 +191,10 @@ impl TrainConfig {
         if !(0.0..=1.0).contains(&self.gamma) {
             return bad("gamma", "must be in [0, 1]");
         }
-        if !(self.escape >= 0.0 && self.escape.is_finite()) {
-            return bad("escape", "must be a finite number ≥ 0");
+        for (field, c) in [("escape", self.escape), ("validation.escape", self.validation.escape)] {
+            if !(c >= 0.0 && c.is_finite()) {
+                return bad(field, "must be a finite number ≥ 0");
+            }
         }
         if self.replay.capacity < self.batch_size {
             return bad("replay.capacity", "must hold at least one batch");
@@ -212,7 +215,10 @@ fn one() -> usize {
 /// from training, whose seeds are ≥ 2^40, and disjoint from the test seeds
 /// 0..100 the reports use), with evaluation ε `epsilon`; the best snapshot
 /// (success rate, then paper-SR) is the model written, and its card says
-/// where it was taken.
+/// where it was taken. With `structured` > 0 it also drives that many
+/// maze and that many complex layouts (seeds `first_seed..`, their own
+/// corner-to-corner start and goal, as the paper's maps), and with
+/// `escape` > 0 it drives with the loop escape, as `eval` does.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Validation {
     pub every: usize,
@@ -220,6 +226,13 @@ pub struct Validation {
     pub density: f64,
     pub first_seed: u64,
     pub epsilon: f64,
+    /// Maze layouts and complex layouts, each (0: random maps only).
+    #[serde(default)]
+    pub structured: usize,
+    /// The loop escape's per-visit penalty while validating (0: the
+    /// network alone).
+    #[serde(default)]
+    pub escape: f32,
 }
 
 impl Default for Validation {
@@ -231,18 +244,44 @@ impl Default for Validation {
             density: 0.15,
             first_seed: 1000,
             epsilon: super::model::EVAL_EPSILON,
+            structured: 0,
+            escape: 0.0,
         }
     }
 }
 
 impl Validation {
     fn maps_label(&self, size: usize) -> String {
-        format!(
+        let mut label = format!(
             "random {size} m {:.0} %, seeds {}..{}",
             self.density * 100.0,
             self.first_seed,
             self.first_seed + self.maps as u64
-        )
+        );
+        if self.structured > 0 {
+            let end = self.first_seed + self.structured as u64;
+            label += &format!(" + maze and complex, seeds {}..{end}", self.first_seed);
+        }
+        if self.escape > 0.0 {
+            label += &format!(", loop escape {}", self.escape);
+        }
+        label
+    }
+
+    /// The validation scenarios: the random maps, then the mazes, then the
+    /// complex layouts, each with the seed its episode runs with.
+    fn scenarios(&self, size: usize, urdf: &str) -> Result<Vec<(Scenario, u64)>> {
+        let seeds = |n: usize| self.first_seed..self.first_seed + n as u64;
+        let mut out = Vec::new();
+        for seed in seeds(self.maps) {
+            out.push((base_scenario("random", size as f64, self.density, seed, urdf)?, seed));
+        }
+        for (family, side) in [("maze", 15.0), ("complex", 20.0)] {
+            for seed in seeds(self.structured) {
+                out.push((base_scenario(family, side, 0.0, seed, urdf)?, seed));
+            }
+        }
+        Ok(out)
     }
 }
 
@@ -596,22 +635,21 @@ fn validate_snapshot(
     let v = &cfg.validation;
     let card = model_card(cfg, state, command);
     let mut policy = Policy::from_net(card.clone(), net.clone(), v.epsilon);
-    policy.revisit_penalty = cfg.escape;
+    policy.revisit_penalty = v.escape;
     let size = cfg.curriculum.size;
     let (mut wins, mut sr) = (0usize, 0.0);
-    for k in 0..v.maps as u64 {
-        let seed = v.first_seed + k;
-        let scenario = super::curriculum::base_scenario("random", size as f64, v.density, seed, &cfg.curriculum.urdf)?;
-        let rec = crate::episode::learned::run_learned(&scenario, robot, &policy, cfg.mode, seed)?;
+    let scenarios = v.scenarios(size, &cfg.curriculum.urdf)?;
+    for (scenario, seed) in &scenarios {
+        let rec = crate::episode::learned::run_learned(scenario, robot, &policy, cfg.mode, *seed)?;
         wins += rec.success as usize;
         sr += rec.paper_sr;
     }
-    let n = v.maps.max(1) as f64;
+    let n = scenarios.len().max(1) as f64;
     let score = Selection {
         step: state.step,
         success_rate: wins as f64 / n,
         paper_sr: sr / n,
-        episodes: v.maps,
+        episodes: scenarios.len(),
         maps: v.maps_label(size),
     };
     if state.best.as_ref().is_none_or(|b| score.beats(b)) {

@@ -48,6 +48,12 @@ pub struct TrainArgs {
     /// The loop escape in the behaviour policy and validation: per-visit penalty (default 0: off, as in the paper).
     #[arg(long)]
     pub escape: Option<f32>,
+    /// Validate with the loop escape at this per-visit penalty (default: --escape's, else 0: the network alone).
+    #[arg(long)]
+    pub validate_escape: Option<f32>,
+    /// Also validate on N maze and N complex layouts (default 0: random maps only).
+    #[arg(long)]
+    pub validate_structured: Option<usize>,
     /// Add the robot's trail (layers 5 and 6: the cells it entered this episode) to the observation (default false).
     #[arg(long)]
     pub trail: Option<bool>,
@@ -84,6 +90,13 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     }
     if let Some(c) = args.escape {
         cfg.escape = c;
+        cfg.validation.escape = c;
+    }
+    if let Some(c) = args.validate_escape {
+        cfg.validation.escape = c;
+    }
+    if let Some(n) = args.validate_structured {
+        cfg.validation.structured = n;
     }
     if let Some(b) = args.trail {
         cfg.observation.trail = b;
