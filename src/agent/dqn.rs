@@ -475,8 +475,11 @@ pub fn train(
         let (obs, _) = env.reset(episode_seed);
         let mut frame = ring.push(obs.latest(), obs.latest_vector(), true);
         let mut obs = obs.clone();
-        let (w, h) = env.grid_size();
-        let mut escape = LoopEscape::new(w, h, draw.scenario.resolution, env.goal_cell(), cfg.escape);
+        // Only when on: a trail per episode is not work the paper's agent needs.
+        let mut escape = (cfg.escape > 0.0).then(|| {
+            let (w, h) = env.grid_size();
+            LoopEscape::new(w, h, draw.scenario.resolution, env.goal_cell(), cfg.escape)
+        });
         let (mut ret, mut steps, mut losses, mut collided) = (0.0, 0usize, (0.0, 0usize), false);
         let mut epsilon;
         let outcome = loop {
@@ -485,7 +488,7 @@ pub fn train(
             if cfg.action_mask {
                 q = masked(&q, &free_moves(&obs));
             }
-            if cfg.escape > 0.0 {
+            if let Some(escape) = &mut escape {
                 for (v, p) in q.iter_mut().zip(escape.penalties(env.cell())) {
                     *v -= p;
                 }

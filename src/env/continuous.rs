@@ -167,7 +167,7 @@ impl ContinuousEnv {
         let w = self.obs.window;
         let win = &self.window;
         let grid = self.raster.static_grid();
-        let goal = self.cell_of(self.scenario.goal.position);
+        let goal = self.goal_cell();
         let coarse = self.obs.coarse;
         if let Some(t) = &mut self.trail {
             t.visit(here);
