@@ -6,8 +6,9 @@
 //! mode. Costs are printed once before timing.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gundamq::episode::navigate::{run_navigation, Mode, NavConfig};
-use gundamq::experiment::suite::{load_robot, ScenarioSpec};
+use gundamq::env::Mode;
+use gundamq::episode::navigate::{run_navigation, NavConfig};
+use gundamq::experiment::suite::ScenarioSpec;
 use gundamq::plan::continuous_space::ContinuousSpace;
 use gundamq::plan::rrt::{rrt, RrtConfig};
 use gundamq::plan::rrt_star::{rrt_star, RrtStarConfig};
@@ -77,7 +78,7 @@ fn sampling(c: &mut Criterion) {
     let ScenarioSpec::Fixed(maze) = ScenarioSpec::parse("maze").unwrap() else {
         unreachable!()
     };
-    let robot = load_robot(&maze).unwrap();
+    let robot = maze.robot.load().unwrap();
     let mut group = c.benchmark_group("plan-and-execute episode (maze, A*)");
     group.sample_size(10);
     for mode in [Mode::Grid, Mode::Continuous] {

@@ -9,13 +9,14 @@ use burn::optim::{AdamConfig, GradientsParams};
 use burn::prelude::*;
 use burn::tensor::Distribution;
 use criterion::{criterion_group, criterion_main, Criterion};
-use gundamq::agent::dqn::{self, RunFiles, TrainConfig};
 use gundamq::agent::escape::{revisit_penalties, Neighbourhood};
 use gundamq::agent::model::{Memory, Policy};
 use gundamq::agent::network::{NetworkConfig, Variant};
+use gundamq::env::Mode;
 use gundamq::env::{Env, GridEnv, RewardConfig, Trail};
-use gundamq::episode::navigate::Mode;
+use gundamq::experiment::training::{self, RunFiles, TrainConfig};
 use gundamq::grid::Cell;
+use gundamq::scenario::MapFamily;
 use std::hint::black_box;
 
 fn inputs(b: usize, d: &Device) -> (Tensor<5>, Tensor<3>) {
@@ -65,17 +66,19 @@ fn network(c: &mut Criterion) {
     // previous decision (what `eval` and `compare` use).
     let mut policy = Policy::shipped().unwrap();
     policy.epsilon = 0.0;
-    let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.15, 1, "robots/kobuki.urdf").unwrap();
-    let robot = gundamq::experiment::suite::load_robot(&s).unwrap();
+    let s = gundamq::scenario::generated(MapFamily::Random, 20, 0.15, 1, "robots/kobuki.urdf").unwrap();
+    let robot = s.robot.load().unwrap();
     let mut env = GridEnv::new(&s, &robot, policy.card.observation, RewardConfig::default()).unwrap();
     let obs = env.reset(0).0.clone();
     group.bench_function("policy decision B=1 whole window", |b| {
-        b.iter(|| black_box(policy.act(&obs)))
+        b.iter(|| black_box(policy.greedy_action(&obs)))
     });
+    // Without a loop escape: the network's share (the escape's is below).
     let mut memory = Memory::default();
-    policy.act_incremental(&mut memory, &obs);
+    let here = env.decision_cell();
+    policy.act_epsilon_greedy(&mut memory, &obs, here);
     group.bench_function("policy decision B=1 incremental, plain arrays", |b| {
-        b.iter(|| black_box(policy.act_incremental(&mut memory, &obs)))
+        b.iter(|| black_box(policy.act_epsilon_greedy(&mut memory, &obs, here)))
     });
     // The loop escape's share of a decision: its penalties over a trail of
     // a swept 10 m × 10 m region (every cell entered), at 0.25 m cells.
@@ -107,9 +110,9 @@ fn network(c: &mut Criterion) {
         b.iter(|| {
             let dir = tempfile::tempdir().unwrap();
             let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, 128, 0);
-            cfg.train_every = 1;
-            cfg.learning_starts = 64;
-            dqn::train(&cfg, &RunFiles::new(dir.path(), "bench"), false, "bench", &mut |_| {}).unwrap()
+            cfg.dqn.train_every = 1;
+            cfg.dqn.learning_starts = 64;
+            training::train(&cfg, &RunFiles::new(dir.path(), "bench"), false, "bench", &mut |_| {}).unwrap()
         })
     });
     slow.finish();

@@ -23,6 +23,10 @@ pub enum Error {
         field: String,
         reason: String,
     },
+    /// A model or checkpoint file is missing, unreadable or does not fit
+    /// what reads it.
+    #[error("{}: {reason}", path.display())]
+    ModelFile { path: PathBuf, reason: String },
     /// An argument or value given through the API or the command line is invalid.
     #[error("{field}: {reason}")]
     Invalid { field: String, reason: String },
@@ -34,14 +38,6 @@ fn line_suffix(line: usize) -> String {
     } else {
         format!(":{line}")
     }
-}
-
-/// Reads a whole text file, naming it in the error.
-pub fn read_text(path: &std::path::Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(|cause| Error::Io {
-        path: path.to_path_buf(),
-        cause,
-    })
 }
 
 impl Error {
@@ -58,6 +54,14 @@ impl Error {
         Error::Io {
             path: path.into(),
             cause,
+        }
+    }
+
+    /// Shorthand for [`Error::ModelFile`].
+    pub fn model_file(path: impl Into<PathBuf>, reason: impl Into<String>) -> Self {
+        Error::ModelFile {
+            path: path.into(),
+            reason: reason.into(),
         }
     }
 

@@ -26,6 +26,7 @@ pub mod episode;
 pub mod error;
 pub mod experiment;
 pub mod grid;
+pub mod io;
 pub mod metrics;
 pub mod plan;
 pub mod render;

@@ -151,7 +151,8 @@ fn free_moves_from_the_observation_match_the_grids_move_rule() {
     use gundamq::env::observation::free_moves;
     use gundamq::grid::{Connectivity, MOVES_8};
     use rand::{Rng, SeedableRng};
-    let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.15, 7, "robots/kobuki.urdf").unwrap();
+    let s =
+        gundamq::scenario::generated(gundamq::scenario::MapFamily::Random, 20, 0.15, 7, "robots/kobuki.urdf").unwrap();
     let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let mut env = GridEnv::new(&s, &robot, ObservationConfig::default(), RewardConfig::default()).unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
@@ -190,7 +191,8 @@ fn trail_layers_count_the_cells_a_walk_entered() {
     use gundamq::env::trail::TRAIL_CAP;
     use rand::{Rng, SeedableRng};
     use std::collections::HashMap;
-    let s = gundamq::agent::curriculum::base_scenario("random", 20.0, 0.10, 3, "robots/kobuki.urdf").unwrap();
+    let s =
+        gundamq::scenario::generated(gundamq::scenario::MapFamily::Random, 20, 0.10, 3, "robots/kobuki.urdf").unwrap();
     let robot = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let cfg = ObservationConfig {
         trail: true,

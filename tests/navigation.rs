@@ -2,7 +2,8 @@
 
 mod common;
 
-use gundamq::episode::navigate::{run_navigation, Mode, NavConfig};
+use gundamq::env::Mode;
+use gundamq::episode::navigate::{run_navigation, NavConfig};
 use gundamq::plan::Algorithm;
 use gundamq::robot::DiffDrive;
 use gundamq::scenario::Scenario;
@@ -54,7 +55,7 @@ fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
             Algorithm::RrtStar,
         ] {
             let replan = run_navigation(&s, &r, algo, mode, 1, &NavConfig::default()).unwrap();
-            let brief = |e: &gundamq::episode::navigate::EpisodeRecord| {
+            let brief = |e: &gundamq::episode::EpisodeRecord| {
                 format!(
                     "success {} collisions {} plans {} t {:.1} end {:.2} m from goal",
                     e.success, e.collisions, e.plans, e.sim_time, e.final_distance

@@ -6,7 +6,7 @@ mod common;
 use burn::module::Module;
 use burn::prelude::*;
 use burn::tensor::Distribution;
-use gundamq::agent::network::{batch_tensors, weighted_dueling, NetworkConfig, Variant};
+use gundamq::agent::network::{batch_tensors, weighted_dueling, NetworkConfig, TemporalBlock, Variant};
 use gundamq::env::{Env, GridEnv, ObservationConfig, RewardConfig};
 
 fn device(seed: u64) -> Device {
@@ -103,9 +103,11 @@ fn ablation_switches_remove_their_blocks() {
         .unwrap()
     };
     let (full, a1, a2, a3) = (net(Variant::Full), net(Variant::A1), net(Variant::A2), net(Variant::A3));
-    assert!(full.attention.is_some() && full.temporal.is_some() && full.plain.is_none());
-    assert!(a1.attention.is_none() && a1.temporal.is_some());
-    assert!(a2.attention.is_some() && a2.temporal.is_none() && a2.plain.is_some());
+    let multi_scale =
+        |n: &gundamq::agent::network::GundamQNet| matches!(n.temporal_block(), TemporalBlock::MultiScale(_));
+    assert!(full.attention.is_some() && multi_scale(&full));
+    assert!(a1.attention.is_none() && multi_scale(&a1));
+    assert!(a2.attention.is_some() && !multi_scale(&a2));
     assert_eq!(a3.num_params(), full.num_params());
     // A1 drops exactly the 1×1 convolution (one weight per channel + 1 bias).
     assert_eq!(full.num_params() - a1.num_params(), gundamq::env::CHANNELS + 1);

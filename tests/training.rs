@@ -3,13 +3,13 @@
 
 mod common;
 
-use gundamq::agent::dqn::{train, RunFiles, TrainConfig};
 use gundamq::agent::model::Policy;
-use gundamq::agent::network::{NetworkConfig, Variant};
+use gundamq::agent::network::{Architecture, Variant};
 use gundamq::env::observation::free_moves;
+use gundamq::env::Mode;
 use gundamq::env::{Env, GridEnv, ObservationConfig, RewardConfig, ACTIONS};
 use gundamq::episode::learned::run_learned;
-use gundamq::episode::navigate::Mode;
+use gundamq::experiment::training::{train, RunFiles, TrainConfig};
 use gundamq::scenario::Scenario;
 use rand::{Rng, SeedableRng};
 use std::path::Path;
@@ -33,15 +33,13 @@ static ONE_TRAINING: std::sync::Mutex<()> = std::sync::Mutex::new(());
 /// A small network and a short schedule that fit the test budget.
 fn config(steps: usize) -> TrainConfig {
     let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, steps, 3);
-    cfg.observation = ObservationConfig {
+    cfg.dqn.observation = ObservationConfig {
         window: 8,
         history: 4,
         coarse: 2,
         ..Default::default()
     };
-    cfg.network = NetworkConfig {
-        window: 8,
-        history: 4,
+    cfg.dqn.architecture = Architecture {
         conv1: 4,
         conv2: 8,
         embed: 16,
@@ -49,12 +47,12 @@ fn config(steps: usize) -> TrainConfig {
         heads: 2,
         ..Default::default()
     };
-    cfg.batch_size = 32;
-    cfg.train_every = 1;
-    cfg.learning_starts = 200;
-    cfg.target_every = 100;
+    cfg.dqn.batch_size = 32;
+    cfg.dqn.train_every = 1;
+    cfg.dqn.learning_starts = 200;
+    cfg.dqn.target_every = 100;
     cfg.max_episode_steps = 40;
-    cfg.replay.capacity = 5_000;
+    cfg.dqn.replay.capacity = 5_000;
     cfg.curriculum.fixed = Some(Box::new(tiny()));
     cfg.validation.every = 0;
     cfg
@@ -70,7 +68,7 @@ fn robot(s: &Scenario) -> gundamq::robot::DiffDrive {
 fn random_policy_success(n: usize) -> f64 {
     let s = tiny();
     let cfg = config(1);
-    let mut env = GridEnv::new(&s, &robot(&s), cfg.observation, RewardConfig::default()).unwrap();
+    let mut env = GridEnv::new(&s, &robot(&s), cfg.dqn.observation, RewardConfig::default()).unwrap();
     env.max_steps = cfg.max_episode_steps;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
     let mut wins = 0;
@@ -139,13 +137,19 @@ fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
     assert_eq!(policy.card.selected.as_ref(), Some(&best));
     policy.epsilon = cfg.validation.epsilon;
     policy.revisit_penalty = 1.0;
-    let base = gundamq::agent::curriculum::base_scenario;
+    use gundamq::scenario::{generated, MapFamily, StaticMap};
     let urdf = &cfg.curriculum.urdf;
     let maps = [
-        (base("random", 20.0, 0.05, 1000, urdf).unwrap(), 1000),
-        (base("random", 20.0, 0.05, 1001, urdf).unwrap(), 1001),
-        (base("maze", 15.0, 0.0, 1000, urdf).unwrap(), 1000),
-        (base("complex", 20.0, 0.0, 1000, urdf).unwrap(), 1000),
+        (generated(MapFamily::Random, 20, 0.05, 1000, urdf).unwrap(), 1000),
+        (generated(MapFamily::Random, 20, 0.05, 1001, urdf).unwrap(), 1001),
+        (
+            generated(MapFamily::Layout(StaticMap::Maze), 15, 0.0, 1000, urdf).unwrap(),
+            1000,
+        ),
+        (
+            generated(MapFamily::Layout(StaticMap::Complex), 20, 0.0, 1000, urdf).unwrap(),
+            1000,
+        ),
     ];
     let (mut wins, mut sr) = (0, 0.0);
     for (s, seed) in &maps {
@@ -209,8 +213,7 @@ fn bad_model_files_are_clear_errors() {
     assert!(card.contains("m.json") && card.contains("model card"), "{card}");
     // A card whose observation lacks the trail layers its network reads.
     let mut with_trail = config(80);
-    with_trail.observation.trail = true;
-    with_trail.network.channels = with_trail.observation.channels();
+    with_trail.dqn.observation.trail = true;
     train(&with_trail, &files, false, "test", &mut |_| {}).unwrap();
     let card_file = files.model.with_extension("json");
     let text = std::fs::read_to_string(&card_file).unwrap();
@@ -236,7 +239,7 @@ fn models_from_before_the_trail_still_load_and_act() {
     let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
     let (obs, _) = env.reset(0);
     assert_eq!(obs.frame_len(), 5 * 16 * 16);
-    assert!(policy.act(obs) < ACTIONS);
+    assert!(policy.greedy_action(obs) < ACTIONS);
 }
 
 #[test]
@@ -272,29 +275,43 @@ fn incremental_decisions_equal_full_window_decisions() {
     }
 }
 
-/// The loop escape changes the choice only through the penalty: a penalty
-/// on the greedy move makes the policy take its second-best free move, and
-/// none leaves the greedy move.
+/// The loop escape changes the choice only through its penalties: after
+/// the robot has worn the cell its greedy move leads to, the policy takes
+/// the best free move of the Q-values less the escape's penalties (an
+/// independent computation through `revisit_penalties`), which is no
+/// longer the greedy one; without the escape it keeps the greedy move.
 #[test]
-fn a_penalty_on_the_greedy_move_turns_the_policy_to_its_next_best() {
+fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
+    use gundamq::agent::escape::{revisit_penalties, LoopEscape};
+    use gundamq::agent::explore::{argmax, masked};
     let mut policy = Policy::shipped().unwrap();
     policy.epsilon = 0.0;
     let s = common::worlds::scenario("kobuki.urdf", [2.0, 2.0, 0.0], "[goal]\nposition = [15.0, 12.0]\n");
     let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
     let obs = env.reset(0).0.clone();
-    let free = free_moves(&obs);
-    let q = policy.q_values(&obs);
-    let mut order: Vec<usize> = (0..ACTIONS).filter(|&a| free[a]).collect();
-    order.sort_by(|&a, &b| q[b].total_cmp(&q[a]));
-    let mut memory = gundamq::agent::model::Memory::default();
-    assert_eq!(
-        policy.act_incremental_with(&mut memory, &obs, &[0.0; ACTIONS]),
-        order[0]
+    let here = env.decision_cell();
+    let q = masked(&policy.q_values(&obs), &free_moves(&obs));
+    let greedy = argmax(&q);
+    let mut memory = gundamq::agent::model::Memory::new(0);
+    assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here), greedy);
+    // The escape has seen the robot in the greedy move's target cell often.
+    let m = gundamq::grid::MOVES_8[greedy];
+    let worn = gundamq::grid::Cell::new(
+        (here.x as i64 + m.dx as i64) as usize,
+        (here.y as i64 + m.dy as i64) as usize,
     );
-    let mut penalty = [0.0; ACTIONS];
-    penalty[order[0]] = q[order[0]] - q[order[1]] + 1.0;
-    memory.clear();
-    assert_eq!(policy.act_incremental_with(&mut memory, &obs, &penalty), order[1]);
+    let mut escape = LoopEscape::for_env(&env, 1.0);
+    for _ in 0..50 {
+        escape.trail.visit(worn);
+    }
+    let mut trail = escape.trail.clone();
+    trail.visit(here);
+    let penalties = revisit_penalties(&trail, here, env.goal_cell(), 1.0, &escape.near);
+    let lowered: Vec<f32> = q.iter().zip(penalties).map(|(v, p)| v - p).collect();
+    let expected = argmax(&lowered);
+    assert_ne!(expected, greedy, "50 entries outweigh the greedy margin");
+    let mut memory = gundamq::agent::model::Memory::new(0).with_escape(escape);
+    assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here), expected);
 }
 
 /// The shipped model with its defaults (evaluation ε 0.05, loop escape on)
@@ -308,7 +325,7 @@ fn the_shipped_model_solves_the_spiral_in_both_modes() {
     assert_eq!(policy.revisit_penalty, gundamq::agent::model::REVISIT_PENALTY);
     let spec = gundamq::experiment::suite::ScenarioSpec::parse("spiral").unwrap();
     let s = spec.scenario(0).unwrap();
-    let r = gundamq::experiment::suite::load_robot(&s).unwrap();
+    let r = s.robot.load().unwrap();
     let successes = |policy: &Policy, mode: Mode| {
         (0..5)
             .map(|seed| run_learned(&s, &r, policy, mode, seed).unwrap())

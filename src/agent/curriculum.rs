@@ -8,10 +8,9 @@
 //! for evaluation, and the paper's fixed maps (`simple`, `spiral`, and
 //! `maze` / `complex` at seed 0) are never trained on.
 
-use crate::scenario::{static_map, Scenario, StaticMap};
+use crate::scenario::{generated, MapFamily, Scenario, StaticMap};
 use crate::Result;
 use rand::Rng;
-use std::path::Path;
 
 /// Training map seeds are `TRAIN_SEED_BASE + k`; seeds below it are held out.
 pub const TRAIN_SEED_BASE: u64 = 1 << 40;
@@ -62,8 +61,16 @@ impl Default for Curriculum {
 #[derive(Clone, Debug)]
 pub struct Draw {
     pub scenario: Scenario,
-    pub family: &'static str,
+    /// The generated map's family; `None` for [`Curriculum::fixed`].
+    pub family: Option<MapFamily>,
     pub density: f64,
+}
+
+impl Draw {
+    /// The family's name in the training log (`fixed` for a fixed scenario).
+    pub fn family_name(&self) -> &'static str {
+        self.family.map_or("fixed", MapFamily::name)
+    }
 }
 
 impl Curriculum {
@@ -72,7 +79,7 @@ impl Curriculum {
         if let Some(s) = &self.fixed {
             return Ok(Draw {
                 scenario: (**s).clone(),
-                family: "fixed",
+                family: None,
                 density: 0.0,
             });
         }
@@ -81,25 +88,26 @@ impl Curriculum {
         let structured = progress >= self.ramp / 2.0 && rng.random_bool(self.structured.clamp(0.0, 1.0));
         let (family, size, density) = if structured {
             if rng.random_bool(0.5) {
-                ("maze", 15.0, 0.0)
+                (MapFamily::Layout(StaticMap::Maze), 15, 0.0)
             } else {
-                ("complex", 20.0, 0.0)
+                (MapFamily::Layout(StaticMap::Complex), 20, 0.0)
             }
         } else {
             let cap = self.min_density + (self.max_density - self.min_density) * ramp;
             (
-                "random",
-                self.size as f64,
+                MapFamily::Random,
+                self.size,
                 rng.random_range(self.min_density..=cap.max(self.min_density)),
             )
         };
-        let mut scenario = base_scenario(family, size, density, seed, &self.urdf)?;
+        let mut scenario = generated(family, size, density, seed, &self.urdf)?;
+        let (size, family_of) = (size as f64, Some(family));
         if progress >= self.ramp / 2.0 && rng.random_bool(self.corners.clamp(0.0, 1.0)) {
             let (mut a, mut b) = (
                 [scenario.robot.start[0], scenario.robot.start[1]],
                 scenario.goal.position,
             );
-            if family == "random" && rng.random_bool(0.5) {
+            if family == MapFamily::Random && rng.random_bool(0.5) {
                 // The other diagonal (random maps are symmetric in kind).
                 (a, b) = ([a[0], size - a[1]], [b[0], size - b[1]]);
             }
@@ -115,7 +123,7 @@ impl Curriculum {
                 scenario.goal.position = b;
                 return Ok(Draw {
                     scenario,
-                    family,
+                    family: family_of,
                     density,
                 });
             }
@@ -141,35 +149,8 @@ impl Curriculum {
         }
         Ok(Draw {
             scenario,
-            family,
+            family: family_of,
             density,
         })
     }
-}
-
-/// A `size`×`size` m world of 1 m cells at 0.25 m resolution with the
-/// Kobuki, like the shipped paper worlds.
-pub fn base_scenario(family: &str, size: f64, density: f64, seed: u64, urdf: &str) -> Result<Scenario> {
-    let density_line = if family == "random" {
-        format!("density = {density}\n")
-    } else {
-        String::new()
-    };
-    // The generators' own start and goal (free by construction) until
-    // the curriculum moves them.
-    let (start, goal) = match family.parse::<StaticMap>() {
-        Ok(kind) => {
-            let m = static_map(kind, seed);
-            let centre = |c: crate::grid::Cell| [c.x as f64 + 0.5, c.y as f64 + 0.5];
-            (centre(m.start), centre(m.goal))
-        }
-        Err(_) => ([0.5, 0.5], [size - 0.5, size - 0.5]),
-    };
-    let text = format!(
-        "name = \"{family}-{seed}\"\nseed = {seed}\n[world]\nsize = [{size}, {size}]\nresolution = 0.25\n\
-         [timing]\ntime_limit = 200.0\n[robot]\nurdf = \"{urdf}\"\nstart = [{}, {}, 0.785]\n\
-         [goal]\nposition = [{}, {}]\ntolerance = 0.3\n[map]\nsource = \"{family}\"\n{density_line}cell_size = 1.0\n",
-        start[0], start[1], goal[0], goal[1],
-    );
-    Scenario::from_toml(&text, Path::new("train.toml"))
 }

@@ -23,26 +23,20 @@
 //! the trail is empty; a move's penalty depends only on the trail around
 //! the cell it leads to.
 
-use crate::env::Trail;
-use crate::env::ACTIONS;
+use crate::env::{Env, Trail, ACTIONS};
 use crate::grid::{Cell, MOVES_8};
 
 /// Q-value subtracted per earlier entry into the target cell, the default
 /// of [`Policy::load`](super::model::Policy::load) and `--revisit-penalty`.
-/// Chosen on tuning maps no report uses (random 15 % seeds 2000–2099, and
-/// maze / complex layouts at seeds 1–10, 5 episodes each), grid success
-/// random / maze+complex, with the 1 m block term of the first version:
-/// 0 → 45 % / 12 %, 0.1 → 90 / 61, 0.3 → 95 / 77, 1 → 95 / 80, 3 → 96 / 75,
-/// 10 → 86 / 79 (continuous: 42 / 9 at 0, 83 / 41 at 1, the best).
+/// Chosen on tuning maps that no report uses, before any test seed was
+/// scored (`models/README.md` has the tuning sets and their numbers).
 pub const REVISIT_PENALTY: f32 = 1.0;
 
-/// Weight of the neighbourhood's mean entries against the cell's own.
+/// Weight of the neighbourhood's mean entries against the cell's own
+/// (chosen with [`NEIGHBOURHOOD_SIGMA`] on the same tuning maps).
 pub const NEIGHBOURHOOD_WEIGHT: f32 = 8.0;
 
-/// σ of the neighbourhood's Gaussian, m. With [`NEIGHBOURHOOD_WEIGHT`]
-/// chosen on the tuning maps above plus a second set (random seeds
-/// 2100–2299, maze and complex seeds 11–30; models/README.md has the
-/// table); the held-out test seeds were scored only after the choice.
+/// σ of the neighbourhood's Gaussian, m.
 pub const NEIGHBOURHOOD_SIGMA: f64 = 1.5;
 
 /// The normalised 1-D Gaussian of the neighbourhood term, in cells of the
@@ -102,11 +96,31 @@ impl LoopEscape {
         }
     }
 
+    /// A fresh escape for an episode of `env`: its C-space grid, the
+    /// scenario's resolution and the goal's cell.
+    pub fn for_env(env: &impl Env, per_visit: f32) -> Self {
+        let (w, h) = env.grid_size();
+        LoopEscape::new(w, h, env.scenario().resolution, env.goal_cell(), per_visit)
+    }
+
     /// Records that the robot decides in `here` and returns the eight
     /// moves' penalties.
     pub fn penalties(&mut self, here: Cell) -> [f32; ACTIONS] {
         self.trail.visit(here);
         revisit_penalties(&self.trail, here, self.goal, self.per_visit, &self.near)
+    }
+
+    /// Records that the robot decides in `here` and lowers each move's
+    /// Q-value in `q` by its penalty (nothing changes when off).
+    pub fn lower(&mut self, q: &mut [f32], here: Cell) {
+        self.trail.visit(here);
+        if self.per_visit == 0.0 {
+            return;
+        }
+        let p = revisit_penalties(&self.trail, here, self.goal, self.per_visit, &self.near);
+        for (v, p) in q.iter_mut().zip(p) {
+            *v -= p;
+        }
     }
 }
 

@@ -3,7 +3,8 @@
 //! *whether* to explore; when it does, the action is drawn from a Boltzmann
 //! distribution over the Q-values at temperature `T`, which cools as
 //! `T_{k+1} = γ_T · T_k` (floored at `t_min`). Ablation A3 replaces the
-//! schedule by a fixed ε ([`Epsilon::Fixed`]).
+//! schedule by a fixed ε ([`Epsilon::Fixed`]) and explores uniformly
+//! ([`Exploration::Uniform`]).
 
 use rand::Rng;
 
@@ -61,6 +62,39 @@ impl Temperature {
     }
 }
 
+/// How an exploring step picks its action.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Exploration {
+    /// The paper's: a Boltzmann draw at the cooling temperature.
+    Boltzmann(Temperature),
+    /// Ablation A3: uniformly among the allowed (finite-valued) actions.
+    Uniform,
+}
+
+impl Default for Exploration {
+    fn default() -> Self {
+        Exploration::Boltzmann(Temperature::default())
+    }
+}
+
+impl Exploration {
+    /// The temperature after `episode` coolings (`None` when uniform).
+    pub fn temperature(&self, episode: usize) -> Option<f64> {
+        match self {
+            Exploration::Boltzmann(t) => Some(t.at(episode)),
+            Exploration::Uniform => None,
+        }
+    }
+
+    /// An exploring action over `q` at `episode` (one uniform draw).
+    pub fn draw(&self, q: &[f32], episode: usize, rng: &mut impl Rng) -> usize {
+        match self {
+            Exploration::Boltzmann(t) => boltzmann(q, t.at(episode), rng),
+            Exploration::Uniform => weighted_draw(q.iter().map(|&v| (v > f32::NEG_INFINITY) as u8 as f64), rng),
+        }
+    }
+}
+
 /// Index of the largest value (first on ties).
 pub fn argmax(q: &[f32]) -> usize {
     let mut best = 0;
@@ -76,28 +110,34 @@ pub fn argmax(q: &[f32]) -> usize {
 pub fn boltzmann(q: &[f32], temperature: f64, rng: &mut impl Rng) -> usize {
     let t = temperature.max(1e-9);
     let m = q.iter().copied().fold(f32::NEG_INFINITY, f32::max) as f64;
-    let mut weights = [0.0f64; 16];
-    let n = q.len().min(16);
-    let mut total = 0.0;
-    for i in 0..n {
-        weights[i] = ((q[i] as f64 - m) / t).exp();
-        total += weights[i];
+    weighted_draw(q.iter().map(|&v| ((v as f64 - m) / t).exp()), rng)
+}
+
+/// An index drawn with probability proportional to its weight (at most
+/// 16 weights; one uniform draw).
+fn weighted_draw(weights: impl Iterator<Item = f64>, rng: &mut impl Rng) -> usize {
+    let mut w = [0.0f64; 16];
+    let mut n = 0;
+    for (slot, v) in w.iter_mut().zip(weights) {
+        *slot = v;
+        n += 1;
     }
+    let total: f64 = w[..n].iter().sum();
     let mut x = rng.random::<f64>() * total;
-    for (i, &w) in weights[..n].iter().enumerate() {
-        if x < w {
+    for (i, &wi) in w[..n].iter().enumerate() {
+        if x < wi {
             return i;
         }
-        x -= w;
+        x -= wi;
     }
     n - 1
 }
 
-/// The paper's selection: explore with probability `ε` by a Boltzmann draw,
-/// else act greedily.
-pub fn select_action(q: &[f32], epsilon: f64, temperature: f64, rng: &mut impl Rng) -> usize {
+/// The paper's selection: explore with probability `ε` (by `exploration`'s
+/// draw at `episode`), else act greedily.
+pub fn select_action(q: &[f32], epsilon: f64, exploration: &Exploration, episode: usize, rng: &mut impl Rng) -> usize {
     if rng.random::<f64>() < epsilon {
-        boltzmann(q, temperature, rng)
+        exploration.draw(q, episode, rng)
     } else {
         argmax(q)
     }
@@ -121,6 +161,15 @@ pub fn masked(q: &[f32], mask: &[bool]) -> Vec<f32> {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    /// Boltzmann exploration at a fixed temperature `t`.
+    fn at(t: f64) -> Exploration {
+        Exploration::Boltzmann(Temperature {
+            start: t,
+            gamma: 1.0,
+            min: 0.0,
+        })
+    }
 
     #[test]
     fn schedules() {
@@ -149,7 +198,7 @@ mod tests {
             assert!((c as f64 / n as f64 - p).abs() < 0.01, "{i}");
         }
         // ε = 0: always greedy (first of the tied maxima).
-        assert!((0..100).all(|_| select_action(&q, 0.0, 1.0, &mut rng) == 1));
+        assert!((0..100).all(|_| select_action(&q, 0.0, &at(1.0), 0, &mut rng) == 1));
     }
 
     #[test]
@@ -158,14 +207,30 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         let mut counts = [0usize; 4];
         for _ in 0..10_000 {
-            counts[select_action(&q, 1.0, 0.5, &mut rng)] += 1;
+            counts[select_action(&q, 1.0, &at(0.5), 0, &mut rng)] += 1;
         }
         assert_eq!((counts[1], counts[3]), (0, 0));
         // Softmax over the allowed pair: e^2 : e^0.
         let p0 = counts[0] as f64 / 10_000.0;
         assert!((p0 - 2f64.exp() / (2f64.exp() + 1.0)).abs() < 0.02, "{p0}");
-        assert_eq!(select_action(&q, 0.0, 0.5, &mut rng), 0);
+        assert_eq!(select_action(&q, 0.0, &at(0.5), 0, &mut rng), 0);
         // Nothing allowed: the mask is ignored.
         assert_eq!(masked(&[1.0, 3.0], &[false, false]), vec![1.0, 3.0]);
+    }
+
+    #[test]
+    fn uniform_exploration_draws_every_allowed_action_equally() {
+        let q = masked(&[5.0, 2.0, 0.0, -3.0], &[true, true, false, true]);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let mut counts = [0usize; 4];
+        let n = 30_000;
+        for _ in 0..n {
+            counts[select_action(&q, 1.0, &Exploration::Uniform, 0, &mut rng)] += 1;
+        }
+        assert_eq!(counts[2], 0);
+        for a in [0, 1, 3] {
+            assert!((counts[a] as f64 / n as f64 - 1.0 / 3.0).abs() < 0.01, "{counts:?}");
+        }
+        assert_eq!(Exploration::Uniform.temperature(7), None);
     }
 }

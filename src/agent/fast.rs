@@ -14,7 +14,7 @@
 //! decision. Only the fusion's newest query row is needed, so attention
 //! computes one row.
 
-use super::network::GundamQNet;
+use super::network::{GundamQNet, TemporalBlock};
 use burn::module::Param;
 use burn::prelude::*;
 
@@ -287,8 +287,8 @@ impl FastNet {
     /// Copies the weights of `net` (read `vector` numbers of each frame's
     /// vector, as its config says).
     pub fn of(net: &GundamQNet, cfg: &super::network::NetworkConfig) -> FastNet {
-        let temporal = match (&net.temporal, &net.plain) {
-            (Some(ms), _) => Temporal::MultiScale {
+        let temporal = match net.temporal_block() {
+            TemporalBlock::MultiScale(ms) => Temporal::MultiScale {
                 short: Box::new(Lstm::of(&ms.short)),
                 long: Box::new(Lstm::of(&ms.long)),
                 fusion: Box::new(Attention {
@@ -300,8 +300,7 @@ impl FastNet {
                 }),
                 downsample: cfg.downsample.max(1),
             },
-            (None, Some(l)) => Temporal::Plain(Box::new(Lstm::of(l))),
-            (None, None) => unreachable!("every variant has a temporal block"),
+            TemporalBlock::Plain(l) => Temporal::Plain(Box::new(Lstm::of(l))),
         };
         let h = &net.head;
         let head = match (&h.value, &h.weight_hidden, &h.weight_out) {

@@ -1,9 +1,13 @@
-//! The learning agent: the GundamQ network ([`network`]), prioritized
-//! replay ([`replay`]) over frames stored once ([`frames`]), adaptive
-//! exploration ([`explore`]), the training maps ([`curriculum`]), the
-//! whole training algorithm ([`dqn`]) and trained models ([`model`]) and their loop escape at decision time
-//! ([`escape`]).
+//! The learning agent: the GundamQ network ([`network`], and its
+//! plain-array copy for decisions, [`fast`]), prioritized replay
+//! ([`replay`]) over frames stored once ([`frames`]), adaptive exploration
+//! ([`explore`]), the learner ([`dqn`]) and its [`checkpoint`]s, the
+//! training maps ([`curriculum`]), trained models and the policy that runs
+//! them ([`model`]) with its loop escape at decision time ([`escape`]).
+//! Episodes of training and validation are run one layer up, in
+//! `experiment::training`.
 
+pub mod checkpoint;
 pub mod curriculum;
 pub mod dqn;
 pub mod escape;

@@ -6,15 +6,19 @@
 //! weights load, and the training recipe (command, seed, steps, wall time)
 //! that produced it. Both are written atomically.
 
+use super::escape::LoopEscape;
+use super::explore::{argmax, masked};
 use super::fast::{FastMemory, FastNet};
 use super::network::{GundamQNet, NetworkConfig};
-use crate::env::{Observation, ObservationConfig, ACTIONS};
-use crate::render::write_file_atomic;
+use crate::env::observation::free_moves;
+use crate::env::{Env, Mode, Observation, ObservationConfig};
+use crate::grid::Cell;
+use crate::io::write_file_atomic;
 use crate::{Error, Result};
 use burn::module::Module;
-use burn::prelude::*;
 use burn::store::ModuleRecord;
-use rand::Rng;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -28,8 +32,8 @@ pub struct ModelCard {
     pub format: String,
     pub network: NetworkConfig,
     pub observation: ObservationConfig,
-    /// `grid` or `continuous`: the mode it was trained in.
-    pub trained_mode: String,
+    /// The mode it was trained in.
+    pub trained_mode: Mode,
     pub seed: u64,
     /// Environment steps and episodes trained.
     pub steps: usize,
@@ -80,7 +84,7 @@ pub fn save_model(net: &GundamQNet, card: &ModelCard, path: &Path) -> Result<()>
         .clone()
         .into_record()
         .into_bytes()
-        .map_err(|e| Error::invalid(path.display().to_string(), format!("cannot encode the network: {e}")))?;
+        .map_err(|e| Error::model_file(path, format!("cannot encode the network: {e}")))?;
     write_file_atomic(path, &bytes)?;
     save_card(card, path)
 }
@@ -89,25 +93,6 @@ pub fn save_model(net: &GundamQNet, card: &ModelCard, path: &Path) -> Result<()>
 pub fn save_card(card: &ModelCard, path: &Path) -> Result<()> {
     let json = serde_json::to_string_pretty(card).expect("a card serializes");
     write_file_atomic(&card_path(path), json.as_bytes())
-}
-
-/// A network with its card, acting greedily.
-#[derive(Clone, Debug)]
-pub struct Policy {
-    pub card: ModelCard,
-    pub net: GundamQNet,
-    /// The same network as plain arrays, for incremental decisions.
-    fast: FastNet,
-    /// Evaluation ε: the share of decisions that take a uniformly random
-    /// action instead of the greedy one (DQN's evaluation protocol uses
-    /// 0.05; 0 is purely greedy). The draws come from the episode's seed.
-    pub epsilon: f64,
-    /// Loop escape at decision time: subtracted from an action's Q-value
-    /// per earlier entry into the cell it leads to this episode, and per
-    /// weighted mean entry around that cell (0 = off: the network's choice
-    /// alone). See [`revisit_penalties`](super::escape::revisit_penalties).
-    pub revisit_penalty: f32,
-    device: Device,
 }
 
 /// Whether a network reads the frames an observation config makes: the
@@ -130,67 +115,85 @@ pub fn check_shapes(obs: &ObservationConfig, net: &NetworkConfig) -> std::result
     Ok(())
 }
 
-/// The evaluation ε of [`Policy::load`] and [`Policy::shipped`].
+/// The evaluation ε of every [`Policy`] constructor.
 pub const EVAL_EPSILON: f64 = 0.05;
 
 pub use super::escape::REVISIT_PENALTY;
+
+/// A network with its card and how it decides in an episode: greedily
+/// over the Q-values the loop escape has lowered, or with probability
+/// [`epsilon`](Self::epsilon) uniformly among the allowed moves.
+///
+/// Every constructor gives the evaluation defaults: ε = [`EVAL_EPSILON`]
+/// (DQN's evaluation protocol) and the loop escape at [`REVISIT_PENALTY`];
+/// set the fields for others (0 and 0: the network alone, greedy).
+#[derive(Clone, Debug)]
+pub struct Policy {
+    pub card: ModelCard,
+    pub net: GundamQNet,
+    /// The same network as plain arrays, for incremental decisions.
+    fast: FastNet,
+    /// Evaluation ε: the share of decisions that take a uniformly random
+    /// allowed action instead of the greedy one (0 is purely greedy). The
+    /// draws come from the episode's seed.
+    pub epsilon: f64,
+    /// Loop escape at decision time: subtracted from an action's Q-value
+    /// per earlier entry into the cell it leads to this episode, and per
+    /// weighted mean entry around that cell (0 = off: the network's choice
+    /// alone). See [`revisit_penalties`](super::escape::revisit_penalties).
+    pub revisit_penalty: f32,
+}
 
 impl Policy {
     /// Loads `FILE.bpk` and its `FILE.json`; errors name the file and say what is wrong.
     pub fn load(path: &Path) -> Result<Policy> {
         let card_file = card_path(path);
         let text = std::fs::read_to_string(&card_file).map_err(|e| {
-            Error::invalid(
-                card_file.display().to_string(),
+            Error::model_file(
+                &card_file,
                 format!(
                     "cannot read the model card that must sit beside {}: {e}",
                     path.display()
                 ),
             )
         })?;
-        let bytes = std::fs::read(path)
-            .map_err(|e| Error::invalid(path.display().to_string(), format!("cannot read the model: {e}")))?;
+        let bytes = std::fs::read(path).map_err(|e| Error::model_file(path, format!("cannot read the model: {e}")))?;
         Policy::from_parts(&text, bytes, path)
     }
 
     /// Builds a policy from a card's JSON text and the weights' bytes;
     /// `origin` names them in errors.
     pub fn from_parts(card_json: &str, weights: Vec<u8>, origin: &Path) -> Result<Policy> {
-        let card_file = card_path(origin).display().to_string();
+        let card_file = card_path(origin);
         let card: ModelCard = serde_json::from_str(card_json)
-            .map_err(|e| Error::invalid(&card_file, format!("not a gundamq model card: {e}")))?;
+            .map_err(|e| Error::model_file(&card_file, format!("not a gundamq model card: {e}")))?;
         if card.format != MODEL_FORMAT {
-            return Err(Error::invalid(
+            return Err(Error::model_file(
                 &card_file,
                 format!("format `{}` is not {MODEL_FORMAT}", card.format),
             ));
         }
-        check_shapes(&card.observation, &card.network).map_err(|r| Error::invalid(&card_file, r))?;
-        let device = super::compute_device();
-        let net = card.network.init(&device)?;
+        check_shapes(&card.observation, &card.network).map_err(|r| Error::model_file(&card_file, r))?;
+        let net = card.network.init(&super::compute_device())?;
         let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights))
-            .map_err(|e| Error::invalid(origin.display().to_string(), format!("not a burnpack model file: {e}")))?;
+            .map_err(|e| Error::model_file(origin, format!("not a burnpack model file: {e}")))?;
         let net = net.try_load_record(record).map_err(|e| {
-            Error::invalid(
-                origin.display().to_string(),
+            Error::model_file(
+                origin,
                 format!("weights do not fit the network its card describes: {e}"),
             )
         })?;
-        let mut policy = Policy::from_net(card, net, EVAL_EPSILON);
-        policy.revisit_penalty = REVISIT_PENALTY;
-        Ok(policy)
+        Ok(Policy::from_net(card, net))
     }
 
-    /// A policy over a network in memory (validation during training),
-    /// without the loop escape: training selects on the network alone.
-    pub fn from_net(card: ModelCard, net: GundamQNet, epsilon: f64) -> Policy {
+    /// A policy over a network in memory (validation during training).
+    pub fn from_net(card: ModelCard, net: GundamQNet) -> Policy {
         Policy {
             fast: FastNet::of(&net, &card.network),
             card,
             net,
-            epsilon,
-            revisit_penalty: 0.0,
-            device: super::compute_device(),
+            epsilon: EVAL_EPSILON,
+            revisit_penalty: REVISIT_PENALTY,
         }
     }
 
@@ -208,24 +211,25 @@ impl Policy {
         Observation::new(self.card.observation)
     }
 
-    /// Q-values of one observation.
+    /// Q-values of one observation (burn's forward over the whole window).
     pub fn q_values(&self, obs: &Observation) -> Vec<f32> {
-        super::dqn::q_values(&self.net, obs, &self.device)
+        self.net.q_values(obs)
     }
 
     /// `q` restricted to the free moves of `obs` when the model was
     /// trained with the action mask.
     fn allowed(&self, q: Vec<f32>, obs: &Observation) -> Vec<f32> {
         if self.card.action_mask {
-            super::explore::masked(&q, &crate::env::observation::free_moves(obs))
+            masked(&q, &free_moves(obs))
         } else {
             q
         }
     }
 
-    /// The greedy action (over the free moves when the model is masked).
-    pub fn act(&self, obs: &Observation) -> usize {
-        super::explore::argmax(&self.allowed(self.q_values(obs), obs))
+    /// The greedy action of the network alone (over the free moves when the
+    /// model is masked): no ε, no loop escape.
+    pub fn greedy_action(&self, obs: &Observation) -> usize {
+        argmax(&self.allowed(self.q_values(obs), obs))
     }
 
     /// Q-values like [`q_values`](Self::q_values), computed by the
@@ -240,35 +244,41 @@ impl Policy {
         self.fast.q_values(&mut memory.frames, obs)
     }
 
-    /// The action through [`q_values_incremental`](Self::q_values_incremental):
-    /// greedy, or with probability [`epsilon`](Self::epsilon) uniformly
-    /// random (among the free moves when the model is masked).
-    pub fn act_incremental(&self, memory: &mut Memory, obs: &Observation) -> usize {
-        self.act_incremental_with(memory, obs, &[0.0; ACTIONS])
+    /// The memory of one episode of `env`: ε's draws from `seed`, and the
+    /// loop escape at this policy's [`revisit_penalty`](Self::revisit_penalty)
+    /// over `env`'s grid.
+    pub fn episode_memory(&self, env: &impl Env, seed: u64) -> Memory {
+        Memory {
+            escape: Some(LoopEscape::for_env(env, self.revisit_penalty)),
+            ..Memory::new(seed)
+        }
     }
 
-    /// [`act_incremental`](Self::act_incremental) with `penalty[a]`
-    /// subtracted from action `a`'s Q-value before the greedy choice
-    /// (the loop escape's [`revisit_penalties`](super::escape::revisit_penalties)).
-    pub fn act_incremental_with(&self, memory: &mut Memory, obs: &Observation, penalty: &[f32; ACTIONS]) -> usize {
+    /// The episode's action in `obs`, decided in cell `here`, through
+    /// [`q_values_incremental`](Self::q_values_incremental): over the
+    /// allowed moves, lowered by the memory's loop escape, then with
+    /// probability [`epsilon`](Self::epsilon) uniformly random, else greedy.
+    pub fn act_epsilon_greedy(&self, memory: &mut Memory, obs: &Observation, here: Cell) -> usize {
         let mut q = self.allowed(self.q_values_incremental(memory, obs), obs);
-        for (v, p) in q.iter_mut().zip(penalty) {
-            *v -= p;
+        if let Some(escape) = &mut memory.escape {
+            escape.lower(&mut q, here);
         }
         if self.epsilon > 0.0 && memory.rng.random_bool(self.epsilon.min(1.0)) {
             let choices: Vec<usize> = (0..q.len()).filter(|&a| q[a] > f32::NEG_INFINITY).collect();
             return choices[memory.rng.random_range(0..choices.len())];
         }
-        super::explore::argmax(&q)
+        argmax(&q)
     }
 }
 
 /// What a policy carries between decisions of one episode: the per-frame
-/// encodings and the seeded draws of its evaluation ε.
+/// encodings, the seeded draws of its evaluation ε and the loop escape's
+/// trail.
 #[derive(Clone, Debug)]
 pub struct Memory {
     frames: FastMemory,
-    rng: rand_chacha::ChaCha8Rng,
+    rng: ChaCha8Rng,
+    escape: Option<LoopEscape>,
 }
 
 impl Default for Memory {
@@ -278,12 +288,21 @@ impl Default for Memory {
 }
 
 impl Memory {
-    /// An empty memory whose random draws come from `seed`.
+    /// An empty memory whose random draws come from `seed`, without a
+    /// loop escape.
     pub fn new(seed: u64) -> Self {
-        use rand::SeedableRng;
         Memory {
             frames: FastMemory::default(),
-            rng: rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x6A5D_E7E5),
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x6A5D_E7E5),
+            escape: None,
+        }
+    }
+
+    /// This memory deciding with `escape`.
+    pub fn with_escape(self, escape: LoopEscape) -> Self {
+        Memory {
+            escape: Some(escape),
+            ..self
         }
     }
 

@@ -19,6 +19,7 @@
 //! code: DQN (plain LSTM, linear Q head) and D3QN (plain LSTM, mean-centred
 //! dueling head; trained with prioritized replay).
 
+use crate::env::ObservationConfig;
 use burn::nn::attention::{MhaInput, MultiHeadAttention, MultiHeadAttentionConfig};
 use burn::nn::conv::{Conv2d, Conv2dConfig};
 use burn::nn::{Linear, LinearConfig, Lstm, LstmConfig, PaddingConfig2d};
@@ -83,7 +84,7 @@ impl std::str::FromStr for Variant {
     fn from_str(s: &str) -> crate::Result<Self> {
         Variant::ALL.into_iter().find(|v| v.name() == s).ok_or_else(|| {
             crate::Error::invalid(
-                "--variant",
+                "variant",
                 format!("unknown variant `{s}`; expected full, a1, a2, a3, dqn or d3qn"),
             )
         })
@@ -97,7 +98,36 @@ enum HeadKind {
     Plain,
 }
 
-/// Sizes of the network; the defaults are documented in the module doc.
+/// The layer sizes a training run chooses; the input sizes come from the
+/// observation ([`NetworkConfig::new`]). Defaults: the module doc's.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct Architecture {
+    pub conv1: usize,
+    pub conv2: usize,
+    pub embed: usize,
+    pub hidden: usize,
+    pub heads: usize,
+    /// DS: the long branch sees every `downsample`-th frame.
+    pub downsample: usize,
+}
+
+impl Default for Architecture {
+    fn default() -> Self {
+        let n = NetworkConfig::default();
+        Architecture {
+            conv1: n.conv1,
+            conv2: n.conv2,
+            embed: n.embed,
+            hidden: n.hidden,
+            heads: n.heads,
+            downsample: n.downsample,
+        }
+    }
+}
+
+/// Every size of a built network, as a model card records it (a network
+/// reads exactly the frames of an observation config with the same
+/// window, history and layer count).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NetworkConfig {
@@ -135,6 +165,28 @@ impl Default for NetworkConfig {
             downsample: 2,
             actions: crate::env::ACTIONS,
             variant: Variant::Full,
+        }
+    }
+}
+
+impl NetworkConfig {
+    /// The `variant` network of `architecture` over the frames and
+    /// vectors of `observation`.
+    pub fn new(variant: Variant, architecture: Architecture, observation: &ObservationConfig) -> Self {
+        let a = architecture;
+        NetworkConfig {
+            channels: observation.channels(),
+            window: observation.window,
+            history: observation.history,
+            vector: crate::env::VECTOR,
+            conv1: a.conv1,
+            conv2: a.conv2,
+            embed: a.embed,
+            hidden: a.hidden,
+            heads: a.heads,
+            downsample: a.downsample,
+            actions: crate::env::ACTIONS,
+            variant,
         }
     }
 }
@@ -239,13 +291,18 @@ impl QHead {
 }
 
 /// The whole network.
+///
+/// Exactly one of `temporal` and `plain` is present ([`NetworkConfig::init`]
+/// is the only constructor, the fields are private; [`Self::temporal_block`]
+/// reads them). They are two options rather than one enum because their
+/// names are the record layout of the model files already made.
 #[derive(Module, Debug)]
 pub struct GundamQNet {
     pub attention: Option<SpatialAttention>,
     pub encoder: Encoder,
-    pub temporal: Option<MultiScaleTemporal>,
+    temporal: Option<MultiScaleTemporal>,
     /// The plain LSTM of A2, DQN and D3QN.
-    pub plain: Option<Lstm>,
+    plain: Option<Lstm>,
     pub head: QHead,
     downsample: usize,
     /// Leading numbers of the per-frame vector the encoder reads.
@@ -337,7 +394,40 @@ impl NetworkConfig {
     }
 }
 
+/// The temporal block of a network.
+#[derive(Clone, Copy, Debug)]
+pub enum TemporalBlock<'a> {
+    /// Short and long LSTMs fused by multi-head attention (GundamQ, A1, A3).
+    MultiScale(&'a MultiScaleTemporal),
+    /// One LSTM (A2, DQN, D3QN).
+    Plain(&'a Lstm),
+}
+
 impl GundamQNet {
+    /// The network's temporal block.
+    pub fn temporal_block(&self) -> TemporalBlock<'_> {
+        match (&self.temporal, &self.plain) {
+            (Some(ms), _) => TemporalBlock::MultiScale(ms),
+            (None, Some(lstm)) => TemporalBlock::Plain(lstm),
+            (None, None) => unreachable!("NetworkConfig::init always builds one temporal block"),
+        }
+    }
+
+    /// Q-values of one observation (no autodiff), on the network's device.
+    pub fn q_values(&self, obs: &crate::env::Observation) -> Vec<f32> {
+        let device = &self.devices()[0];
+        let (f, v) = sequence_tensors(
+            obs.frames.clone(),
+            obs.vector.clone(),
+            [1, obs.history, obs.window],
+            device,
+        );
+        self.forward(f, v)
+            .into_data()
+            .try_to_vec::<f32>()
+            .expect("f32 Q-values")
+    }
+
     /// Per-frame embeddings `e [B,T,E]`: spatial attention and the encoder
     /// see each frame on its own.
     pub fn encode(&self, frames: Tensor<5>, vector: Tensor<3>) -> Tensor<3> {
@@ -373,14 +463,13 @@ impl GundamQNet {
     /// `h [B,H]` from per-frame embeddings `e [B,T,E]`.
     pub fn temporal_features(&self, e: Tensor<3>) -> Tensor<2> {
         let [b, t, _] = e.dims();
-        match (&self.temporal, &self.plain) {
-            (Some(ms), _) => ms.forward(e, self.downsample),
-            (None, Some(lstm)) => {
+        match self.temporal_block() {
+            TemporalBlock::MultiScale(ms) => ms.forward(e, self.downsample),
+            TemporalBlock::Plain(lstm) => {
                 let (out, _) = lstm.forward(e, None);
                 let hd = out.dims()[2];
                 out.narrow(1, t - 1, 1).reshape([b, hd])
             }
-            (None, None) => unreachable!("every variant has a temporal block"),
         }
     }
 

@@ -2,13 +2,14 @@
 
 use anyhow::Context;
 use clap::Args;
-use gundamq::episode::navigate::{EpisodeRecord, Mode};
+use gundamq::env::Mode;
+use gundamq::episode::EpisodeRecord;
 use gundamq::experiment::compare::{
     results_csv, results_json, run_compare, summarize, table, timings_csv, CompareConfig, Method,
 };
 use gundamq::experiment::pictures::scenario_svg;
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
-use gundamq::render::write_file_atomic;
+use gundamq::io::write_file_atomic;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;

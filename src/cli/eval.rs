@@ -3,7 +3,7 @@
 
 use clap::Args;
 use gundamq::agent::curriculum::TRAIN_SEED_BASE;
-use gundamq::episode::navigate::Mode;
+use gundamq::env::Mode;
 use gundamq::experiment::compare::{run_compare, summarize, table, CompareConfig, Method};
 use gundamq::experiment::suite::ScenarioSpec;
 use indicatif::{ProgressBar, ProgressStyle};

@@ -3,9 +3,10 @@
 use anyhow::{bail, Context};
 use clap::Args;
 use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
+use gundamq::io::write_file_atomic;
 use gundamq::metrics::PathMetrics;
 use gundamq::plan::{Algorithm, GridPlanner};
-use gundamq::render::{draw_ascii, draw_svg, write_file_atomic};
+use gundamq::render::{draw_ascii, draw_svg};
 use gundamq::scenario::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
 use serde::Serialize;
 use std::path::PathBuf;

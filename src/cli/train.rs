@@ -1,9 +1,9 @@
 //! `gundamq train`: train GundamQ (or an ablation / baseline) on the curriculum.
 
 use clap::Args;
-use gundamq::agent::dqn::{train, RunFiles, TrainConfig};
 use gundamq::agent::network::Variant;
-use gundamq::episode::navigate::Mode;
+use gundamq::env::Mode;
+use gundamq::experiment::training::{train, RunFiles, TrainConfig};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -74,10 +74,10 @@ pub struct TrainArgs {
 pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     let mut cfg = TrainConfig::new(args.mode, args.variant, args.steps, args.seed);
     if let Some(k) = args.train_every {
-        cfg.train_every = k;
+        cfg.dqn.train_every = k;
     }
     if let Some(k) = args.target_every {
-        cfg.target_every = k;
+        cfg.dqn.target_every = k;
     }
     if let Some(c) = args.collision {
         cfg.reward.collision = c;
@@ -86,7 +86,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         cfg.collision_ends_episode = b;
     }
     if let Some(b) = args.action_mask {
-        cfg.action_mask = b;
+        cfg.dqn.action_mask = b;
     }
     if let Some(c) = args.escape {
         cfg.escape = c;
@@ -99,20 +99,19 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         cfg.validation.structured = n;
     }
     if let Some(b) = args.trail {
-        cfg.observation.trail = b;
-        cfg.network.channels = cfg.observation.channels();
+        cfg.dqn.observation.trail = b;
     }
     if let Some(g) = args.gamma {
-        cfg.gamma = g;
+        cfg.dqn.gamma = g;
     }
     if let Some(k) = args.n_step {
-        cfg.n_step = k;
+        cfg.dqn.n_step = k;
     }
     if let Some(k) = args.validate_every {
         cfg.validation.every = k;
     }
     if let Some(k) = args.checkpoint_every {
-        cfg.checkpoint_every = k.max(1);
+        cfg.checkpoint_every = k;
     }
     let name = args
         .name

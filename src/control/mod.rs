@@ -4,6 +4,7 @@ pub mod cell_step;
 mod goal_seek;
 pub mod heading;
 pub mod pure_pursuit;
+pub mod safety;
 
 pub use goal_seek::GoalSeek;
 

@@ -130,12 +130,7 @@ impl ContinuousEnv {
 
     /// The static C-space grid's cell holding `p` (clamped to the grid).
     fn cell_of(&self, p: [f64; 2]) -> Cell {
-        let g = self.raster.static_grid();
-        let r = g.resolution();
-        Cell::new(
-            ((p[0] / r).max(0.0) as usize).min(g.width() - 1),
-            ((p[1] / r).max(0.0) as usize).min(g.height() - 1),
-        )
+        self.raster.static_grid().clamped_cell(p)
     }
 
     /// Whether the goal can be reached from the start on the static C-space grid.
@@ -200,6 +195,22 @@ impl ContinuousEnv {
 }
 
 impl Env for ContinuousEnv {
+    fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    fn grid_size(&self) -> (usize, usize) {
+        ContinuousEnv::grid_size(self)
+    }
+
+    fn goal_cell(&self) -> Cell {
+        ContinuousEnv::goal_cell(self)
+    }
+
+    fn decision_cell(&self) -> Cell {
+        ContinuousEnv::decision_cell(self)
+    }
+
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
         self.world = PhysicsWorld::new(&self.scenario, &self.robot, seed).expect("built once already");
         self.steps = 0;

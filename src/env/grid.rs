@@ -119,6 +119,22 @@ impl GridEnv {
 }
 
 impl Env for GridEnv {
+    fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    fn grid_size(&self) -> (usize, usize) {
+        (self.world.static_grid.width(), self.world.static_grid.height())
+    }
+
+    fn goal_cell(&self) -> Cell {
+        self.goal
+    }
+
+    fn decision_cell(&self) -> Cell {
+        self.here
+    }
+
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo) {
         self.world.reset(seed);
         self.here = self.start;

@@ -9,17 +9,19 @@
 
 pub mod continuous;
 pub mod grid;
+pub mod mode;
 pub mod observation;
 pub mod reward;
 pub mod trail;
 
 pub use continuous::{ActionMeaning, ContinuousEnv};
 pub use grid::GridEnv;
+pub use mode::Mode;
 pub use observation::{Observation, ObservationConfig, CHANNELS, CHANNELS_WITH_TRAIL, VECTOR};
 pub use reward::{RewardConfig, RewardTerms};
 pub use trail::Trail;
 
-use crate::episode::navigate::Mode;
+use crate::grid::Cell;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use serde::Serialize;
@@ -51,6 +53,16 @@ pub trait Env {
     fn reset(&mut self, seed: u64) -> (&Observation, StepInfo);
     /// Applies action `0..ACTIONS` for one step.
     fn step(&mut self, action: usize) -> (&Observation, StepInfo);
+    /// The scenario the episodes run.
+    fn scenario(&self) -> &Scenario;
+    /// The static C-space grid's width and height, cells.
+    fn grid_size(&self) -> (usize, usize);
+    /// The goal's cell on that grid.
+    fn goal_cell(&self) -> Cell;
+    /// The cell the next decision is taken in and observes around (the
+    /// robot's, or in continuous mode the target of the cell move it is
+    /// arriving at).
+    fn decision_cell(&self) -> Cell;
 }
 
 /// Keeps the last three `a` samples and the previous distance.
@@ -126,34 +138,17 @@ impl AnyEnv {
         })
     }
 
+    fn inner(&self) -> &dyn Env {
+        match self {
+            AnyEnv::Grid(e) => e.as_ref(),
+            AnyEnv::Continuous(e) => e.as_ref(),
+        }
+    }
+
     pub fn max_steps_mut(&mut self) -> &mut usize {
         match self {
             AnyEnv::Grid(e) => &mut e.max_steps,
             AnyEnv::Continuous(e) => &mut e.max_steps,
-        }
-    }
-
-    /// The cell a decision is taken in (the robot's, or in continuous mode
-    /// the cell move's target it is arriving at).
-    pub fn cell(&self) -> crate::grid::Cell {
-        match self {
-            AnyEnv::Grid(e) => e.cell(),
-            AnyEnv::Continuous(e) => e.decision_cell(),
-        }
-    }
-
-    pub fn goal_cell(&self) -> crate::grid::Cell {
-        match self {
-            AnyEnv::Grid(e) => e.goal(),
-            AnyEnv::Continuous(e) => e.goal_cell(),
-        }
-    }
-
-    /// The static C-space grid's width and height, cells.
-    pub fn grid_size(&self) -> (usize, usize) {
-        match self {
-            AnyEnv::Grid(e) => (e.world().static_grid.width(), e.world().static_grid.height()),
-            AnyEnv::Continuous(e) => e.grid_size(),
         }
     }
 
@@ -182,5 +177,21 @@ impl Env for AnyEnv {
             AnyEnv::Grid(e) => e.step(action),
             AnyEnv::Continuous(e) => e.step(action),
         }
+    }
+
+    fn scenario(&self) -> &Scenario {
+        self.inner().scenario()
+    }
+
+    fn grid_size(&self) -> (usize, usize) {
+        self.inner().grid_size()
+    }
+
+    fn goal_cell(&self) -> Cell {
+        self.inner().goal_cell()
+    }
+
+    fn decision_cell(&self) -> Cell {
+        self.inner().decision_cell()
     }
 }

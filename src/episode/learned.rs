@@ -1,8 +1,8 @@
-//! A trained GundamQ policy as one more navigation method: it acts
-//! greedily in the RL environment of either mode, and its episode is
-//! recorded exactly like a planner's (same success, paper SR, length,
-//! ratio, smoothness and jerk), with the decision time in place of the
-//! planning time.
+//! A trained GundamQ policy as one more navigation method: it acts in the
+//! RL environment of either mode ([`Policy::act_epsilon_greedy`]), and its
+//! episode is recorded exactly like a planner's (same success, paper SR,
+//! length, ratio, smoothness and jerk), with the decision time in place of
+//! the planning time.
 //!
 //! In continuous mode a grid-trained policy's action is the grid's move,
 //! driven on the physics robot by the cell-step controller
@@ -13,20 +13,16 @@
 //! A model trained with the action mask chooses (greedily and in its ε
 //! draws) only among the moves its newest frame shows free.
 
-use super::navigate::{cells_to_points, record, Episode, EpisodeRecord, Mode, Motion, Outcome, Reference};
-use crate::agent::escape::LoopEscape;
-use crate::agent::model::{Memory, Policy};
-use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, RewardConfig, StepInfo};
-use crate::grid::Cell;
+use super::method::Method;
+use super::record::{record, Episode, EpisodeRecord, Outcome, Reference};
+use crate::agent::model::Policy;
+use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, Mode, RewardConfig, StepInfo};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::Result;
 use std::time::Instant;
 
-/// The method's name in results.
-pub const GUNDAMQ: &str = "gundamq";
-
-/// Runs one greedy episode of `policy`.
+/// Runs one episode of `policy` (with its ε and loop escape).
 pub fn run_learned(
     scenario: &Scenario,
     robot: &DiffDrive,
@@ -40,95 +36,55 @@ pub fn run_learned(
     let outcome = match mode {
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            let g = &env.world().static_grid;
-            let escape = LoopEscape::new(
-                g.width(),
-                g.height(),
-                scenario.resolution,
-                env.goal(),
-                policy.revisit_penalty,
-            );
-            let (cells, info, decisions, decision_ms) = greedy_episode(
-                &mut env,
-                policy,
-                seed,
-                escape,
-                |e, out| out.push(e.cell()),
-                |e| e.cell(),
-            );
-            let motion = Motion::of_cells(&cells);
+            let (cells, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| out.push(e.cell()));
             Outcome {
                 reached: info.reached,
                 collisions: info.collision as usize,
-                plans: decisions,
-                planning: decision_ms,
-                smoothness: motion.smoothness,
-                direction_changes: motion.direction_changes,
-                mean_jerk: motion.mean_jerk,
-                sim_time: info.time,
-                trajectory: cells_to_points(&cells, scenario.resolution),
+                plans: decisions.0,
+                planning: decisions.1,
+                ..Outcome::of_cells(&cells, scenario.resolution, info.time)
             }
         }
         Mode::Continuous => {
             let mut env = ContinuousEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            if policy.card.trained_mode == Mode::Grid.name() {
+            if policy.card.trained_mode == Mode::Grid {
                 env.actions = ActionMeaning::CellMove;
             }
-            let (w, h) = env.grid_size();
-            let escape = LoopEscape::new(w, h, scenario.resolution, env.goal_cell(), policy.revisit_penalty);
-            let (states, info, decisions, decision_ms) = greedy_episode(
-                &mut env,
-                policy,
-                seed,
-                escape,
-                |e, out| match e.periods() {
-                    [] => out.push(e.world().state()),
-                    periods => out.extend_from_slice(periods),
-                },
-                |e| e.decision_cell(),
-            );
-            let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
-            let motion = Motion::of_states(&states, &trajectory);
+            let (states, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| match e.periods() {
+                [] => out.push(e.world().state()),
+                periods => out.extend_from_slice(periods),
+            });
             Outcome {
                 reached: info.reached,
                 collisions: env.world().collision_events(),
-                plans: decisions,
-                planning: decision_ms,
-                smoothness: motion.smoothness,
-                direction_changes: motion.direction_changes,
-                mean_jerk: motion.mean_jerk,
+                plans: decisions.0,
+                planning: decisions.1,
                 sim_time: info.time,
-                trajectory,
+                ..Outcome::of_states(&states)
             }
         }
     };
-    Ok(record(
-        Episode {
-            scenario,
-            algo: GUNDAMQ,
-            mode,
-            seed,
-            reference: &reference,
-            wall,
-        },
-        outcome,
-    ))
+    let episode = Episode {
+        scenario,
+        method: Method::GundamQ,
+        mode,
+        seed,
+        reference: &reference,
+        wall,
+    };
+    Ok(record(episode, outcome))
 }
 
-/// Runs `policy` greedily from `reset(seed)` to the episode's end; returns
-/// what `at(env, trace)` pushed after the reset and after every step, the last step's info,
-/// the number of decisions and their total time, ms. `escape` records the
-/// robot's `cell(env)` at each decision for the policy's loop escape
-/// (penalties of 0 when off).
-fn greedy_episode<E: Env, T>(
+/// Runs `policy` from `reset(seed)` to the episode's end; returns what
+/// `at(env, trace)` pushed after the reset and after every step, the last
+/// step's info, and the number of decisions with their total time, ms.
+fn policy_episode<E: Env, T>(
     env: &mut E,
     policy: &Policy,
     seed: u64,
-    mut escape: LoopEscape,
     at: impl Fn(&E, &mut Vec<T>),
-    cell: impl Fn(&E) -> Cell,
-) -> (Vec<T>, StepInfo, usize, f64) {
-    let mut memory = Memory::new(seed);
+) -> (Vec<T>, StepInfo, (usize, f64)) {
+    let mut memory = policy.episode_memory(env, seed);
     let (obs, mut info) = env.reset(seed);
     let mut obs = obs.clone();
     let mut trace = Vec::new();
@@ -136,9 +92,7 @@ fn greedy_episode<E: Env, T>(
     let (mut decisions, mut ms) = (0, 0.0);
     while !(info.terminated || info.truncated || info.reached) {
         let t0 = Instant::now();
-        let here = cell(env);
-        let penalty = escape.penalties(here);
-        let a = policy.act_incremental_with(&mut memory, &obs, &penalty);
+        let a = policy.act_epsilon_greedy(&mut memory, &obs, env.decision_cell());
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;
         let (next, i) = env.step(a);
@@ -146,5 +100,5 @@ fn greedy_episode<E: Env, T>(
         info = i;
         at(env, &mut trace);
     }
-    (trace, info, decisions, ms)
+    (trace, info, (decisions, ms))
 }

@@ -1,8 +1,13 @@
 //! Episodes: run a controller or a planner in a world and record what happened.
 
 pub mod learned;
+pub mod method;
 pub mod navigate;
 pub mod planner;
+pub mod record;
+
+pub use method::Method;
+pub use record::EpisodeRecord;
 
 use crate::control::Controller;
 use crate::metrics::mean_second_difference;

@@ -7,10 +7,14 @@
 //! figures (planning and episode times) vary run to run; they are kept in
 //! `timings.csv` and in the summary's time column.
 
-use super::suite::{load_robot, ScenarioSpec};
+use super::records::{std_dev, Records};
+use super::suite::ScenarioSpec;
 use crate::agent::model::Policy;
-use crate::episode::learned::{run_learned, GUNDAMQ};
-use crate::episode::navigate::{run_navigation, EpisodeRecord, Mode, NavConfig};
+use crate::env::Mode;
+use crate::episode::learned::run_learned;
+use crate::episode::navigate::{run_navigation, NavConfig};
+use crate::episode::EpisodeRecord;
+pub use crate::episode::Method;
 use crate::plan::Algorithm;
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -21,7 +25,8 @@ use std::sync::Arc;
 /// One (algorithm, mode) row of the summary table.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SummaryRow {
-    pub algo: String,
+    #[serde(rename = "algo")]
+    pub method: Method,
     pub mode: Mode,
     pub episodes: usize,
     /// Reached without collision before the time limit.
@@ -40,52 +45,6 @@ pub struct SummaryRow {
     pub mean_jerk: Option<f64>,
     /// Standard deviation of the length over successful episodes, m.
     pub std: Option<f64>,
-}
-
-/// A navigation method: a planner (planning and executing, replanning as
-/// configured) or the learned GundamQ policy.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Method {
-    Planner(Algorithm),
-    GundamQ,
-}
-
-impl Method {
-    /// Every planner, then GundamQ.
-    pub fn all() -> Vec<Method> {
-        let mut v: Vec<Method> = Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect();
-        v.push(Method::GundamQ);
-        v
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Planner(a) => a.name(),
-            Method::GundamQ => GUNDAMQ,
-        }
-    }
-}
-
-impl std::fmt::Display for Method {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl std::str::FromStr for Method {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self> {
-        if s == GUNDAMQ {
-            return Ok(Method::GundamQ);
-        }
-        s.parse::<Algorithm>().map(Method::Planner).map_err(|_| {
-            let names: Vec<_> = Method::all().iter().map(|m| m.name()).collect();
-            Error::invalid(
-                "--algos",
-                format!("unknown algorithm `{s}`; expected one of {}", names.join(", ")),
-            )
-        })
-    }
 }
 
 /// What to run.
@@ -134,10 +93,10 @@ pub fn run_compare(
     // The robot does not depend on the seed: read each scenario's once.
     let robots = specs
         .iter()
-        .map(|spec| load_robot(&spec.scenario(cfg.first_seed)?))
+        .map(|spec| spec.scenario(cfg.first_seed)?.robot.load())
         .collect::<Result<Vec<_>>>()?;
     if cfg.algos.contains(&Method::GundamQ) && cfg.policy.is_none() {
-        return Err(Error::invalid("--algos", "gundamq needs a model (--model FILE)"));
+        return Err(Error::invalid("policy", "the gundamq method needs a policy to run"));
     }
     jobs.par_iter()
         .map(|&(si, spec, method, mode, seed)| {
@@ -156,41 +115,29 @@ pub fn run_compare(
         .collect()
 }
 
-fn mean(v: &[f64]) -> Option<f64> {
-    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-}
-
-fn std_dev(v: &[f64]) -> Option<f64> {
-    let m = mean(v)?;
-    (v.len() > 1).then(|| (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt())
-}
-
-/// One row per (algorithm, mode), in the order of `cfg`.
+/// One row per (method, mode) that has episodes, in the order of `cfg`.
 pub fn summarize(records: &[EpisodeRecord], cfg: &CompareConfig) -> Vec<SummaryRow> {
+    let r = Records::new(records);
     let mut rows = Vec::new();
-    for &algo in &cfg.algos {
+    for &method in &cfg.algos {
         for &mode in &cfg.modes {
-            let eps: Vec<&EpisodeRecord> = records
-                .iter()
-                .filter(|r| r.algo == algo.name() && r.mode == mode)
-                .collect();
-            if eps.is_empty() {
+            let episodes = r.episodes(method, mode);
+            if episodes == 0 {
                 continue;
             }
-            let ok: Vec<&&EpisodeRecord> = eps.iter().filter(|r| r.success).collect();
-            let of = |f: &dyn Fn(&EpisodeRecord) -> Option<f64>| ok.iter().filter_map(|r| f(r)).collect::<Vec<f64>>();
-            let lengths = of(&|r| Some(r.length));
+            let lengths = r.of_successes(method, mode, |e| Some(e.length));
+            let of_successes = |f: fn(&EpisodeRecord) -> Option<f64>| r.mean_of_successes(method, mode, f);
             rows.push(SummaryRow {
-                algo: algo.name().into(),
+                method,
                 mode,
-                episodes: eps.len(),
-                success_rate: ok.len() as f64 / eps.len() as f64,
-                paper_sr: eps.iter().map(|r| r.paper_sr).sum::<f64>() / eps.len() as f64,
-                mean_length: mean(&lengths),
-                mean_ratio: mean(&of(&|r| r.ratio)),
-                mean_time_ms: eps.iter().map(|r| r.planning_ms).sum::<f64>() / eps.len() as f64,
-                smoothness: mean(&of(&|r| Some(r.smoothness))),
-                mean_jerk: mean(&of(&|r| Some(r.mean_jerk))),
+                episodes,
+                success_rate: r.success(method, mode),
+                paper_sr: r.paper_sr(method, mode),
+                mean_length: of_successes(|e| Some(e.length)),
+                mean_ratio: of_successes(|e| e.ratio),
+                mean_time_ms: r.mean(method, mode, |e| e.planning_ms),
+                smoothness: of_successes(|e| Some(e.smoothness)),
+                mean_jerk: of_successes(|e| Some(e.mean_jerk)),
                 std: std_dev(&lengths),
             });
         }
@@ -212,7 +159,7 @@ pub fn table(rows: &[SummaryRow]) -> String {
         let _ = writeln!(
             out,
             "| {} | {} | {} | {:.1} % | {:.3} | {} | {} | {:.3} | {} | {} | {} |",
-            r.algo,
+            r.method,
             r.mode.name(),
             r.episodes,
             100.0 * r.success_rate,
@@ -239,7 +186,7 @@ pub fn results_csv(records: &[EpisodeRecord]) -> String {
             out,
             "{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6}",
             r.scenario,
-            r.algo,
+            r.method,
             r.mode.name(),
             r.seed,
             r.success,
@@ -268,7 +215,7 @@ pub fn timings_csv(records: &[EpisodeRecord]) -> String {
             out,
             "{},{},{},{},{},{:.4},{:.4},{:.3}",
             r.scenario,
-            r.algo,
+            r.method,
             r.mode.name(),
             r.seed,
             r.plans,

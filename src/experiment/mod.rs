@@ -1,11 +1,17 @@
-//! Batch runs over many problems: the comparison run ([`compare`], the
-//! main job) over the embedded suite ([`suite`]), and the MovingAI harness
-//! ([`scen`]).
+//! Batch runs over many episodes: the comparison run ([`compare`], the
+//! main job) over the embedded suite ([`suite`]) with its [`pictures`]
+//! and the queries every table makes of its [`records`],
+//! the MovingAI harness ([`scen`]), GundamQ's [`training`] run with its
+//! model selection ([`validation`]), and the paper's tables
+//! ([`reproduce`]).
 
 pub mod compare;
 pub mod pictures;
+pub mod records;
 pub mod reproduce;
 pub mod scen;
 pub mod suite;
+pub mod training;
+pub mod validation;
 
 pub use scen::{parse_scen, run_scen, ScenConfig, ScenProblem, ScenResult, ScenSummary};

@@ -4,7 +4,8 @@
 
 use super::compare::Method;
 use super::suite::ScenarioSpec;
-use crate::episode::navigate::{EpisodeRecord, Mode};
+use crate::env::Mode;
+use crate::episode::EpisodeRecord;
 use crate::render::world_svg::{draw_world_svg, Trail, WorldPicture, PALETTE};
 use crate::scenario::{PlacedShape, Scenario};
 use crate::Result;
@@ -36,7 +37,7 @@ pub fn scenario_svg(
         for &mode in modes {
             if let Some(r) = records
                 .iter()
-                .find(|r| r.algo == method.name() && r.mode == mode && r.seed == seed)
+                .find(|r| r.method == *method && r.mode == mode && r.seed == seed)
             {
                 trails.push(Trail {
                     points: &r.trajectory,

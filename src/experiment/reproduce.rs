@@ -16,14 +16,15 @@
 use super::compare::{run_compare, summarize, CompareConfig, Method, SummaryRow};
 use super::pictures::scenario_svg;
 use super::suite::ScenarioSpec;
-use crate::agent::dqn::{train, RunFiles, TrainConfig};
+use super::training::{train, RunFiles, TrainConfig};
 use crate::agent::model::Policy;
 use crate::agent::network::Variant;
-use crate::episode::navigate::{EpisodeRecord, Mode};
+use crate::env::Mode;
+use crate::episode::EpisodeRecord;
+use crate::io::write_file_atomic;
 use crate::plan::Algorithm;
 use crate::render::chart::{bar_chart, line_chart, Series};
 use crate::render::world_svg::PALETTE;
-use crate::render::write_file_atomic;
 use crate::{Error, Result};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
@@ -108,7 +109,7 @@ fn paper_of<const N: usize>(table: &[(&str, [f64; N])], name: &str) -> Option<[f
 }
 
 fn row_of<'a>(rows: &'a [SummaryRow], algo: &str, mode: Mode) -> Option<&'a SummaryRow> {
-    rows.iter().find(|r| r.algo == algo && r.mode == mode)
+    rows.iter().find(|r| r.method.name() == algo && r.mode == mode)
 }
 
 /// Runs every stage and writes the report.
@@ -239,7 +240,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     let mut csv1 =
         String::from("algo,mode,episodes,success,paper_sr,length,ratio,time_ms,smoothness,std,paper_sr_published\n");
     let push1 = |md: &mut String, csv: &mut String, r: &SummaryRow, label: &str| {
-        let p = paper_of(&paper::TABLE1, &r.algo);
+        let p = paper_of(&paper::TABLE1, r.method.name());
         let pv = |i: usize| paper_cell(p, i);
         let _ = writeln!(
             md,
@@ -276,10 +277,10 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         );
     };
     for r in &rows1 {
-        push1(&mut md1, &mut csv1, r, &r.algo);
+        push1(&mut md1, &mut csv1, r, r.method.name());
     }
     for r in &rows1_more {
-        push1(&mut md1, &mut csv1, r, &format!("{} ({rrt_seeds} seeds)", r.algo));
+        push1(&mut md1, &mut csv1, r, &format!("{} ({rrt_seeds} seeds)", r.method));
     }
     let _ = write!(
         md1,
@@ -428,15 +429,15 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     for r in &rows3 {
         let ok: Vec<&EpisodeRecord> = t3
             .iter()
-            .filter(|e| e.algo == r.algo && e.mode == r.mode && e.success)
+            .filter(|e| e.method == r.method && e.mode == r.mode && e.success)
             .collect();
         let time = (!ok.is_empty()).then(|| ok.iter().map(|e| e.sim_time).sum::<f64>() / ok.len() as f64);
-        let p = paper_of(&paper::TABLE3, &r.algo);
+        let p = paper_of(&paper::TABLE3, r.method.name());
         let pv = |i: usize| paper_cell(p, i);
         let _ = writeln!(
             md3,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            r.algo,
+            r.method,
             r.mode.name(),
             r.episodes,
             pct(r.success_rate),
@@ -452,7 +453,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
         let _ = writeln!(
             csv3,
             "{},{},{},{:.4},{:.4},{},{},{},{}",
-            r.algo,
+            r.method,
             r.mode.name(),
             r.episodes,
             r.success_rate,
@@ -486,10 +487,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
             let pts = dynamic
                 .iter()
                 .filter_map(|(d, recs)| {
-                    let eps: Vec<_> = recs
-                        .iter()
-                        .filter(|r| r.algo == method.name() && r.mode == mode)
-                        .collect();
+                    let eps: Vec<_> = recs.iter().filter(|r| r.method == *method && r.mode == mode).collect();
                     (!eps.is_empty()).then(|| {
                         [
                             d * 100.0,
@@ -504,13 +502,10 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     }
     let mut t4_episodes = 0;
     for (k, (d, recs)) in dynamic.iter().enumerate() {
-        t4_episodes += recs
-            .iter()
-            .filter(|r| t4_methods.iter().any(|m| m.name() == r.algo))
-            .count();
+        t4_episodes += recs.iter().filter(|r| t4_methods.contains(&r.method)).count();
         for mode in MODES {
             let sr = |m: &Method| {
-                let eps: Vec<_> = recs.iter().filter(|r| r.algo == m.name() && r.mode == mode).collect();
+                let eps: Vec<_> = recs.iter().filter(|r| r.method == *m && r.mode == mode).collect();
                 eps.iter().filter(|r| r.success).count() as f64 / eps.len().max(1) as f64
             };
             let p = paper::TABLE4[k].1;
@@ -729,7 +724,7 @@ fn holds(b: bool) -> &'static str {
 
 fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport, wall: f64, i: ReadmeInputs) -> String {
     let mut s = String::from("# Reproducing the GundamQ paper: our numbers beside the paper's\n\n");
-    let machine = crate::agent::dqn::machine();
+    let machine = super::training::machine();
     let _ = writeln!(
         s,
         "Generated by `scripts/reproduce-paper.sh{}` at commit `{}` on {machine}, in {wall:.0} s{}.\n",
@@ -862,7 +857,7 @@ fn readme_text(cfg: &ReproduceConfig, policy: &Policy, report: &ReproduceReport,
             i.dynamic
                 .iter()
                 .map(|(_, recs)| {
-                    let eps: Vec<_> = recs.iter().filter(|r| r.algo == a && r.mode == mode).collect();
+                    let eps: Vec<_> = recs.iter().filter(|r| r.method.name() == a && r.mode == mode).collect();
                     eps.iter().filter(|r| r.success).count() as f64 / eps.len().max(1) as f64
                 })
                 .collect()

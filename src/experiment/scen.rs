@@ -178,7 +178,7 @@ impl Default for ScenConfig {
 
 /// Runs a `.scen` file. `progress(done, total)` is called after each problem.
 pub fn run_scen(path: &Path, config: &ScenConfig, mut progress: impl FnMut(usize, usize)) -> Result<Vec<ScenResult>> {
-    let text = crate::error::read_text(path)?;
+    let text = crate::io::read_text(path)?;
     let mut problems = parse_scen(&text, path)?;
     if let Some(n) = config.limit {
         problems.truncate(n);

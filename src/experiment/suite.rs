@@ -3,9 +3,7 @@
 //! scenario argument may name a shipped world instead of a path. Also the
 //! paper's dynamic protocol as generated scenarios.
 
-use crate::robot::urdf::parse_urdf;
-use crate::robot::DiffDrive;
-use crate::scenario::{MovingObstacle, Scenario, Script, Shape};
+use crate::scenario::{generated, MapFamily, MovingObstacle, Scenario, Script, Shape};
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -24,15 +22,8 @@ pub const WORLDS: [(&str, &str); 9] = [
     ("dynamic-15", include_str!("../../worlds/dynamic-15.toml")),
 ];
 
-/// Shipped robots by file name.
-pub const ROBOTS: [(&str, &str); 3] = [
-    (
-        "turtlebot3_burger.urdf",
-        include_str!("../../robots/turtlebot3_burger.urdf"),
-    ),
-    ("kobuki.urdf", include_str!("../../robots/kobuki.urdf")),
-    ("platform_600.urdf", include_str!("../../robots/platform_600.urdf")),
-];
+/// The robot of the generated scenarios (a shipped one, so it loads anywhere).
+pub const SHIPPED_ROBOT: &str = "robots/kobuki.urdf";
 
 /// What a scenario argument names.
 #[derive(Clone, Debug)]
@@ -118,7 +109,7 @@ impl ScenarioSpec {
                 Ok(s)
             }
             ScenarioSpec::RandomMap { density, size } => {
-                crate::agent::curriculum::base_scenario("random", *size as f64, *density, seed, "robots/kobuki.urdf")
+                generated(MapFamily::Random, *size, *density, seed, SHIPPED_ROBOT)
             }
         }
     }
@@ -127,24 +118,6 @@ impl ScenarioSpec {
 /// The default suite: every shipped world.
 pub fn default_suite() -> Result<Vec<ScenarioSpec>> {
     WORLDS.iter().map(|(n, _)| ScenarioSpec::parse(n)).collect()
-}
-
-/// The scenario's robot: its URDF file, or the embedded copy of a shipped
-/// robot of the same file name when the file is not there.
-pub fn load_robot(s: &Scenario) -> Result<DiffDrive> {
-    if s.robot.urdf.exists() {
-        return DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options);
-    }
-    let file = s
-        .robot
-        .urdf
-        .file_name()
-        .map(|f| f.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    match ROBOTS.iter().find(|(n, _)| *n == file) {
-        Some((_, text)) => parse_urdf(text, &s.robot.urdf, &s.robot.options),
-        None => DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options),
-    }
 }
 
 /// Obstacles appearing during the run in [`dynamic_protocol`].
@@ -156,13 +129,9 @@ pub const APPEARING: usize = 6;
 /// within 2 m of start or goal) at times uniform in [2 s, 30 s], staying.
 /// Everything is drawn from `seed`.
 pub fn dynamic_protocol(density: f64, seed: u64) -> Result<Scenario> {
-    let text = format!(
-        "name = \"dynamic-{:02.0}%\"\nseed = {seed}\n[world]\nsize = [20.0, 20.0]\nresolution = 0.25\n\
-         [timing]\ntime_limit = 200.0\n[robot]\nurdf = \"../robots/kobuki.urdf\"\nstart = [0.5, 0.5, 0.785]\n\
-         [goal]\nposition = [19.5, 19.5]\ntolerance = 0.3\n[map]\nsource = \"random\"\ndensity = {density}\ncell_size = 1.0\n",
-        density * 100.0
-    );
-    let mut s = Scenario::from_toml(&text, Path::new("worlds/dynamic-protocol.toml"))?;
+    let mut s = generated(MapFamily::Random, 20, density, seed, SHIPPED_ROBOT)?;
+    s.name = format!("dynamic-{:02.0}%", density * 100.0);
+    s.path = "worlds/dynamic-protocol.toml".into();
     add_appearing(&mut s, seed);
     Ok(s)
 }

@@ -167,6 +167,15 @@ impl OccupancyGrid {
         self.checked_cell(cx as i64, cy as i64)
     }
 
+    /// The cell holding a world point, clamped into the grid (points left
+    /// of or below the grid, and NaN, map to row or column 0).
+    pub fn clamped_cell(&self, p: [f64; 2]) -> Cell {
+        Cell::new(
+            ((p[0] / self.resolution) as usize).min(self.width - 1),
+            ((p[1] / self.resolution) as usize).min(self.height - 1),
+        )
+    }
+
     /// The world position of a cell's centre in metres.
     pub fn cell_center(&self, cell: Cell) -> (f64, f64) {
         (

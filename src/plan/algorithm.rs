@@ -95,7 +95,7 @@ impl std::str::FromStr for Algorithm {
         Algorithm::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| {
             let names: Vec<_> = Algorithm::ALL.iter().map(|a| a.name()).collect();
             Error::invalid(
-                "--algo",
+                "algorithm",
                 format!("unknown algorithm `{s}`; expected one of {}", names.join(", ")),
             )
         })

@@ -43,7 +43,7 @@ impl DiffDrive {
 
     /// [`Self::from_urdf`] with wheel names or limits given.
     pub fn from_urdf_with(path: &Path, options: &UrdfOptions) -> Result<DiffDrive> {
-        let text = crate::error::read_text(path)?;
+        let text = crate::io::read_text(path)?;
         parse_urdf(&text, path, options)
     }
 }

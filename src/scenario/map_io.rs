@@ -34,7 +34,7 @@ pub fn movingai_to_cell(x: usize, y: usize, height: usize) -> Cell {
 
 /// Reads a MovingAI or ASCII map file.
 pub fn load_map(path: &Path) -> Result<GridMap> {
-    let text = crate::error::read_text(path)?;
+    let text = crate::io::read_text(path)?;
     if text.trim_start().starts_with("type") {
         parse_movingai(&text, path)
     } else {

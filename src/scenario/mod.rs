@@ -1,6 +1,7 @@
 //! Where worlds come from: scenario files (`worlds/*.toml`), obstacle
 //! shapes and scripts, grid-map files and the seeded map generators.
 
+pub mod builder;
 pub mod generators;
 pub mod map_io;
 pub mod rect_merge;
@@ -8,6 +9,7 @@ pub mod script;
 pub mod shapes;
 pub mod world_file;
 
+pub use builder::{generated, MapFamily, ScenarioBuilder};
 pub use generators::{random_map, static_map, RandomMapConfig, StaticMap};
 pub use map_io::{load_map, parse_ascii, parse_movingai, GridMap};
 pub use script::{Script, ScriptState, WaypointMode};

@@ -4,7 +4,7 @@
 //! Every error names the file, the field (as a TOML path such as
 //! `moving[2].script.speed`) and the reason; unknown fields are rejected.
 
-use super::rect_merge::merge_blocked;
+use super::builder::grid_boxes;
 use super::script::Script;
 use super::shapes::{is_convex_ccw, polygon_area, PlacedShape, Shape};
 use super::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
@@ -196,6 +196,14 @@ pub struct MovingObstacle {
     pub disappear: f64,
 }
 
+impl RobotSetup {
+    /// The robot: its URDF file, or the shipped robot of the same file
+    /// name when the file is not there ([`crate::robot::shipped::load`]).
+    pub fn load(&self) -> Result<crate::robot::DiffDrive> {
+        crate::robot::shipped::load(&self.urdf, &self.options)
+    }
+}
+
 impl MovingObstacle {
     /// True while the obstacle exists.
     pub fn active(&self, t: f64) -> bool {
@@ -226,7 +234,7 @@ pub struct Scenario {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario> {
-        let text = crate::error::read_text(path)?;
+        let text = crate::io::read_text(path)?;
         Self::from_toml(&text, path)
     }
 
@@ -497,22 +505,7 @@ impl Validator<'_> {
                 ),
             ));
         }
-        Ok(merge_blocked(&grid)
-            .into_iter()
-            .map(|r| {
-                let (w, h) = ((r.x1 - r.x0 + 1) as f64 * cell, (r.y1 - r.y0 + 1) as f64 * cell);
-                PlacedShape {
-                    shape: Shape::Box {
-                        half: [w / 2.0, h / 2.0],
-                    },
-                    position: [
-                        origin[0] + r.x0 as f64 * cell + w / 2.0,
-                        origin[1] + r.y0 as f64 * cell + h / 2.0,
-                    ],
-                    angle: 0.0,
-                }
-            })
-            .collect())
+        Ok(grid_boxes(&grid, cell, origin))
     }
 
     fn moving(&self, field: &str, index: usize, m: MovingSpec, size: [f64; 2]) -> Result<MovingObstacle> {

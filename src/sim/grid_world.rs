@@ -182,11 +182,7 @@ impl GridWorld {
 
     /// The cell of a world point, clamped into the grid.
     pub fn cell_of(&self, p: [f64; 2]) -> Cell {
-        let r = self.scenario.resolution;
-        Cell::new(
-            ((p[0] / r) as usize).min(self.static_grid.width() - 1),
-            ((p[1] / r) as usize).min(self.static_grid.height() - 1),
-        )
+        self.static_grid.clamped_cell(p)
     }
 
     /// Obstacle positions now, as placed shapes (for pictures).

@@ -1,0 +1,102 @@
+//! Checkpoints of a [`Learner`]: the online and target networks, the
+//! optimizer state and the caller's run state (JSON), in one folder that
+//! is written whole and swapped in, so an interruption leaves either the
+//! old or the new checkpoint complete. The replay buffer is not saved: a
+//! resumed run refills it.
+
+use super::dqn::Learner;
+use super::network::GundamQNet;
+use crate::{Error, Result};
+use burn::module::Module;
+use burn::store::ModuleRecord;
+use std::path::{Path, PathBuf};
+
+/// The files of a checkpoint folder.
+struct Files {
+    online: PathBuf,
+    target: PathBuf,
+    adam: PathBuf,
+    state: PathBuf,
+}
+
+impl Files {
+    fn in_dir(dir: &Path) -> Files {
+        Files {
+            online: dir.join("online.bpk"),
+            target: dir.join("target.bpk"),
+            adam: dir.join("adam.bpk"),
+            state: dir.join("state.json"),
+        }
+    }
+}
+
+fn model_error(path: &Path, reason: impl std::fmt::Display) -> Error {
+    Error::model_file(path, reason.to_string())
+}
+
+/// Writes the learner and `state` into a fresh folder beside `dir`, then
+/// swaps it in for `dir`.
+pub fn save(dir: &Path, learner: &Learner, state: &serde_json::Value) -> Result<()> {
+    let tmp = dir.with_extension("tmp");
+    let old = dir.with_extension("old");
+    let _ = std::fs::remove_dir_all(&tmp);
+    std::fs::create_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
+    let f = Files::in_dir(&tmp);
+    let write = |p: &Path, e: burn::store::RecordError| model_error(p, format!("cannot write: {e}"));
+    let online = learner.online().valid().into_record();
+    online.save(&f.online).map_err(|e| write(&f.online, e))?;
+    let target = learner.target.clone().into_record();
+    target.save(&f.target).map_err(|e| write(&f.target, e))?;
+    let adam = learner.optimizer.to_record();
+    adam.save(&f.adam).map_err(|e| write(&f.adam, e))?;
+    let json = serde_json::to_string_pretty(state).expect("JSON values serialize");
+    std::fs::write(&f.state, json).map_err(|e| Error::io(&f.state, e))?;
+    let _ = std::fs::remove_dir_all(&old);
+    if dir.exists() {
+        std::fs::rename(dir, &old).map_err(|e| Error::io(dir, e))?;
+    }
+    std::fs::rename(&tmp, dir).map_err(|e| Error::io(dir, e))?;
+    let _ = std::fs::remove_dir_all(&old);
+    Ok(())
+}
+
+/// The checkpoint folder to resume from: `dir`, or the previous one kept
+/// beside it when an interruption fell between the two renames of [`save`].
+fn existing(dir: &Path) -> PathBuf {
+    let old = dir.with_extension("old");
+    if !dir.exists() && old.exists() {
+        old
+    } else {
+        dir.to_path_buf()
+    }
+}
+
+/// The run state saved with the checkpoint in `dir` (read before the
+/// networks, so the caller can check that it fits), and the file it is in.
+pub fn read_state(dir: &Path) -> Result<(serde_json::Value, PathBuf)> {
+    let file = Files::in_dir(&existing(dir)).state;
+    let text = std::fs::read_to_string(&file).map_err(|e| {
+        model_error(
+            &file,
+            format!("no checkpoint to resume from ({e}); start afresh instead of resuming"),
+        )
+    })?;
+    let json = serde_json::from_str(&text).map_err(|e| model_error(&file, format!("not a checkpoint state: {e}")))?;
+    Ok((json, file))
+}
+
+/// Loads the networks and the optimizer state of the checkpoint in `dir`
+/// into `learner`, which then counts `learn_steps` learning steps.
+pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<()> {
+    let f = Files::in_dir(&existing(dir));
+    let load = |m: GundamQNet, p: &Path| -> Result<GundamQNet> {
+        let rec = ModuleRecord::load(p).map_err(|e| model_error(p, e))?;
+        m.try_load_record(rec).map_err(|e| model_error(p, e))
+    };
+    let online = load(learner.online().clone(), &f.online)?;
+    let target = load(learner.target.clone(), &f.target)?;
+    let rec = burn::optim::OptimizerRecord::load(&f.adam).map_err(|e| model_error(&f.adam, e))?;
+    let optimizer = learner.optimizer.clone().load_record(rec);
+    learner.restore(online, target, optimizer, learn_steps);
+    Ok(())
+}

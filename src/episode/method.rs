@@ -1,0 +1,56 @@
+//! A navigation method: a planner that plans and executes, or the learned
+//! GundamQ policy. Records and tables carry it typed; files carry its name.
+
+use crate::plan::Algorithm;
+use crate::{Error, Result};
+use serde::{Serialize, Serializer};
+
+/// A navigation method: a planner (planning and executing, replanning as
+/// configured) or the learned GundamQ policy.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    Planner(Algorithm),
+    GundamQ,
+}
+
+impl Method {
+    /// Every planner, then GundamQ.
+    pub fn all() -> Vec<Method> {
+        let mut v: Vec<Method> = Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect();
+        v.push(Method::GundamQ);
+        v
+    }
+
+    /// The name in results and on the command line (`astar`, `gundamq`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Planner(a) => a.name(),
+            Method::GundamQ => "gundamq",
+        }
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Method::all().into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<_> = Method::all().iter().map(|m| m.name()).collect();
+            Error::invalid(
+                "algorithm",
+                format!("unknown algorithm `{s}`; expected one of {}", names.join(", ")),
+            )
+        })
+    }
+}
+
+impl Serialize for Method {
+    fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
