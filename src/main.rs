@@ -7,8 +7,11 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
-    match cli::run(args) {
+    // What is still buffered is written here, so its failure is seen too.
+    let result = cli::run(args).and_then(|()| std::io::Write::flush(&mut std::io::stdout()).map_err(cli::stdout_error));
+    match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if cli::is_broken_pipe(&e) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::FAILURE

@@ -141,11 +141,10 @@ fn plan_rejects_bad_input_clearly() {
     assert!(!o.status.success() && !svg.exists());
 }
 
-/// A generated benchmark: our own map and `.scen` whose optimal lengths come
-/// from the brute-force reference, plus one deliberately wrong line.
-#[test]
-fn scen_json_summary_is_exactly_the_documented_object() {
-    let dir = tempfile::tempdir().unwrap();
+/// Writes `gen.map` (a seeded random 30×20 MovingAI map) and `gen.scen`
+/// (every 7th reachable cell from the start, with its brute-force optimal
+/// length) into `dir`; returns the scen file, its text and its problem count.
+fn generated_benchmark(dir: &std::path::Path) -> (std::path::PathBuf, String, usize) {
     let map = gundamq::scenario::random_map(&gundamq::scenario::RandomMapConfig {
         width: 30,
         height: 20,
@@ -172,9 +171,77 @@ fn scen_json_summary_is_exactly_the_documented_object() {
         movingai += &line.replace('#', "@");
         movingai.push('\n');
     }
-    std::fs::write(dir.path().join("gen.map"), movingai).unwrap();
-    let scen = dir.path().join("gen.scen");
+    std::fs::write(dir.join("gen.map"), movingai).unwrap();
+    let scen = dir.join("gen.scen");
     std::fs::write(&scen, &text).unwrap();
+    (scen, text, lines)
+}
+
+/// The binary with its standard output a pipe whose reader is gone before
+/// anything is written (`gundamq … | head -0`).
+fn with_closed_stdout(args: &[&str]) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(args)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    drop(child.stdout.take());
+    child.wait_with_output().expect("the binary ends")
+}
+
+/// A reader that closes the pipe early ends the program quietly, with
+/// status 0 and nothing on stderr, as ripgrep does (a panic exits 101).
+#[test]
+fn a_closed_stdout_pipe_ends_quietly() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scen, _, _) = generated_benchmark(dir.path());
+    let out = dir.path().join("compare");
+    for args in [
+        vec!["scen", scen.to_str().unwrap()],
+        vec!["scen", scen.to_str().unwrap(), "--json"],
+        vec![
+            "compare",
+            "simple",
+            "--algos",
+            "astar,bfs",
+            "--seeds",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        vec!["plan", "--map", "maze", "--algo", "astar"],
+    ] {
+        let o = with_closed_stdout(&args);
+        assert!(o.status.success(), "{args:?}: {:?} {}", o.status, stderr(&o));
+        assert!(!stderr(&o).contains("panicked"), "{args:?}: {}", stderr(&o));
+    }
+    // The comparison's files are written before its table is printed.
+    assert!(out.join("results.csv").exists());
+}
+
+/// A full disk is an error with a message, not a panic.
+#[test]
+fn a_failing_stdout_is_an_error() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        eprintln!("skipped: no /dev/full on this machine");
+        return;
+    };
+    let o = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(["plan", "--map", "maze", "--algo", "astar"])
+        .stdout(full)
+        .output()
+        .expect("the binary runs");
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("writing to standard output"), "{}", stderr(&o));
+}
+
+/// A generated benchmark: our own map and `.scen` whose optimal lengths come
+/// from the brute-force reference, plus one deliberately wrong line.
+#[test]
+fn scen_json_summary_is_exactly_the_documented_object() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scen, text, lines) = generated_benchmark(dir.path());
     let o = gundamq(&["scen", scen.to_str().unwrap(), "--json"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("exactly one JSON object");

@@ -160,7 +160,8 @@ fn eval_reports_the_compare_metrics_as_one_json_object() {
         &["eval", "--map", "random", "--seeds", "1099511627776..1099511627780"],
         "training maps",
     );
-    fail(&["eval", "--map", "cave"], "only `random`");
+    fail(&["eval", "--map", "cave"], "[possible values: random]");
+    fail(&["eval", "--seeds", "a..b"], "expected A..B");
     fail(
         &["compare", "maze", "--algos", "gundamq", "--model", "nowhere.bpk"],
         "nowhere.json",
@@ -186,13 +187,20 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
     let o = gundamq(&["train", "--escape=-1", "--out", out]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        !o.status.success() && err.contains("escape: must be a finite number ≥ 0"),
+        !o.status.success() && err.contains("error: --escape: must be a finite number ≥ 0"),
         "{err}"
     );
     let o = gundamq(&["train", "--validate-escape=NaN", "--out", out]);
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        !o.status.success() && err.contains("validation.escape: must be a finite number ≥ 0"),
+        !o.status.success() && err.contains("error: --validate-escape: must be a finite number ≥ 0"),
+        "{err}"
+    );
+    // The library names its field; the command line names the flag.
+    let o = gundamq(&["train", "--steps", "0", "--out", out]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("error: --steps: must be at least 1"),
         "{err}"
     );
 }

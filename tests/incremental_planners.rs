@@ -164,3 +164,27 @@ fn dstar_lite_follows_a_moving_block_like_astar() {
     // The repair alone got there: the from-scratch safety net never had to.
     assert_eq!(dstar.restarts(), 0);
 }
+
+/// A grid of another size than the one D* Lite's search was built on is
+/// refused as such (not as an endpoint out of bounds).
+#[test]
+fn dstar_lite_refuses_a_grid_of_another_size() {
+    let grid = OccupancyGrid::new(10, 8, 1.0).unwrap();
+    let mut dstar = DStarLite::new(&grid, Cell::new(0, 0), Cell::new(9, 7), Connectivity::Eight).unwrap();
+    let other = OccupancyGrid::new(12, 8, 1.0).unwrap();
+    let err = dstar.replan(&other).unwrap_err();
+    assert_eq!(
+        err,
+        PlanError::GridChanged {
+            width: 12,
+            height: 8,
+            expected_width: 10,
+            expected_height: 8
+        }
+    );
+    assert!(
+        err.to_string().contains("12×8") && err.to_string().contains("10×8"),
+        "{err}"
+    );
+    assert!(dstar.replan(&grid).is_ok());
+}

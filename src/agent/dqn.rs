@@ -389,7 +389,7 @@ impl Learner {
     /// returns its mean loss.
     pub fn learn(&mut self, step: usize, rng: &mut ChaCha8Rng) -> Option<f64> {
         let c = &self.cfg;
-        if step < c.learning_starts || step % c.train_every != 0 || self.replay.len() < c.batch_size {
+        if step < c.learning_starts || !step.is_multiple_of(c.train_every) || self.replay.len() < c.batch_size {
             return None;
         }
         let net = self.online.take().expect("present outside learn");
@@ -397,7 +397,7 @@ impl Learner {
         self.acting = net.valid();
         self.online = Some(net);
         self.learn_steps += 1;
-        if self.learn_steps % self.cfg.target_every == 0 {
+        if self.learn_steps.is_multiple_of(self.cfg.target_every) {
             self.target = self.acting.clone();
         }
         Some(loss)

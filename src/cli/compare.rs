@@ -93,15 +93,40 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc(1)))?;
     bar.finish_and_clear();
+    let wall = t0.elapsed().as_secs_f64();
+    write_outputs(&args.out, &specs, &records, &cfg, wall)?;
     let rows = summarize(&records, &cfg);
+    if args.json {
+        outln!("{}", serde_json::json!({ "rows": rows }))?;
+        return Ok(());
+    }
+    out!("{}", table(&rows))?;
+    eprintln!(
+        "{} episodes in {:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
+        records.len(),
+        t0.elapsed().as_secs_f64(),
+        args.out.display()
+    );
+    Ok(())
+}
 
-    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let out = |name: &str| args.out.join(name);
-    write_file_atomic(&out("results.csv"), results_csv(&records).as_bytes())?;
-    write_file_atomic(&out("timings.csv"), timings_csv(&records).as_bytes())?;
+/// Writes `results.csv`, `timings.csv`, `results.json`, `summary.md` and
+/// one SVG per scenario into `out_dir`; `wall` is the run's seconds.
+fn write_outputs(
+    out_dir: &std::path::Path,
+    specs: &[ScenarioSpec],
+    records: &[EpisodeRecord],
+    cfg: &CompareConfig,
+    wall: f64,
+) -> anyhow::Result<()> {
+    let rows = summarize(records, cfg);
+    std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
+    let out = |name: &str| out_dir.join(name);
+    write_file_atomic(&out("results.csv"), results_csv(records).as_bytes())?;
+    write_file_atomic(&out("timings.csv"), timings_csv(records).as_bytes())?;
     write_file_atomic(
         &out("results.json"),
-        serde_json::to_string_pretty(&results_json(&records))?.as_bytes(),
+        serde_json::to_string_pretty(&results_json(records))?.as_bytes(),
     )?;
     let mut md = format!(
         "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds = {} episodes in {:.1} s.\n\n{}\n",
@@ -110,7 +135,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         cfg.modes.len(),
         cfg.seeds,
         records.len(),
-        t0.elapsed().as_secs_f64(),
+        wall,
         table(&rows)
     );
     md += "\nsuccess: reached the goal without collision before the time limit. paper SR: min(1, L_valid / L_optimal) \
@@ -119,25 +144,13 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
            (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
            cell displacements in grid mode) and std (of the length) are over successful episodes; time is the mean \
            planning time per plan. Continuous paths cut corners, so their ratio can be below 1.\n\n## Per scenario\n\n";
-    for spec in &specs {
+    for spec in specs {
         let name = spec.name();
         let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
-        md += &format!("### {name}\n\n{}\n", table(&summarize(&mine, &cfg)));
-        write_scenario_svg(spec, &mine, &cfg, &out(&format!("{}.svg", file_safe(&name))))?;
+        md += &format!("### {name}\n\n{}\n", table(&summarize(&mine, cfg)));
+        write_scenario_svg(spec, &mine, cfg, &out(&format!("{}.svg", file_safe(&name))))?;
     }
     write_file_atomic(&out("summary.md"), md.as_bytes())?;
-
-    if args.json {
-        println!("{}", serde_json::json!({ "rows": rows }));
-        return Ok(());
-    }
-    print!("{}", table(&rows));
-    eprintln!(
-        "{} episodes in {:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
-        records.len(),
-        t0.elapsed().as_secs_f64(),
-        args.out.display()
-    );
     Ok(())
 }
 

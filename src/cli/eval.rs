@@ -4,7 +4,9 @@
 use clap::Args;
 use gundamq::agent::curriculum::TRAIN_SEED_BASE;
 use gundamq::env::Mode;
-use gundamq::experiment::compare::{run_compare, summarize, table, CompareConfig, Method};
+use gundamq::episode::EpisodeRecord;
+use gundamq::experiment::compare::{run_compare, summarize, table, CompareConfig, Method, SeedRange, SummaryRow};
+use gundamq::experiment::reproduce::MAPS;
 use gundamq::experiment::suite::ScenarioSpec;
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -20,14 +22,14 @@ pub struct EvalArgs {
     /// maps, unless --map is given.
     pub scenarios: Vec<String>,
     /// `random`: static random maps of the training size (20×20 m of 1 m cells, corner to corner), one per seed.
-    #[arg(long)]
-    pub map: Option<String>,
+    #[arg(long, value_enum)]
+    pub map: Option<MapSource>,
     /// Obstacle density of --map random.
     #[arg(long, default_value_t = 0.15)]
     pub density: f64,
     /// Seeds A..B (B exclusive), or a count N meaning 0..N.
     #[arg(long, default_value = "0..5")]
-    pub seeds: String,
+    pub seeds: SeedRange,
     /// Comma-separated modes: grid, continuous.
     #[arg(long, value_delimiter = ',', default_value = "grid")]
     pub mode: Vec<Mode>,
@@ -43,35 +45,22 @@ pub struct EvalArgs {
     pub json: bool,
 }
 
-/// `A..B` or `N`.
-fn parse_seeds(s: &str) -> anyhow::Result<(u64, u64)> {
-    let bad = || anyhow::anyhow!("--seeds: expected A..B (e.g. 0..100) or a count, got `{s}`");
-    let (a, b): (u64, u64) = match s.split_once("..") {
-        Some((a, b)) => (
-            a.trim().parse().map_err(|_| bad())?,
-            b.trim().parse().map_err(|_| bad())?,
-        ),
-        None => (0, s.trim().parse().map_err(|_| bad())?),
-    };
-    if b <= a {
-        anyhow::bail!("--seeds: `{s}` is empty; B must exceed A");
-    }
-    if b > TRAIN_SEED_BASE {
-        anyhow::bail!("--seeds: seeds from {TRAIN_SEED_BASE} up are training maps; evaluate below it");
-    }
-    Ok((a, b - a))
+/// Generated maps `eval` can draw per seed.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MapSource {
+    Random,
 }
 
-pub fn run(args: EvalArgs) -> anyhow::Result<()> {
-    let policy = super::load_policy(args.model.as_deref(), args.epsilon, args.revisit_penalty)?;
-    let (first, count) = parse_seeds(&args.seeds)?;
+/// The scenarios to evaluate on: those named, then `--map`'s, else the
+/// paper's four maps.
+fn scenarios(args: &EvalArgs) -> anyhow::Result<Vec<ScenarioSpec>> {
     let mut specs: Vec<ScenarioSpec> = args
         .scenarios
         .iter()
         .map(|s| ScenarioSpec::parse(s))
         .collect::<Result<_, _>>()?;
-    match args.map.as_deref() {
-        Some("random") => {
+    match args.map {
+        Some(MapSource::Random) => {
             if !(0.0..0.5).contains(&args.density) {
                 anyhow::bail!("--density must be in [0, 0.5), got {}", args.density);
             }
@@ -80,23 +69,31 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
                 size: 20,
             })
         }
-        Some(other) => anyhow::bail!("--map: only `random` is supported, got `{other}`"),
         None if specs.is_empty() => {
-            for name in ["maze", "simple", "complex", "spiral"] {
+            for name in MAPS {
                 specs.push(ScenarioSpec::parse(name)?);
             }
         }
         None => {}
     }
+    Ok(specs)
+}
+
+pub fn run(args: EvalArgs) -> anyhow::Result<()> {
+    let policy = super::load_policy(args.model.as_deref(), args.epsilon, args.revisit_penalty)?;
+    if args.seeds.end() > TRAIN_SEED_BASE {
+        anyhow::bail!("--seeds: seeds from {TRAIN_SEED_BASE} up are training maps; evaluate below it");
+    }
+    let specs = scenarios(&args)?;
     let cfg = CompareConfig {
         algos: vec![Method::GundamQ],
         modes: args.mode.clone(),
-        seeds: count,
-        first_seed: first,
+        seeds: args.seeds.count,
+        first_seed: args.seeds.first,
         policy: Some(Arc::new(policy)),
         ..Default::default()
     };
-    let total = specs.len() * cfg.modes.len() * count as usize;
+    let total = specs.len() * cfg.modes.len() * cfg.seeds as usize;
     let bar = if std::io::stderr().is_terminal() {
         ProgressBar::new(total as u64)
     } else {
@@ -105,48 +102,61 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} episodes {elapsed}").expect("valid template"));
     let records = run_compare(&specs, &cfg, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let rows = summarize(&records, &cfg);
-    let n = records.len() as f64;
-    let ok: Vec<_> = records.iter().filter(|r| r.success).collect();
-    let ratios: Vec<f64> = ok.iter().filter_map(|r| r.ratio).collect();
-    let mean = |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
-    let decision_ms = records.iter().map(|r| r.planning_ms).sum::<f64>() / n;
-    let per_scenario: Vec<serde_json::Value> = specs
+    print_results(args.json, &specs, &records, &cfg)
+}
+
+/// The summary rows (overall and per scenario) as tables, or as one JSON
+/// object with the overall figures.
+fn print_results(
+    json: bool,
+    specs: &[ScenarioSpec],
+    records: &[EpisodeRecord],
+    cfg: &CompareConfig,
+) -> anyhow::Result<()> {
+    let rows = summarize(records, cfg);
+    let per_scenario: Vec<(String, Vec<SummaryRow>)> = specs
         .iter()
-        .flat_map(|spec| {
+        .map(|spec| {
             let name = spec.name();
             let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
-            summarize(&mine, &cfg)
-                .into_iter()
-                .map(move |row| serde_json::json!({ "scenario": name.clone(), "summary": row }))
+            (name, summarize(&mine, cfg))
         })
         .collect();
-    if args.json {
-        println!(
+    let n = records.len().max(1) as f64;
+    let success = records.iter().filter(|r| r.success).count() as f64 / n;
+    let decision_ms = records.iter().map(|r| r.planning_ms).sum::<f64>() / n;
+    if json {
+        let ratios: Vec<f64> = records.iter().filter(|r| r.success).filter_map(|r| r.ratio).collect();
+        let scenarios: Vec<serde_json::Value> = per_scenario
+            .iter()
+            .flat_map(|(name, rows)| {
+                rows.iter()
+                    .map(move |row| serde_json::json!({ "scenario": name, "summary": row }))
+            })
+            .collect();
+        outln!(
             "{}",
             serde_json::json!({
                 "episodes": records.len(),
-                "success_rate": ok.len() as f64 / n,
+                "success_rate": success,
                 "paper_sr": records.iter().map(|r| r.paper_sr).sum::<f64>() / n,
-                "mean_ratio": mean(&ratios),
+                "mean_ratio": (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
                 "mean_decision_ms": decision_ms,
                 "collisions": records.iter().filter(|r| r.collisions > 0).count(),
                 "rows": rows,
-                "scenarios": per_scenario,
+                "scenarios": scenarios,
             })
-        );
+        )?;
         return Ok(());
     }
-    print!("{}", table(&rows));
-    for spec in &specs {
-        let name = spec.name();
-        let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
-        println!("\n{name}\n{}", table(&summarize(&mine, &cfg)));
+    out!("{}", table(&rows))?;
+    for (name, rows) in &per_scenario {
+        outln!("\n{name}\n{}", table(rows))?;
     }
     eprintln!(
         "{} episodes: success {:.1} %, mean decision {:.3} ms",
         records.len(),
-        100.0 * ok.len() as f64 / n,
+        100.0 * success,
         decision_ms
     );
     Ok(())

@@ -1,5 +1,23 @@
 //! Subcommands: parse arguments, call the library, print.
 
+/// `println!` to stdout that returns the write error instead of
+/// panicking: a reader that closes the pipe early ends the program
+/// quietly ([`is_broken_pipe`]), any other failure is reported.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout(), $($arg)*).map_err($crate::cli::stdout_error)
+    }};
+}
+
+/// `print!` as [`outln!`] does `println!`.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        write!(std::io::stdout(), $($arg)*).map_err($crate::cli::stdout_error)
+    }};
+}
+
 mod compare;
 mod eval;
 mod plan;
@@ -40,6 +58,32 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Train GundamQ (or an ablation or baseline) on generated maps.
     Train(train::TrainArgs),
+}
+
+/// A library error about a setting, with the flag that sets it named
+/// instead of the library's field (`flags`: field → flag).
+pub fn with_flag(e: gundamq::Error, flags: &[(&str, &str)]) -> anyhow::Error {
+    if let gundamq::Error::Invalid { field, reason } = &e {
+        if let Some((_, flag)) = flags.iter().find(|(f, _)| f == field) {
+            return anyhow::anyhow!("{flag}: {reason}");
+        }
+    }
+    e.into()
+}
+
+/// A failed write to standard output, saying so.
+pub fn stdout_error(e: std::io::Error) -> anyhow::Error {
+    anyhow::Error::new(e).context("writing to standard output")
+}
+
+/// Whether an error is a write to a pipe whose reader has gone
+/// (`gundamq compare | head -1`): then the program ends quietly, with
+/// status 0, like the other tools of a shell pipeline.
+pub fn is_broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain().any(|c| {
+        c.downcast_ref::<std::io::Error>()
+            .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+    })
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {

@@ -177,44 +177,58 @@ pub fn run(args: PlanArgs) -> anyhow::Result<()> {
             metrics,
             path: &plan.cells,
         };
-        println!("{}", serde_json::to_string(&report)?);
+        outln!("{}", serde_json::to_string(&report)?)?;
         return Ok(());
     }
+    print_text(&args, &map, &plan.cells, (start, goal), &metrics)
+}
+
+/// The query's metrics in words and the ASCII drawing.
+fn print_text(
+    args: &PlanArgs,
+    map: &LoadedMap,
+    path: &[Cell],
+    (start, goal): (Cell, Cell),
+    metrics: &PathMetrics,
+) -> anyhow::Result<()> {
     let g = &map.grid;
-    println!(
+    outln!(
         "map        {} ({}×{}, {} blocked = {:.1} %)",
         map.name,
         g.width(),
         g.height(),
         g.blocked_count(),
         100.0 * g.density()
-    );
-    println!(
+    )?;
+    outln!(
         "algorithm  {} ({}-connected, seed {})",
         args.algo,
         args.connectivity.count(),
         args.seed
-    );
-    println!("start      {start}   goal {goal}");
+    )?;
+    outln!("start      {start}   goal {goal}")?;
     match (metrics.optimal, metrics.ratio_to_optimal) {
-        (Some(o), Some(r)) => println!("length     {:.3} cells (optimal {o:.3}, ratio {r:.3})", metrics.length),
-        _ => println!("length     {:.3} cells", metrics.length),
+        (Some(o), Some(r)) => outln!("length     {:.3} cells (optimal {o:.3}, ratio {r:.3})", metrics.length)?,
+        _ => outln!("length     {:.3} cells", metrics.length)?,
     }
-    println!(
+    outln!(
         "smoothness {:.3} rad of turning, {} direction changes",
-        metrics.total_turn_rad, metrics.direction_changes
-    );
-    println!(
+        metrics.total_turn_rad,
+        metrics.direction_changes
+    )?;
+    outln!(
         "planning   {:.3} ms, {} expansions, {} waypoints",
-        metrics.planning_ms, metrics.expansions, metrics.waypoints
-    );
+        metrics.planning_ms,
+        metrics.expansions,
+        metrics.waypoints
+    )?;
     if let Some(p) = &args.svg {
-        println!("picture    {}", p.display());
+        outln!("picture    {}", p.display())?;
     }
     if g.width() <= MAX_ASCII_WIDTH {
-        print!("\n{}", draw_ascii(g, &plan.cells, start, goal));
+        out!("\n{}", draw_ascii(g, path, start, goal))?;
     } else {
-        println!("(map wider than {MAX_ASCII_WIDTH} cells: not drawn; use --svg FILE)");
+        outln!("(map wider than {MAX_ASCII_WIDTH} cells: not drawn; use --svg FILE)")?;
     }
     Ok(())
 }

@@ -31,27 +31,29 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
             "left_wheels": r.left_wheels,
             "right_wheels": r.right_wheels,
         });
-        println!("{v}");
+        outln!("{v}")?;
         return Ok(());
     }
-    println!("robot             {}", r.name);
-    println!("wheels            left {:?}, right {:?}", r.left_wheels, r.right_wheels);
-    println!("wheel radius      {:.4} m", r.wheel_radius);
-    println!("wheel separation  {:.4} m", r.wheel_separation);
-    println!(
+    outln!("robot             {}", r.name)?;
+    outln!("wheels            left {:?}, right {:?}", r.left_wheels, r.right_wheels)?;
+    outln!("wheel radius      {:.4} m", r.wheel_radius)?;
+    outln!("wheel separation  {:.4} m", r.wheel_separation)?;
+    outln!(
         "footprint         {} vertices, radius {:.4} m",
         r.footprint.len(),
         r.footprint_radius
-    );
-    println!("mass              {:.3} kg", r.mass);
+    )?;
+    outln!("mass              {:.3} kg", r.mass)?;
     let l = r.limits;
-    println!(
+    outln!(
         "max speed         {:.3} m/s, {:.3} rad/s",
-        l.max_linear_speed, l.max_angular_speed
-    );
-    println!(
+        l.max_linear_speed,
+        l.max_angular_speed
+    )?;
+    outln!(
         "max acceleration  {:.3} m/s², {:.3} rad/s²",
-        l.max_linear_acceleration, l.max_angular_acceleration
-    );
+        l.max_linear_acceleration,
+        l.max_angular_acceleration
+    )?;
     Ok(())
 }

@@ -3,10 +3,9 @@
 use anyhow::Context;
 use clap::Args;
 use gundamq::control::parse_controller;
-use gundamq::episode::{check_finite, run_episode, trace_csv};
+use gundamq::episode::{check_finite, run_episode, trace_csv, Episode};
 use gundamq::io::write_file_atomic;
 use gundamq::render::world_svg::{draw_world_svg, Trail, WorldPicture};
-use gundamq::robot::DiffDrive;
 use gundamq::scenario::{PlacedShape, Scenario};
 use gundamq::sim::PhysicsWorld;
 use std::path::PathBuf;
@@ -38,8 +37,8 @@ pub struct RunArgs {
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let scenario = Scenario::load(&args.world)?;
     let urdf = args.robot.clone().unwrap_or_else(|| scenario.robot.urdf.clone());
-    let robot = DiffDrive::from_urdf_with(&urdf, &scenario.robot.options)?;
-    let mut controller = parse_controller(&args.controller)?;
+    let robot = gundamq::robot::shipped::load(&urdf, &scenario.robot.options)?;
+    let mut controller = parse_controller(&args.controller).context("--controller")?;
     let seed = args.seed.unwrap_or(scenario.seed);
     let mut world = PhysicsWorld::new(&scenario, &robot, seed)?;
     let episode = run_episode(&mut world, controller.as_mut());
@@ -49,37 +48,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     let s = &episode.summary;
     if let Some(path) = &args.svg {
-        let trail: Vec<[f64; 2]> = episode.states.iter().map(|st| [st.x, st.y]).collect();
-        let moving: Vec<PlacedShape> = world
-            .obstacles()
-            .filter(|o| o.active)
-            .map(|o| PlacedShape {
-                shape: o.shape.clone(),
-                position: o.position,
-                angle: o.angle,
-            })
-            .collect();
-        let title = format!(
-            "{} · {} · {} · {}",
-            scenario.name,
-            robot.name,
-            controller.name(),
-            if s.reached { "reached" } else { "not reached" }
-        );
-        let trails = [Trail {
-            points: &trail,
-            colour: "#d62728",
-            dashed: false,
-            label: controller.name(),
-        }];
-        let svg = draw_world_svg(&WorldPicture {
-            scenario: &scenario,
-            trails: &trails,
-            moving: &moving,
-            appeared: &[],
-            title: &title,
-        });
-        write_file_atomic(path, svg.as_bytes())?;
+        let picture = picture(&scenario, &world, &episode, &robot.name, &controller.name());
+        write_file_atomic(path, picture.as_bytes())?;
     }
     if args.json {
         let mut v = serde_json::to_value(s)?;
@@ -87,19 +57,19 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         v["robot"] = robot.name.clone().into();
         v["controller"] = controller.name().into();
         v["seed"] = seed.into();
-        println!("{v}");
+        outln!("{v}")?;
         return Ok(());
     }
-    println!(
+    outln!(
         "world       {} ({} m × {} m, {} moving obstacles)",
         scenario.name,
         scenario.size[0],
         scenario.size[1],
         scenario.moving.len()
-    );
-    println!("robot       {} ({})", robot.name, urdf.display());
-    println!("controller  {} (seed {seed})", controller.name());
-    println!(
+    )?;
+    outln!("robot       {} ({})", robot.name, urdf.display())?;
+    outln!("controller  {} (seed {seed})", controller.name())?;
+    outln!(
         "outcome     {} after {:.1} s, {} control steps; {:.2} m from the goal",
         if s.success {
             "success"
@@ -111,16 +81,51 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         s.sim_time,
         s.steps,
         s.final_distance
-    );
-    println!("path        {:.2} m", s.path_length);
-    println!(
+    )?;
+    outln!("path        {:.2} m", s.path_length)?;
+    outln!(
         "collisions  {} contact starts, {} steps in contact",
-        s.collisions, s.collision_steps
-    );
-    println!("smoothness  mean |Δ²a| = {:.4} m/s² (measured)", s.mean_jerk);
-    println!(
+        s.collisions,
+        s.collision_steps
+    )?;
+    outln!("smoothness  mean |Δ²a| = {:.4} m/s² (measured)", s.mean_jerk)?;
+    outln!(
         "speed       {:.1} ms wall, {:.0}× real time",
-        s.wall_ms, s.real_time_factor
-    );
+        s.wall_ms,
+        s.real_time_factor
+    )?;
     Ok(())
+}
+
+/// The world, the obstacles where they ended and the driven path, as SVG.
+fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: &str, controller: &str) -> String {
+    let trail: Vec<[f64; 2]> = episode.states.iter().map(|st| [st.x, st.y]).collect();
+    let moving: Vec<PlacedShape> = world
+        .obstacles()
+        .filter(|o| o.active)
+        .map(|o| PlacedShape {
+            shape: o.shape.clone(),
+            position: o.position,
+            angle: o.angle,
+        })
+        .collect();
+    let reached = if episode.summary.reached {
+        "reached"
+    } else {
+        "not reached"
+    };
+    let title = format!("{} · {robot} · {controller} · {reached}", scenario.name);
+    let trails = [Trail {
+        points: &trail,
+        colour: "#d62728",
+        dashed: false,
+        label: controller.to_string(),
+    }];
+    draw_world_svg(&WorldPicture {
+        scenario,
+        trails: &trails,
+        moving: &moving,
+        appeared: &[],
+        title: &title,
+    })
 }

@@ -44,16 +44,17 @@ pub fn run(args: ScenArgs) -> anyhow::Result<()> {
     bar.finish_and_clear();
     let summary = ScenSummary::of(&results?);
     if args.json {
-        println!("{}", serde_json::to_string(&summary)?);
+        outln!("{}", serde_json::to_string(&summary)?)?;
         return Ok(());
     }
-    println!("scenario   {} ({})", args.file.display(), args.algo);
-    println!("solved     {}/{}", summary.solved, summary.problems);
-    println!("max |cost - optimal|  {:.3e}", summary.max_abs_error);
-    println!(
+    outln!("scenario   {} ({})", args.file.display(), args.algo)?;
+    outln!("solved     {}/{}", summary.solved, summary.problems)?;
+    outln!("max |cost - optimal|  {:.3e}", summary.max_abs_error)?;
+    outln!(
         "time       mean {:.4} ms, median {:.4} ms per query",
-        summary.mean_ms, summary.median_ms
-    );
-    println!("expansions {}", summary.total_expansions);
+        summary.mean_ms,
+        summary.median_ms
+    )?;
+    outln!("expansions {}", summary.total_expansions)?;
     Ok(())
 }

@@ -71,7 +71,22 @@ pub struct TrainArgs {
     pub checkpoint_every: Option<usize>,
 }
 
-pub fn run(args: TrainArgs) -> anyhow::Result<()> {
+/// The flag of each setting the library validates.
+const FLAGS: [(&str, &str); 7] = [
+    ("total_steps", "--steps"),
+    ("n_step", "--n-step"),
+    ("gamma", "--gamma"),
+    ("escape", "--escape"),
+    ("validation.escape", "--validate-escape"),
+    ("checkpoint_every", "--checkpoint-every"),
+    (
+        "batch_size / train_every / target_every",
+        "--train-every / --target-every",
+    ),
+];
+
+/// The run's settings: the paper's for the variant, with every option given.
+fn config(args: &TrainArgs) -> TrainConfig {
     let mut cfg = TrainConfig::new(args.mode, args.variant, args.steps, args.seed);
     if let Some(k) = args.train_every {
         cfg.dqn.train_every = k;
@@ -113,12 +128,17 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     if let Some(k) = args.checkpoint_every {
         cfg.checkpoint_every = k;
     }
+    cfg
+}
+
+pub fn run(args: TrainArgs) -> anyhow::Result<()> {
+    let cfg = config(&args);
     let name = args
         .name
         .clone()
         .unwrap_or_else(|| format!("gundamq-{}", args.variant.name()));
     // Bad settings are reported before anything on disk is looked at.
-    cfg.validate()?;
+    cfg.validate().map_err(|e| super::with_flag(e, &FLAGS))?;
     let files = RunFiles::new(&args.out, &name);
     if !args.resume && files.checkpoint.exists() {
         anyhow::bail!(
@@ -131,38 +151,13 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         .map(|(i, a)| if i == 0 { "gundamq".to_string() } else { a })
         .collect::<Vec<_>>()
         .join(" ");
-    let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(args.steps as u64)
-    } else {
-        ProgressBar::hidden()
+    let summary = {
+        let mut progress = Progress::new(args.steps);
+        let summary = train(&cfg, &files, args.resume, &command, &mut |p| progress.show(p));
+        progress.bar.finish_and_clear();
+        summary?
     };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} steps {elapsed} (eta {eta}) {msg}").expect("valid template"),
-    );
-    let mut last_line = std::time::Instant::now();
-    let quiet = bar.is_hidden();
-    let summary = train(&cfg, &files, args.resume, &command, &mut |p| {
-        let best = p
-            .best_validation
-            .map_or(String::new(), |v| format!(" · best validation {:.0}%", v * 100.0));
-        let msg = format!(
-            "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s{best}",
-            p.episode,
-            p.success_rate * 100.0,
-            p.epsilon,
-            p.loss,
-            p.steps_per_s
-        );
-        bar.set_position(p.step as u64);
-        bar.set_message(msg.clone());
-        // Without a terminal, a line every 30 s.
-        if quiet && last_line.elapsed().as_secs() >= 30 {
-            eprintln!("step {}/{} {msg}", p.step, p.total);
-            last_line = std::time::Instant::now();
-        }
-    })?;
-    bar.finish_and_clear();
-    let rate = summary.state.recent.iter().map(|&s| s as f64).sum::<f64>() / summary.state.recent.len().max(1) as f64;
+    let rate = summary.state.recent_success();
     eprintln!(
         "{} steps, {} episodes in {:.0} s; last-100 success {:.0}%; model {} (+ .json), log {}",
         summary.state.step,
@@ -182,4 +177,48 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The progress bar on a terminal, else a line every 30 s on stderr.
+struct Progress {
+    bar: ProgressBar,
+    last_line: std::time::Instant,
+}
+
+impl Progress {
+    fn new(steps: usize) -> Self {
+        let bar = if std::io::stderr().is_terminal() {
+            ProgressBar::new(steps as u64)
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.set_style(
+            ProgressStyle::with_template("{bar:30} {pos}/{len} steps {elapsed} (eta {eta}) {msg}")
+                .expect("valid template"),
+        );
+        Progress {
+            bar,
+            last_line: std::time::Instant::now(),
+        }
+    }
+
+    fn show(&mut self, p: &gundamq::experiment::training::Progress) {
+        let best = p
+            .best_validation
+            .map_or(String::new(), |v| format!(" · best validation {:.0}%", v * 100.0));
+        let msg = format!(
+            "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s{best}",
+            p.episode,
+            p.success_rate * 100.0,
+            p.epsilon,
+            p.loss,
+            p.steps_per_s
+        );
+        self.bar.set_position(p.step as u64);
+        self.bar.set_message(msg.clone());
+        if self.bar.is_hidden() && self.last_line.elapsed().as_secs() >= 30 {
+            eprintln!("step {}/{} {msg}", p.step, p.total);
+            self.last_line = std::time::Instant::now();
+        }
+    }
 }

@@ -47,12 +47,12 @@ pub fn parse_controller(s: &str) -> Result<Box<dyn Controller>> {
             }
         }
         return Err(Error::invalid(
-            "--controller",
+            "controller",
             format!("`{s}`: expected wheels:LEFT,RIGHT in rad/s, e.g. wheels:5,6"),
         ));
     }
     Err(Error::invalid(
-        "--controller",
+        "controller",
         format!("unknown controller `{s}`; expected goal-seek or wheels:LEFT,RIGHT"),
     ))
 }

@@ -118,7 +118,35 @@ struct PathMaker<'a> {
     free_area: f64,
 }
 
-impl PathMaker<'_> {
+impl<'a> PathMaker<'a> {
+    /// The path maker of `algo` in `world`: it plans with the footprint
+    /// plus the planner's clearance.
+    fn new(
+        (scenario, world): (&'a Scenario, &PhysicsWorld),
+        (algo, seed): (Algorithm, u64),
+        robot: &DiffDrive,
+        cfg: &'a NavConfig,
+        reference: &'a Reference,
+    ) -> Result<Self> {
+        let clearance = if algo.is_sampling() {
+            cfg.sampling_clearance
+        } else {
+            cfg.clearance
+        };
+        let radius = robot.footprint_radius + clearance;
+        let free_cells = reference.grid.len() - reference.grid.blocked_count();
+        Ok(PathMaker {
+            planner: NavPlanner::new(algo, seed),
+            cfg,
+            scenario,
+            reference,
+            raster: Rasterizer::new(scenario, radius)?,
+            statics: world.static_shapes(),
+            radius,
+            free_area: free_cells as f64 * scenario.resolution.powi(2),
+        })
+    }
+
     /// A path from `here` to the goal through the world as it is now
     /// (waypoints, m), or `None` when the planner finds none.
     fn plan(&mut self, world: &PhysicsWorld, here: [f64; 2]) -> Option<Vec<[f64; 2]>> {
@@ -184,29 +212,19 @@ fn continuous(
     cfg: &NavConfig,
 ) -> Result<EpisodeRecord> {
     let wall = Instant::now();
-    let clearance = if algo.is_sampling() {
-        cfg.sampling_clearance
-    } else {
-        cfg.clearance
-    };
-    let radius = robot.footprint_radius + clearance;
     let reference = Reference::new(scenario, robot.footprint_radius)?;
     let mut world = PhysicsWorld::new(scenario, robot, seed)?;
-    let statics = world.static_shapes();
+    let mut maker = PathMaker::new((scenario, &world), (algo, seed), robot, cfg, &reference)?;
+    let radius = maker.radius;
     // The follower's corner check: the robot's own disc against static shapes.
-    let body_space = ContinuousSpace::new([0.0, 0.0], scenario.size, robot.footprint_radius, statics.clone(), 1.0);
+    let body_space = ContinuousSpace::new(
+        [0.0, 0.0],
+        scenario.size,
+        robot.footprint_radius,
+        maker.statics.clone(),
+        1.0,
+    );
     let drive_free = |a: [f64; 2], b: [f64; 2]| Space::edge_free(&body_space, &a, &b);
-    let free_area = (reference.grid.len() - reference.grid.blocked_count()) as f64 * scenario.resolution.powi(2);
-    let mut maker = PathMaker {
-        planner: NavPlanner::new(algo, seed),
-        cfg,
-        scenario,
-        reference: &reference,
-        raster: Rasterizer::new(scenario, radius)?,
-        statics,
-        radius,
-        free_area,
-    };
     let goal = scenario.goal;
     let period = if algo.is_sampling() {
         cfg.sampling_replan_period

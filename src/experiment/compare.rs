@@ -47,6 +47,40 @@ pub struct SummaryRow {
     pub std: Option<f64>,
 }
 
+/// Seeds `first..first + count`, written `A..B` (B exclusive) or `N`
+/// (meaning `0..N`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SeedRange {
+    pub first: u64,
+    pub count: u64,
+}
+
+impl SeedRange {
+    /// One past the last seed.
+    pub fn end(&self) -> u64 {
+        self.first + self.count
+    }
+}
+
+impl std::str::FromStr for SeedRange {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        let bad = || Error::invalid("seeds", format!("expected A..B (e.g. 0..100) or a count, got `{s}`"));
+        let number = |t: &str| t.trim().parse::<u64>().map_err(|_| bad());
+        let (first, end) = match s.split_once("..") {
+            Some((a, b)) => (number(a)?, number(b)?),
+            None => (0, number(s)?),
+        };
+        if end <= first {
+            return Err(Error::invalid("seeds", format!("`{s}` is empty; B must exceed A")));
+        }
+        Ok(SeedRange {
+            first,
+            count: end - first,
+        })
+    }
+}
+
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct CompareConfig {
@@ -242,4 +276,18 @@ pub fn results_json(records: &[EpisodeRecord]) -> serde_json::Value {
             })
             .collect(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::SeedRange;
+
+    #[test]
+    fn seed_ranges_parse_both_forms_and_refuse_empty_ones() {
+        assert_eq!("3..7".parse::<SeedRange>().unwrap(), SeedRange { first: 3, count: 4 });
+        assert_eq!(" 5 ".parse::<SeedRange>().unwrap(), SeedRange { first: 0, count: 5 });
+        for bad in ["7..3", "4..4", "0", "a..b", "-1", "1..", ""] {
+            assert!(bad.parse::<SeedRange>().is_err(), "{bad}");
+        }
+    }
 }

@@ -1,8 +1,8 @@
 //! Queries over episode records: the success rate, paper SR and means of
 //! one (method, mode), computed one way for every table and summary.
 
-use crate::episode::{EpisodeRecord, Method};
 use crate::env::Mode;
+use crate::episode::{EpisodeRecord, Method};
 
 /// A set of episode records to query by (method, mode).
 #[derive(Clone, Copy, Debug)]
@@ -28,10 +28,13 @@ impl<'a> Records<'a> {
         self.of(method, mode).count()
     }
 
+    pub fn successes(&self, method: Method, mode: Mode) -> usize {
+        self.of(method, mode).filter(|r| r.success).count()
+    }
+
     /// The share of successful episodes (0 when there are none).
     pub fn success(&self, method: Method, mode: Mode) -> f64 {
-        let n = self.episodes(method, mode);
-        self.of(method, mode).filter(|r| r.success).count() as f64 / n.max(1) as f64
+        self.successes(method, mode) as f64 / self.episodes(method, mode).max(1) as f64
     }
 
     /// The mean of `f` over every episode (0 when there are none).
@@ -51,7 +54,12 @@ impl<'a> Records<'a> {
     }
 
     /// The mean of `f` over the successful episodes (`None` without any).
-    pub fn mean_of_successes(&self, method: Method, mode: Mode, f: impl Fn(&EpisodeRecord) -> Option<f64>) -> Option<f64> {
+    pub fn mean_of_successes(
+        &self,
+        method: Method,
+        mode: Mode,
+        f: impl Fn(&EpisodeRecord) -> Option<f64>,
+    ) -> Option<f64> {
         mean(&self.of_successes(method, mode, f))
     }
 }

@@ -304,11 +304,11 @@ impl DStarLite {
     pub fn replan(&mut self, grid: &OccupancyGrid) -> Result<Plan, PlanError> {
         let t0 = Instant::now();
         if grid.width() != self.width || grid.height() != self.height {
-            return Err(PlanError::OutOfBounds {
-                which: "start",
-                cell: self.start,
+            return Err(PlanError::GridChanged {
                 width: grid.width(),
                 height: grid.height(),
+                expected_width: self.width,
+                expected_height: self.height,
             });
         }
         check_endpoints(grid, self.start, self.goal)?;

@@ -67,6 +67,15 @@ pub enum PlanError {
     Blocked { which: &'static str, cell: Cell },
     #[error("no path from {start} to {goal}")]
     NoPath { start: Cell, goal: Cell },
+    /// An incremental planner was given a grid of another size than the
+    /// one its search was built on.
+    #[error("the grid is {width}×{height}, but the search was built on a {expected_width}×{expected_height} grid")]
+    GridChanged {
+        width: usize,
+        height: usize,
+        expected_width: usize,
+        expected_height: usize,
+    },
 }
 
 /// A planner over an occupancy grid.

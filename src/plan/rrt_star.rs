@@ -69,6 +69,57 @@ pub fn near_radius(free_measure: f64, n: usize, step: f64, gamma_factor: f64) ->
     (gamma * (n.ln() / n).powf(1.0 / D)).min(step)
 }
 
+/// The RRT* tree: nodes with their parents and path costs, and each
+/// node's children, so a rewired subtree's costs can be updated.
+struct Tree<T> {
+    nodes: Vec<Node<T>>,
+    children: Vec<Vec<u32>>,
+    /// Reused by [`Tree::reparent`].
+    stack: Vec<usize>,
+}
+
+impl<T: Copy> Tree<T> {
+    fn new(root: T) -> Self {
+        Tree {
+            nodes: vec![Node {
+                state: root,
+                parent: u32::MAX,
+                cost: 0.0,
+            }],
+            children: vec![Vec::new()],
+            stack: Vec::new(),
+        }
+    }
+
+    fn add(&mut self, state: T, parent: usize, cost: f64) -> usize {
+        let id = self.nodes.len();
+        self.nodes.push(Node {
+            state,
+            parent: parent as u32,
+            cost,
+        });
+        self.children.push(Vec::new());
+        self.children[parent].push(id as u32);
+        id
+    }
+
+    /// Makes `parent` node `i`'s parent at path cost `cost`, and lowers the
+    /// costs of `i`'s whole subtree by the same amount.
+    fn reparent(&mut self, i: usize, parent: usize, cost: f64) {
+        let old = self.nodes[i].parent as usize;
+        self.children[old].retain(|&k| k as usize != i);
+        self.children[parent].push(i as u32);
+        self.nodes[i].parent = parent as u32;
+        let delta = cost - self.nodes[i].cost;
+        self.stack.clear();
+        self.stack.push(i);
+        while let Some(k) = self.stack.pop() {
+            self.nodes[k].cost += delta;
+            self.stack.extend(self.children[k].iter().map(|&c| c as usize));
+        }
+    }
+}
+
 /// Runs RRT* in any space. Returns `None` when no goal connection was found.
 pub fn rrt_star<S: Space>(
     space: &S,
@@ -77,20 +128,16 @@ pub fn rrt_star<S: Space>(
     config: &RrtStarConfig,
 ) -> Option<TreePath<S::State>> {
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
-    let mut nodes = vec![Node {
-        state: start,
-        parent: u32::MAX,
-        cost: 0.0,
-    }];
-    let mut children: Vec<Vec<u32>> = vec![Vec::new()];
+    let mut tree = Tree::new(start);
     let mut index = index_for(space, config.step);
     index.insert(space.point(&start));
+    let reaches_goal =
+        |s: &S::State| *s == goal || (space.distance(s, &goal) <= config.step && space.edge_free(s, &goal));
     let mut goal_links: Vec<usize> = Vec::new();
-    if start == goal || (space.distance(&start, &goal) <= config.step && space.edge_free(&start, &goal)) {
+    if reaches_goal(&start) {
         goal_links.push(0);
     }
     let mut near = Vec::new();
-    let mut stack = Vec::new();
     let measure = space.free_measure();
     for _ in 0..config.max_samples {
         let target = if rng.random::<f64>() < config.goal_bias {
@@ -99,65 +146,46 @@ pub fn rrt_star<S: Space>(
             space.sample(&mut rng)
         };
         let nearest = index.nearest(space.point(&target)).expect("tree is never empty");
-        let new = space.steer(&nodes[nearest].state, &target, config.step);
-        if !space.is_free(&new) || !space.edge_free(&nodes[nearest].state, &new) {
+        let from = tree.nodes[nearest].state;
+        let new = space.steer(&from, &target, config.step);
+        if !space.is_free(&new) || !space.edge_free(&from, &new) {
             continue;
         }
         let p = space.point(&new);
         index.within(p, 0.0, &mut near);
-        if near.iter().any(|&i| nodes[i].state == new) {
+        if near.iter().any(|&i| tree.nodes[i].state == new) {
             continue; // already in the tree (discrete spaces revisit states)
         }
-        let radius = near_radius(measure, nodes.len() + 1, config.step, config.gamma_factor);
+        let radius = near_radius(measure, tree.nodes.len() + 1, config.step, config.gamma_factor);
         index.within(p, radius, &mut near);
         // Choose the cheapest collision-free parent.
-        let mut parent = nearest;
-        let mut cost = nodes[nearest].cost + space.distance(&nodes[nearest].state, &new);
+        let cost_via = |i: usize, nodes: &[Node<S::State>]| nodes[i].cost + space.distance(&nodes[i].state, &new);
+        let (mut parent, mut cost) = (nearest, cost_via(nearest, &tree.nodes));
         for &i in &near {
-            let c = nodes[i].cost + space.distance(&nodes[i].state, &new);
-            if c < cost && space.edge_free(&nodes[i].state, &new) {
-                parent = i;
-                cost = c;
+            let c = cost_via(i, &tree.nodes);
+            if c < cost && space.edge_free(&tree.nodes[i].state, &new) {
+                (parent, cost) = (i, c);
             }
         }
-        let id = nodes.len();
-        nodes.push(Node {
-            state: new,
-            parent: parent as u32,
-            cost,
-        });
-        children.push(Vec::new());
-        children[parent].push(id as u32);
+        let id = tree.add(new, parent, cost);
         index.insert(p);
         // Rewire neighbours through the new node where that is cheaper.
         for &i in &near {
-            if i == parent {
-                continue;
-            }
-            let c = cost + space.distance(&new, &nodes[i].state);
-            if c < nodes[i].cost && space.edge_free(&new, &nodes[i].state) {
-                let old = nodes[i].parent as usize;
-                children[old].retain(|&k| k as usize != i);
-                children[id].push(i as u32);
-                nodes[i].parent = id as u32;
-                let delta = c - nodes[i].cost;
-                stack.clear();
-                stack.push(i);
-                while let Some(k) = stack.pop() {
-                    nodes[k].cost += delta;
-                    stack.extend(children[k].iter().map(|&c| c as usize));
-                }
+            let c = cost + space.distance(&new, &tree.nodes[i].state);
+            if i != parent && c < tree.nodes[i].cost && space.edge_free(&new, &tree.nodes[i].state) {
+                tree.reparent(i, id, c);
             }
         }
-        if new == goal || (space.distance(&new, &goal) <= config.step && space.edge_free(&new, &goal)) {
+        if reaches_goal(&new) {
             goal_links.push(id);
         }
     }
+    let nodes = &tree.nodes;
     let best = goal_links
         .iter()
         .map(|&i| (nodes[i].cost + space.distance(&nodes[i].state, &goal), i))
         .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))?;
-    let mut states = trace(&nodes, best.1);
+    let mut states = trace(nodes, best.1);
     if *states.last().expect("trace is never empty") != goal {
         states.push(goal);
     }

@@ -53,161 +53,10 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
     reject_xacro(text, path)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::format(path, 0, "urdf", e.to_string()))?;
     let err = |field: &str, reason: String| Error::format(path, 0, field, reason);
-
-    // The link tree and every link's pose in the root frame.
-    let links: HashMap<&str, &urdf_rs::Link> = robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
-    let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
-    let roots: Vec<&str> = robot
-        .links
-        .iter()
-        .map(|l| l.name.as_str())
-        .filter(|n| !children.contains(n))
-        .collect();
-    let [root] = roots.as_slice() else {
-        return Err(err(
-            "link",
-            format!("expected one root link (a link no joint has as child), found {roots:?}"),
-        ));
-    };
-    for j in &robot.joints {
-        for (role, name) in [("parent", &j.parent.link), ("child", &j.child.link)] {
-            if !links.contains_key(name.as_str()) {
-                return Err(err(
-                    &format!("joint `{}`", j.name),
-                    format!("{role} link `{name}` does not exist"),
-                ));
-            }
-        }
-    }
-    let mut pose: HashMap<&str, Isometry3<f64>> = HashMap::from([(*root, Isometry3::identity())]);
-    let mut rigid: Vec<&str> = vec![root];
-    let mut frontier = vec![*root];
-    while let Some(parent) = frontier.pop() {
-        for j in robot.joints.iter().filter(|j| j.parent.link == parent) {
-            let child = j.child.link.as_str();
-            if pose.contains_key(child) {
-                return Err(err(
-                    &format!("joint `{}`", j.name),
-                    format!("link `{child}` has two parents"),
-                ));
-            }
-            pose.insert(child, pose[parent] * isometry(&j.origin));
-            if matches!(j.joint_type, urdf_rs::JointType::Fixed) && rigid.contains(&parent) {
-                rigid.push(child);
-            }
-            frontier.push(child);
-        }
-    }
-
-    // Driven wheels.
-    let wheel_cylinder = |link: &urdf_rs::Link| -> Option<f64> {
-        let from = |g: &urdf_rs::Geometry| match g {
-            urdf_rs::Geometry::Cylinder { radius, .. } => Some(*radius),
-            _ => None,
-        };
-        link.collision
-            .iter()
-            .find_map(|c| from(&c.geometry))
-            .or_else(|| link.visual.iter().find_map(|v| from(&v.geometry)))
-    };
-    let named = |names: &Option<Vec<String>>| -> Result<Option<Vec<&urdf_rs::Joint>>> {
-        let Some(names) = names else { return Ok(None) };
-        names
-            .iter()
-            .map(|n| {
-                robot.joints.iter().find(|j| &j.name == n).ok_or_else(|| {
-                    err(
-                        "wheels",
-                        format!("no joint named `{n}`; joints: {}", joint_names(&robot)),
-                    )
-                })
-            })
-            .collect::<Result<Vec<_>>>()
-            .map(Some)
-    };
-    let detected: Vec<&urdf_rs::Joint> = robot
-        .joints
-        .iter()
-        .filter(|j| {
-            matches!(j.joint_type, urdf_rs::JointType::Continuous)
-                && wheel_cylinder(links[j.child.link.as_str()]).is_some()
-        })
-        .collect();
-    let lateral = |j: &urdf_rs::Joint| pose[j.child.link.as_str()].translation.vector.y;
-    let left =
-        named(&options.left_wheels)?.unwrap_or_else(|| detected.iter().copied().filter(|j| lateral(j) > 0.0).collect());
-    let right = named(&options.right_wheels)?
-        .unwrap_or_else(|| detected.iter().copied().filter(|j| lateral(j) < 0.0).collect());
-    if left.is_empty() || right.is_empty() {
-        return Err(err(
-            "wheels",
-            format!(
-                "found {} left and {} right driven wheel(s) (continuous joints whose child link has a cylinder); \
-                 a differential drive needs at least one on each side",
-                left.len(),
-                right.len()
-            ),
-        ));
-    }
-    let mut radii = Vec::new();
-    for j in left.iter().chain(&right) {
-        let r = wheel_cylinder(links[j.child.link.as_str()]).ok_or_else(|| {
-            err(
-                &format!("joint `{}`", j.name),
-                "its child link has no cylinder for a wheel radius".into(),
-            )
-        })?;
-        if !(r.is_finite() && r > 0.0) {
-            return Err(err(
-                &format!("joint `{}`", j.name),
-                format!("wheel radius {r} must be positive"),
-            ));
-        }
-        radii.push(r);
-    }
-    let wheel_radius = radii.iter().sum::<f64>() / radii.len() as f64;
-    if radii.iter().any(|r| (r - wheel_radius).abs() > 0.01 * wheel_radius) {
-        return Err(err("wheels", format!("wheel radii differ by more than 1 %: {radii:?}")));
-    }
-    let mean = |js: &[&urdf_rs::Joint], f: &dyn Fn(&Isometry3<f64>) -> f64| {
-        js.iter().map(|j| f(&pose[j.child.link.as_str()])).sum::<f64>() / js.len() as f64
-    };
-    let wheel_separation = mean(&left, &|p| p.translation.vector.y) - mean(&right, &|p| p.translation.vector.y);
-    if wheel_separation.is_nan() || wheel_separation <= 1e-6 {
-        return Err(err(
-            "wheels",
-            format!("left wheels must be left of the right ones (separation {wheel_separation})"),
-        ));
-    }
-    let all_wheels: Vec<&urdf_rs::Joint> = left.iter().chain(&right).copied().collect();
-    let axle = [
-        mean(&all_wheels, &|p| p.translation.vector.x),
-        mean(&all_wheels, &|p| p.translation.vector.y),
-    ];
-
-    // Footprint: collision primitives of the rigid body, on the ground plane.
-    let mut points: Vec<[f64; 2]> = Vec::new();
-    for name in &rigid {
-        let link = links[name];
-        for c in &link.collision {
-            let frame = pose[name] * isometry(&c.origin);
-            project_geometry(&c.geometry, &frame, &mut points)
-                .map_err(|reason| err(&format!("link `{name}` collision"), reason))?;
-        }
-    }
-    if points.is_empty() {
-        return Err(err(
-            "footprint",
-            format!("no collision geometry on the root link `{root}` or links fixed to it, so no footprint"),
-        ));
-    }
-    for p in &mut points {
-        p[0] -= axle[0];
-        p[1] -= axle[1];
-    }
-    let footprint = convex_hull(points);
+    let tree = LinkTree::of(&robot, &err)?;
+    let wheels = Wheels::of(&robot, &tree, options, &err)?;
+    let footprint = convex_hull(tree.footprint_points(wheels.axle, &err)?);
     let footprint_radius = footprint.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
-
     let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
     if !(mass.is_finite() && mass > 0.0) {
         return Err(err(
@@ -215,8 +64,8 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
             format!("the links' <inertial> masses sum to {mass}; give the links masses"),
         ));
     }
-
-    let wheel_limits = wheel_joint_limits(&all_wheels, wheel_radius, wheel_separation);
+    let all_wheels: Vec<&urdf_rs::Joint> = wheels.left.iter().chain(&wheels.right).copied().collect();
+    let wheel_limits = wheel_joint_limits(&all_wheels, wheels.radius, wheels.separation);
     let limits = options
         .limits
         .or(urdf_limit_element(text, path)?)
@@ -224,15 +73,229 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
         .resolve();
     Ok(DiffDrive {
         name: robot.name.clone(),
-        wheel_radius,
-        wheel_separation,
-        left_wheels: left.iter().map(|j| j.name.clone()).collect(),
-        right_wheels: right.iter().map(|j| j.name.clone()).collect(),
+        wheel_radius: wheels.radius,
+        wheel_separation: wheels.separation,
+        left_wheels: wheels.left.iter().map(|j| j.name.clone()).collect(),
+        right_wheels: wheels.right.iter().map(|j| j.name.clone()).collect(),
         footprint,
         footprint_radius,
         mass,
         limits,
     })
+}
+
+/// How parsing names a field and a reason in its error.
+type ErrFn<'e> = &'e dyn Fn(&str, String) -> Error;
+
+/// The link tree: every link by name, its pose in the root link's frame,
+/// and the links rigidly fixed to the root (the body).
+struct LinkTree<'r> {
+    links: HashMap<&'r str, &'r urdf_rs::Link>,
+    pose: HashMap<&'r str, Isometry3<f64>>,
+    rigid: Vec<&'r str>,
+    root: &'r str,
+}
+
+impl<'r> LinkTree<'r> {
+    fn of(robot: &'r urdf_rs::Robot, err: ErrFn) -> Result<LinkTree<'r>> {
+        let links: HashMap<&str, &urdf_rs::Link> = robot.links.iter().map(|l| (l.name.as_str(), l)).collect();
+        let children: Vec<&str> = robot.joints.iter().map(|j| j.child.link.as_str()).collect();
+        let roots: Vec<&str> = robot
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|n| !children.contains(n))
+            .collect();
+        let [root] = roots.as_slice() else {
+            return Err(err(
+                "link",
+                format!("expected one root link (a link no joint has as child), found {roots:?}"),
+            ));
+        };
+        for j in &robot.joints {
+            for (role, name) in [("parent", &j.parent.link), ("child", &j.child.link)] {
+                if !links.contains_key(name.as_str()) {
+                    return Err(err(
+                        &format!("joint `{}`", j.name),
+                        format!("{role} link `{name}` does not exist"),
+                    ));
+                }
+            }
+        }
+        let mut pose: HashMap<&str, Isometry3<f64>> = HashMap::from([(*root, Isometry3::identity())]);
+        let mut rigid: Vec<&str> = vec![root];
+        let mut frontier = vec![*root];
+        while let Some(parent) = frontier.pop() {
+            for j in robot.joints.iter().filter(|j| j.parent.link == parent) {
+                let child = j.child.link.as_str();
+                if pose.contains_key(child) {
+                    return Err(err(
+                        &format!("joint `{}`", j.name),
+                        format!("link `{child}` has two parents"),
+                    ));
+                }
+                pose.insert(child, pose[parent] * isometry(&j.origin));
+                if matches!(j.joint_type, urdf_rs::JointType::Fixed) && rigid.contains(&parent) {
+                    rigid.push(child);
+                }
+                frontier.push(child);
+            }
+        }
+        Ok(LinkTree {
+            links,
+            pose,
+            rigid,
+            root,
+        })
+    }
+
+    /// The pose of a joint's child link.
+    fn child_pose(&self, j: &urdf_rs::Joint) -> &Isometry3<f64> {
+        &self.pose[j.child.link.as_str()]
+    }
+
+    /// The body's collision primitives on the ground plane, relative to `axle`.
+    fn footprint_points(&self, axle: [f64; 2], err: ErrFn) -> Result<Vec<[f64; 2]>> {
+        let mut points: Vec<[f64; 2]> = Vec::new();
+        for name in &self.rigid {
+            for c in &self.links[name].collision {
+                let frame = self.pose[name] * isometry(&c.origin);
+                project_geometry(&c.geometry, &frame, &mut points)
+                    .map_err(|reason| err(&format!("link `{name}` collision"), reason))?;
+            }
+        }
+        if points.is_empty() {
+            return Err(err(
+                "footprint",
+                format!(
+                    "no collision geometry on the root link `{}` or links fixed to it, so no footprint",
+                    self.root
+                ),
+            ));
+        }
+        for p in &mut points {
+            p[0] -= axle[0];
+            p[1] -= axle[1];
+        }
+        Ok(points)
+    }
+}
+
+/// The radius of a wheel link's cylinder (collision first, else visual).
+fn wheel_cylinder(link: &urdf_rs::Link) -> Option<f64> {
+    let from = |g: &urdf_rs::Geometry| match g {
+        urdf_rs::Geometry::Cylinder { radius, .. } => Some(*radius),
+        _ => None,
+    };
+    link.collision
+        .iter()
+        .find_map(|c| from(&c.geometry))
+        .or_else(|| link.visual.iter().find_map(|v| from(&v.geometry)))
+}
+
+/// The driven wheels: named by the options, or detected (continuous joints
+/// whose child link has a cylinder, left or right of the root's x axis).
+struct Wheels<'r> {
+    left: Vec<&'r urdf_rs::Joint>,
+    right: Vec<&'r urdf_rs::Joint>,
+    radius: f64,
+    separation: f64,
+    /// The wheels' mean position, the robot's origin.
+    axle: [f64; 2],
+}
+
+impl<'r> Wheels<'r> {
+    fn of(robot: &'r urdf_rs::Robot, tree: &LinkTree, options: &UrdfOptions, err: ErrFn) -> Result<Wheels<'r>> {
+        let named = |names: &Option<Vec<String>>| -> Result<Option<Vec<&urdf_rs::Joint>>> {
+            let Some(names) = names else { return Ok(None) };
+            names
+                .iter()
+                .map(|n| {
+                    robot.joints.iter().find(|j| &j.name == n).ok_or_else(|| {
+                        err(
+                            "wheels",
+                            format!("no joint named `{n}`; joints: {}", joint_names(robot)),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>>>()
+                .map(Some)
+        };
+        let detected: Vec<&urdf_rs::Joint> = robot
+            .joints
+            .iter()
+            .filter(|j| {
+                matches!(j.joint_type, urdf_rs::JointType::Continuous)
+                    && wheel_cylinder(tree.links[j.child.link.as_str()]).is_some()
+            })
+            .collect();
+        let lateral = |j: &urdf_rs::Joint| tree.child_pose(j).translation.vector.y;
+        let on_side = |j: &urdf_rs::Joint, left: bool| if left { lateral(j) > 0.0 } else { lateral(j) < 0.0 };
+        let side = |names: &Option<Vec<String>>, left: bool| -> Result<Vec<&urdf_rs::Joint>> {
+            let detected_side = || detected.iter().copied().filter(|j| on_side(j, left)).collect();
+            Ok(named(names)?.unwrap_or_else(detected_side))
+        };
+        let (left, right) = (side(&options.left_wheels, true)?, side(&options.right_wheels, false)?);
+        if left.is_empty() || right.is_empty() {
+            return Err(err(
+                "wheels",
+                format!(
+                    "found {} left and {} right driven wheel(s) (continuous joints whose child link has a cylinder); \
+                     a differential drive needs at least one on each side",
+                    left.len(),
+                    right.len()
+                ),
+            ));
+        }
+        let radius = Self::radius(left.iter().chain(&right).copied(), tree, err)?;
+        let mean = |js: &[&urdf_rs::Joint], f: &dyn Fn(&Isometry3<f64>) -> f64| {
+            js.iter().map(|j| f(tree.child_pose(j))).sum::<f64>() / js.len() as f64
+        };
+        let separation = mean(&left, &|p| p.translation.vector.y) - mean(&right, &|p| p.translation.vector.y);
+        if separation.is_nan() || separation <= 1e-6 {
+            return Err(err(
+                "wheels",
+                format!("left wheels must be left of the right ones (separation {separation})"),
+            ));
+        }
+        let all: Vec<&urdf_rs::Joint> = left.iter().chain(&right).copied().collect();
+        let axle = [
+            mean(&all, &|p| p.translation.vector.x),
+            mean(&all, &|p| p.translation.vector.y),
+        ];
+        Ok(Wheels {
+            left,
+            right,
+            radius,
+            separation,
+            axle,
+        })
+    }
+
+    /// The wheels' common radius (they may differ by 1 % at most).
+    fn radius<'j>(wheels: impl Iterator<Item = &'j urdf_rs::Joint>, tree: &LinkTree, err: ErrFn) -> Result<f64> {
+        let mut radii = Vec::new();
+        for j in wheels {
+            let r = wheel_cylinder(tree.links[j.child.link.as_str()]).ok_or_else(|| {
+                err(
+                    &format!("joint `{}`", j.name),
+                    "its child link has no cylinder for a wheel radius".into(),
+                )
+            })?;
+            if !(r.is_finite() && r > 0.0) {
+                return Err(err(
+                    &format!("joint `{}`", j.name),
+                    format!("wheel radius {r} must be positive"),
+                ));
+            }
+            radii.push(r);
+        }
+        let radius = radii.iter().sum::<f64>() / radii.len() as f64;
+        if radii.iter().any(|r| (r - radius).abs() > 0.01 * radius) {
+            return Err(err("wheels", format!("wheel radii differ by more than 1 %: {radii:?}")));
+        }
+        Ok(radius)
+    }
 }
 
 fn joint_names(robot: &urdf_rs::Robot) -> String {

@@ -45,6 +45,47 @@ pub fn load_map(path: &Path) -> Result<GridMap> {
 /// Parses a MovingAI `.map`; `path` only names the source in errors.
 pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
+    let (width, height) = movingai_header(&mut lines, path)?;
+    // Rows are collected as read (top first) rather than allocated from the
+    // header, so a header declaring an absurd size cannot exhaust memory.
+    let mut top_first: Vec<bool> = Vec::new();
+    let mut rows = 0;
+    for (no, line) in lines {
+        if rows == height {
+            if line.trim().is_empty() {
+                continue;
+            }
+            return Err(Error::format(
+                path,
+                no,
+                "map",
+                format!("more than the {height} rows the header declares"),
+            ));
+        }
+        rows += 1;
+        terrain_row(line, (no, rows), width, path, &mut top_first)?;
+    }
+    if rows != height {
+        return Err(Error::format(
+            path,
+            0,
+            "map",
+            format!("found {rows} rows, the header says height {height}"),
+        ));
+    }
+    let blocked: Vec<bool> = top_first.chunks(width).rev().flatten().copied().collect();
+    let grid = OccupancyGrid::from_blocked(width, height, 1.0, blocked)
+        .map_err(|e| Error::format(path, 0, "map", e.to_string()))?;
+    Ok(GridMap {
+        grid,
+        start: None,
+        goal: None,
+    })
+}
+
+/// Reads the `type octile`, `height`, `width` and `map` lines; returns
+/// the width and height.
+fn movingai_header<'a>(lines: &mut impl Iterator<Item = (usize, &'a str)>, path: &Path) -> Result<(usize, usize)> {
     let mut header = |field: &str| -> Result<(usize, String)> {
         let (no, line) = lines
             .next()
@@ -88,70 +129,41 @@ pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
     if !rest.is_empty() {
         return Err(Error::format(path, no, "map", "the `map` line takes no value"));
     }
-    // Rows are collected as read (top first) rather than allocated from the
-    // header, so a header declaring an absurd size cannot exhaust memory.
-    let mut top_first: Vec<bool> = Vec::new();
-    let mut rows = 0;
-    for (no, line) in lines {
-        if rows == height {
-            if line.trim().is_empty() {
-                continue;
-            }
-            return Err(Error::format(
-                path,
-                no,
-                "map",
-                format!("more than the {height} rows the header declares"),
-            ));
-        }
-        let row: Vec<char> = line.chars().collect();
-        if row.len() != width {
-            return Err(Error::format(
-                path,
-                no,
-                "map",
-                format!(
-                    "row {} has {} characters, the header says width {width}",
-                    rows + 1,
-                    row.len()
-                ),
-            ));
-        }
-        for (x, ch) in row.into_iter().enumerate() {
-            top_first.push(match ch {
-                '.' | 'G' => false,
-                '@' | 'O' | 'T' | 'S' | 'W' => true,
-                other => {
-                    return Err(Error::format(
-                        path,
-                        no,
-                        "map",
-                        format!(
-                            "unknown terrain `{other}` at column {}; expected one of . G @ O T S W",
-                            x + 1
-                        ),
-                    ))
-                }
-            });
-        }
-        rows += 1;
-    }
-    if rows != height {
+    Ok((width, height))
+}
+
+/// Appends the blocked flags of map row number `row` (file line `no`).
+fn terrain_row(line: &str, (no, row): (usize, usize), width: usize, path: &Path, out: &mut Vec<bool>) -> Result<()> {
+    let cells: Vec<char> = line.chars().collect();
+    if cells.len() != width {
         return Err(Error::format(
             path,
-            0,
+            no,
             "map",
-            format!("found {rows} rows, the header says height {height}"),
+            format!(
+                "row {row} has {} characters, the header says width {width}",
+                cells.len()
+            ),
         ));
     }
-    let blocked: Vec<bool> = top_first.chunks(width).rev().flatten().copied().collect();
-    let grid = OccupancyGrid::from_blocked(width, height, 1.0, blocked)
-        .map_err(|e| Error::format(path, 0, "map", e.to_string()))?;
-    Ok(GridMap {
-        grid,
-        start: None,
-        goal: None,
-    })
+    for (x, ch) in cells.into_iter().enumerate() {
+        out.push(match ch {
+            '.' | 'G' => false,
+            '@' | 'O' | 'T' | 'S' | 'W' => true,
+            other => {
+                return Err(Error::format(
+                    path,
+                    no,
+                    "map",
+                    format!(
+                        "unknown terrain `{other}` at column {}; expected one of . G @ O T S W",
+                        x + 1
+                    ),
+                ))
+            }
+        });
+    }
+    Ok(())
 }
 
 /// Parses the plain ASCII format; `path` only names the source in errors.

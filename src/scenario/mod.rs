@@ -2,11 +2,13 @@
 //! shapes and scripts, grid-map files and the seeded map generators.
 
 pub mod builder;
+mod file_schema;
 pub mod generators;
 pub mod map_io;
 pub mod rect_merge;
 pub mod script;
 pub mod shapes;
+mod validate;
 pub mod world_file;
 
 pub use builder::{generated, MapFamily, ScenarioBuilder};

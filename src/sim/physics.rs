@@ -137,6 +137,38 @@ pub struct PhysicsWorld {
     last: RobotState,
 }
 
+/// The scenario's moving obstacles as rapier bodies, each with its
+/// script's state (`seed` drives the random walks).
+fn insert_obstacles(rapier: &mut RapierWorld, scenario: &Scenario, seed: u64) -> Vec<Obstacle> {
+    let mut obstacles = Vec::new();
+    for (i, m) in scenario.moving.iter().enumerate() {
+        let shape = shared_shape(&m.shape);
+        let start = m.script.start();
+        let builder = match m.body {
+            BodyKind::Kinematic => RigidBodyBuilder::kinematic_position_based(),
+            BodyKind::Dynamic => RigidBodyBuilder::dynamic().linear_damping(1.0).angular_damping(2.0),
+        }
+        .translation(Vector::new(start[0] as f32, start[1] as f32))
+        .rotation(m.angle as f32)
+        .can_sleep(false)
+        .enabled(m.active(0.0));
+        let mut cb = ColliderBuilder::new(shape.clone()).friction(0.3);
+        if m.body == BodyKind::Dynamic {
+            cb = cb.mass(m.mass as f32);
+        }
+        let (body, _) = rapier.insert(builder, cb);
+        let state = ScriptState::new(&m.script, obstacle_seed(seed, i));
+        obstacles.push(Obstacle {
+            body,
+            shape,
+            radius: m.shape.bounding_radius(),
+            state,
+            active: m.active(0.0),
+        });
+    }
+    obstacles
+}
+
 impl PhysicsWorld {
     /// Builds the world. `seed` drives the random-walk scripts (the
     /// scenario's own seed is the usual choice).
@@ -189,32 +221,7 @@ impl PhysicsWorld {
             .can_sleep(false);
         let (robot_body, robot_collider) = rapier.insert(body, collider);
 
-        let mut obstacles = Vec::new();
-        for (i, m) in scenario.moving.iter().enumerate() {
-            let shape = shared_shape(&m.shape);
-            let start = m.script.start();
-            let builder = match m.body {
-                BodyKind::Kinematic => RigidBodyBuilder::kinematic_position_based(),
-                BodyKind::Dynamic => RigidBodyBuilder::dynamic().linear_damping(1.0).angular_damping(2.0),
-            }
-            .translation(Vector::new(start[0] as f32, start[1] as f32))
-            .rotation(m.angle as f32)
-            .can_sleep(false)
-            .enabled(m.active(0.0));
-            let mut cb = ColliderBuilder::new(shape.clone()).friction(0.3);
-            if m.body == BodyKind::Dynamic {
-                cb = cb.mass(m.mass as f32);
-            }
-            let (body, _) = rapier.insert(builder, cb);
-            let state = ScriptState::new(&m.script, obstacle_seed(seed, i));
-            obstacles.push(Obstacle {
-                body,
-                shape,
-                radius: m.shape.bounding_radius(),
-                state,
-                active: m.active(0.0),
-            });
-        }
+        let obstacles = insert_obstacles(&mut rapier, scenario, seed);
         let mut world = PhysicsWorld {
             scenario: scenario.clone(),
             robot: robot.clone(),

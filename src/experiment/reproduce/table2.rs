@@ -1,0 +1,288 @@
+//! Table II: the ablations A1–A3 against the full network, and the DQN
+//! and D3QN baselines, each trained by `gundamq train` with the same
+//! budget (`models/ablation/`, trained here when missing), on the four
+//! maps and on held-out random maps.
+
+use super::paper;
+use super::{fmt, holds, paper_cell, pct, Run, Seeds};
+use crate::agent::curriculum::Curriculum;
+use crate::agent::model::{Policy, REVISIT_PENALTY};
+use crate::agent::network::Variant;
+use crate::env::Mode;
+use crate::episode::{EpisodeRecord, Method};
+use crate::experiment::records::Records;
+use crate::experiment::suite::ScenarioSpec;
+use crate::experiment::training::{train, RunFiles, TrainConfig};
+use crate::experiment::validation::{Snapshot, Validation};
+use crate::Result;
+use std::fmt::Write;
+use std::path::Path;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// The held-out random maps: 20×20 m at 15 %.
+const RANDOM: ScenarioSpec = ScenarioSpec::RandomMap {
+    density: 0.15,
+    size: 20,
+};
+
+/// Table II's models: each variant's from `models/ablation/`, trained
+/// into the report folder when missing (last snapshots, no validation:
+/// the protocol of `models/ablation/`).
+pub fn models(run: &mut Run) -> Result<Vec<(Variant, Arc<Policy>)>> {
+    let mut out = Vec::new();
+    for v in Variant::ALL {
+        let path = run
+            .cfg
+            .models
+            .join("ablation")
+            .join(format!("gundamq-{}.bpk", v.name()));
+        let path = if path.exists() { path } else { train_missing(run, v)? };
+        out.push((v, Arc::new(Policy::load(&path)?)));
+    }
+    Ok(out)
+}
+
+fn train_missing(run: &mut Run, v: Variant) -> Result<std::path::PathBuf> {
+    let steps = run
+        .cfg
+        .train_steps
+        .unwrap_or(if run.cfg.quick { 2_000 } else { 25_000 });
+    run.log(&format!(
+        "training ablation {} ({steps} steps; models/ablation lacks it)",
+        v.name()
+    ));
+    let t0 = Instant::now();
+    let files = RunFiles::new(&run.cfg.out.join("models"), &format!("gundamq-{}", v.name()));
+    let _ = std::fs::remove_dir_all(&files.checkpoint);
+    let command = format!(
+        "gundamq train --variant {} --steps {steps} --seed 0 --validate-every 0",
+        v.name()
+    );
+    let mut cfg = TrainConfig::new(Mode::Grid, v, steps, 0);
+    cfg.validation.every = 0;
+    train(&cfg, &files, false, &command, &mut |_| {})?;
+    let stage = (format!("train {}", v.name()), 0, t0.elapsed().as_secs_f64());
+    run.report.stages.push(stage);
+    Ok(files.model)
+}
+
+/// One (variant, mode) row.
+pub struct Row {
+    pub variant: Variant,
+    pub mode: Mode,
+    pub episodes: usize,
+    /// Decisions per successful episode.
+    pub steps: Option<f64>,
+    /// Per decision, ms.
+    pub time_ms: f64,
+    pub success: f64,
+    pub paper_sr: f64,
+}
+
+/// How the full network's last snapshot scores on the validation maps the
+/// shipped model was selected on, beside the shipped model's own score.
+pub struct Lottery {
+    pub maps: String,
+    pub last: f64,
+    pub shipped: f64,
+}
+
+/// The measured Table II.
+pub struct Table2 {
+    pub rows: Vec<Row>,
+    pub episodes: usize,
+    /// Each model's card in words.
+    pub models: Vec<String>,
+    pub lottery: Option<Lottery>,
+    /// Training steps of the full variant's model.
+    pub budget: usize,
+    pub seeds: Seeds,
+}
+
+impl Table2 {
+    pub fn run(
+        run: &mut Run,
+        maps: &[ScenarioSpec],
+        variants: &[(Variant, Arc<Policy>)],
+        shipped: &Policy,
+    ) -> Result<Table2> {
+        let (mut rows, mut episodes) = (Vec::new(), 0);
+        let random_seeds = run.seeds.random;
+        for (v, p) in variants {
+            let name = v.name();
+            let fixed = run.stage(&format!("Table II {name} maps"), maps, &[Method::GundamQ], 1, p)?;
+            let rand = run.stage(
+                &format!("Table II {name} random"),
+                std::slice::from_ref(&RANDOM),
+                &[Method::GundamQ],
+                random_seeds,
+                p,
+            )?;
+            let all: Vec<EpisodeRecord> = fixed.into_iter().chain(rand).collect();
+            episodes += all.len();
+            let r = Records::new(&all);
+            let g = Method::GundamQ;
+            for mode in Mode::ALL {
+                rows.push(Row {
+                    variant: *v,
+                    mode,
+                    episodes: r.episodes(g, mode),
+                    steps: r.mean_of_successes(g, mode, |e| Some(e.plans as f64)),
+                    time_ms: r.mean(g, mode, |e| e.planning_ms),
+                    success: r.success(g, mode),
+                    paper_sr: r.paper_sr(g, mode),
+                });
+            }
+        }
+        let full = variants.iter().find(|(v, _)| *v == Variant::Full).map(|(_, p)| p);
+        Ok(Table2 {
+            rows,
+            episodes,
+            models: variants.iter().map(|(v, p)| describe(*v, p)).collect(),
+            lottery: match full {
+                Some(full) => lottery(run, full, shipped)?,
+                None => None,
+            },
+            budget: full.map_or(0, |p| p.card.steps),
+            seeds: run.seeds,
+        })
+    }
+
+    fn success(&self, variant: Variant, mode: Mode) -> f64 {
+        let row = self.rows.iter().find(|r| r.variant == variant && r.mode == mode);
+        row.map_or(0.0, |r| r.success)
+    }
+
+    pub fn markdown(&self) -> String {
+        let mut md = String::from(
+            "## Table II — ablations and baselines (the four maps and held-out random 15 % maps)\n\n\
+             | variant | mode | episodes | steps | (paper) | time ms | (paper) | success % | paper-SR % | SR % (paper) |\n\
+             |---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        );
+        for r in &self.rows {
+            let pv = |i: usize| paper_cell(paper::row(&paper::TABLE2, r.variant.name()), i);
+            let _ = writeln!(
+                md,
+                "| {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} |",
+                r.variant.name(),
+                r.mode,
+                r.episodes,
+                fmt(r.steps, 1),
+                pv(0),
+                r.time_ms,
+                pv(1),
+                pct(r.success),
+                pct(r.paper_sr),
+                pv(2)
+            );
+        }
+        let lottery = self.lottery.as_ref().map_or(String::new(), |l| {
+            format!(
+                " (on the validation maps the shipped model was selected on, {}, the full network's last snapshot \
+                 succeeds {} %, the shipped validated snapshot {} %)",
+                l.maps,
+                pct(l.last),
+                pct(l.shipped)
+            )
+        });
+        let _ = write!(
+            md,
+            "\n{} episodes: each variant on the 4 maps (seed 0) and on random 20×20 maps at 15 % \
+             density, seeds 0–{} (held out: training maps use seeds from 2^40), both modes. Steps: decisions per successful \
+             episode (0.25 m moves in grid mode, cell moves in continuous mode); time: per decision. Every variant \
+             decides with the loop escape (revisit penalty {}); the last snapshot of a {}-step run is a lottery{lottery}, \
+             so these rows cannot rank variants that close. Models: {}.\n",
+            self.episodes,
+            self.seeds.random - 1,
+            REVISIT_PENALTY,
+            self.budget,
+            self.models.join(", ")
+        );
+        md
+    }
+
+    pub fn csv(&self) -> String {
+        let mut csv = String::from("variant,mode,episodes,steps,time_ms,success,paper_sr,paper_sr_published\n");
+        for r in &self.rows {
+            let _ = writeln!(
+                csv,
+                "{},{},{},{},{:.4},{:.4},{:.4},{}",
+                r.variant.name(),
+                r.mode,
+                r.episodes,
+                fmt(r.steps, 2),
+                r.time_ms,
+                r.success,
+                r.paper_sr,
+                paper_cell(paper::row(&paper::TABLE2, r.variant.name()), 2)
+            );
+        }
+        csv
+    }
+
+    /// The paper's claim that each ablation lowers the success rate.
+    pub fn claims(&self) -> Vec<String> {
+        let ablations = [Variant::A1, Variant::A2, Variant::A3];
+        Mode::ALL
+            .into_iter()
+            .map(|mode| {
+                let full = self.success(Variant::Full, mode);
+                format!(
+                    "Table II, {mode} mode: \"each ablation lowers the success rate\" — {}: full {} %, A1 {} %, A2 {} %, \
+                     A3 {} % (same training budget for all four).",
+                    holds(ablations.iter().all(|&v| self.success(v, mode) < full)),
+                    pct(full),
+                    pct(self.success(Variant::A1, mode)),
+                    pct(self.success(Variant::A2, mode)),
+                    pct(self.success(Variant::A3, mode))
+                )
+            })
+            .collect()
+    }
+}
+
+/// A model's card in words: variant, budget, which snapshot.
+fn describe(v: Variant, p: &Policy) -> String {
+    let chosen = p.card.selected.as_ref().map_or(String::from("last snapshot"), |s| {
+        format!("snapshot of step {} (validation {} %)", s.step, pct(s.success_rate))
+    });
+    format!(
+        "{} ({} steps, {:.0} s, {chosen})",
+        v.name(),
+        p.card.steps,
+        p.card.wall_s
+    )
+}
+
+/// Scores `full` on the validation maps `shipped` was selected on, when
+/// its card names maps this code can rebuild (the default validation).
+fn lottery(run: &mut Run, full: &Policy, shipped: &Policy) -> Result<Option<Lottery>> {
+    let Some(selected) = &shipped.card.selected else {
+        return Ok(None);
+    };
+    let validation = Validation::default();
+    let curriculum = Curriculum::default();
+    if validation.maps_label(curriculum.size) != selected.maps {
+        return Ok(None);
+    }
+    let t0 = Instant::now();
+    let robot = crate::robot::shipped::load(Path::new(&curriculum.urdf), &Default::default())?;
+    let snapshot = Snapshot {
+        net: full.net.clone(),
+        card: full.card.clone(),
+        step: full.card.steps,
+    };
+    let score = validation.score(snapshot, full.card.trained_mode, &curriculum, &robot)?;
+    let stage = (
+        "Table II full, last snapshot, validation maps".to_string(),
+        score.episodes,
+        t0.elapsed().as_secs_f64(),
+    );
+    run.report.stages.push(stage);
+    Ok(Some(Lottery {
+        maps: selected.maps.clone(),
+        last: score.success_rate,
+        shipped: selected.success_rate,
+    }))
+}

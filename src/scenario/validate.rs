@@ -1,0 +1,374 @@
+//! Validation of a scenario file: every value checked against its range,
+//! every error naming the file, the field (as a TOML path such as
+//! `moving[2].script.speed`) and the reason.
+
+use super::builder::grid_boxes;
+use super::file_schema::{MapSection, MovingSpec, RobotSection, ScenarioFile, ShapeSpec, StaticSpec, TimingSection};
+use super::script::Script;
+use super::shapes::{is_convex_ccw, polygon_area, PlacedShape, Shape};
+use super::world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};
+use super::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
+use crate::robot::urdf::UrdfOptions;
+use crate::{Error, Result};
+use std::path::Path;
+
+pub(super) struct Validator<'a> {
+    pub path: &'a Path,
+}
+
+impl Validator<'_> {
+    fn err(&self, field: impl Into<String>, reason: impl Into<String>) -> Error {
+        Error::format(self.path, 0, field, reason)
+    }
+
+    fn positive(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be a finite positive number, got {v}")))
+        }
+    }
+
+    fn non_negative(&self, field: &str, v: f64) -> Result<f64> {
+        if v.is_finite() && v >= 0.0 {
+            Ok(v)
+        } else {
+            Err(self.err(field, format!("must be a finite non-negative number, got {v}")))
+        }
+    }
+
+    fn finite(&self, field: &str, v: &[f64]) -> Result<()> {
+        match v.iter().find(|x| !x.is_finite()) {
+            Some(x) => Err(self.err(field, format!("must be finite, got {x}"))),
+            None => Ok(()),
+        }
+    }
+
+    fn inside(&self, field: &str, p: [f64; 2], size: [f64; 2]) -> Result<()> {
+        self.finite(field, &p)?;
+        if p[0] < 0.0 || p[1] < 0.0 || p[0] > size[0] || p[1] > size[1] {
+            return Err(self.err(
+                field,
+                format!(
+                    "({}, {}) is outside the {} m × {} m world",
+                    p[0], p[1], size[0], size[1]
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn polygon(&self, field: &str, points: &[[f64; 2]]) -> Result<()> {
+        for p in points {
+            self.finite(field, p)?;
+        }
+        if !is_convex_ccw(points) {
+            return Err(self.err(
+                field,
+                "must list at least 3 distinct vertices of a convex polygon, counter-clockwise",
+            ));
+        }
+        Ok(())
+    }
+
+    pub fn scenario(&self, f: ScenarioFile) -> Result<Scenario> {
+        let size = f.world.size;
+        self.positive("world.size[0]", size[0])?;
+        self.positive("world.size[1]", size[1])?;
+        let resolution = self.positive("world.resolution", f.world.resolution)?;
+        let cells = (size[0] / resolution).ceil() * (size[1] / resolution).ceil();
+        if cells > 64e6 {
+            return Err(self.err(
+                "world.resolution",
+                format!("{cells} cells is too fine a grid (at most 64 million)"),
+            ));
+        }
+        let timing = self.timing(f.timing.unwrap_or_default())?;
+        let seed = f.seed.unwrap_or(0);
+
+        let mut statics = Vec::new();
+        for (i, o) in f.obstacles.iter().enumerate() {
+            statics.push(self.static_shape(&format!("obstacles[{i}]"), o)?);
+        }
+        if let Some(m) = &f.map {
+            statics.extend(self.map_boxes(m, seed, size)?);
+        }
+
+        let robot = self.robot(f.robot, &statics, size)?;
+
+        self.inside("goal.position", f.goal.position, size)?;
+        if statics.iter().any(|s| s.contains(f.goal.position)) {
+            return Err(self.err("goal.position", "is inside a static obstacle"));
+        }
+        let goal = Goal {
+            position: f.goal.position,
+            tolerance: self.positive("goal.tolerance", f.goal.tolerance.unwrap_or(0.2))?,
+        };
+
+        let mut moving = Vec::new();
+        for (i, m) in f.moving.into_iter().enumerate() {
+            moving.push(self.moving(&format!("moving[{i}]"), i, m, size)?);
+        }
+        Ok(Scenario {
+            name: f.name.unwrap_or_else(|| {
+                self.path
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            }),
+            description: f.description.unwrap_or_default(),
+            path: self.path.to_path_buf(),
+            seed,
+            size,
+            resolution,
+            timing,
+            robot,
+            goal,
+            statics,
+            moving,
+        })
+    }
+
+    fn timing(&self, t: TimingSection) -> Result<Timing> {
+        let d = Timing::default();
+        let timing = Timing {
+            dt: self.positive("timing.dt", t.dt.unwrap_or(d.dt))?,
+            control_period: self.positive("timing.control_period", t.control_period.unwrap_or(d.control_period))?,
+            time_limit: self.positive("timing.time_limit", t.time_limit.unwrap_or(d.time_limit))?,
+        };
+        let ratio = timing.control_period / timing.dt;
+        if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
+            return Err(self.err(
+                "timing.control_period",
+                format!(
+                    "must be a whole number of physics steps dt = {}, got {}",
+                    timing.dt, timing.control_period
+                ),
+            ));
+        }
+        Ok(timing)
+    }
+
+    fn robot(&self, r: RobotSection, statics: &[PlacedShape], size: [f64; 2]) -> Result<RobotSetup> {
+        let [x, y, theta] = r.start;
+        self.inside("robot.start", [x, y], size)?;
+        self.finite("robot.start", &[theta])?;
+        if statics.iter().any(|s| s.contains([x, y])) {
+            return Err(self.err("robot.start", format!("({x}, {y}) is inside a static obstacle")));
+        }
+        let base = self.path.parent().unwrap_or(Path::new(""));
+        let robot = RobotSetup {
+            urdf: base.join(&r.urdf),
+            start: [x, y, theta],
+            options: UrdfOptions {
+                left_wheels: r.left_wheels,
+                right_wheels: r.right_wheels,
+                limits: r.limits.map(|l| l.overrides()).unwrap_or_default(),
+            },
+        };
+        let lim = robot.options.limits;
+        for (name, v) in [
+            ("robot.limits.linear.x.max_velocity", lim.max_linear_speed),
+            ("robot.limits.angular.z.max_velocity", lim.max_angular_speed),
+            ("robot.limits.linear.x.max_acceleration", lim.max_linear_acceleration),
+            ("robot.limits.angular.z.max_acceleration", lim.max_angular_acceleration),
+        ] {
+            if let Some(v) = v {
+                self.positive(name, v)?;
+            }
+        }
+        Ok(robot)
+    }
+
+    fn static_shape(&self, field: &str, o: &StaticSpec) -> Result<PlacedShape> {
+        Ok(match o {
+            StaticSpec::Circle { center, radius } => {
+                self.finite(&format!("{field}.center"), center)?;
+                PlacedShape {
+                    shape: Shape::Circle {
+                        radius: self.positive(&format!("{field}.radius"), *radius)?,
+                    },
+                    position: *center,
+                    angle: 0.0,
+                }
+            }
+            StaticSpec::Box { center, size, angle } => {
+                self.finite(&format!("{field}.center"), center)?;
+                self.finite(&format!("{field}.angle"), &[*angle])?;
+                PlacedShape {
+                    shape: Shape::Box {
+                        half: [
+                            self.positive(&format!("{field}.size[0]"), size[0])? / 2.0,
+                            self.positive(&format!("{field}.size[1]"), size[1])? / 2.0,
+                        ],
+                    },
+                    position: *center,
+                    angle: *angle,
+                }
+            }
+            StaticSpec::Polygon { points } => {
+                self.polygon(&format!("{field}.points"), points)?;
+                let c = centroid(points);
+                PlacedShape {
+                    shape: Shape::Polygon {
+                        points: points.iter().map(|p| [p[0] - c[0], p[1] - c[1]]).collect(),
+                    },
+                    position: c,
+                    angle: 0.0,
+                }
+            }
+        })
+    }
+
+    fn map_boxes(&self, m: &MapSection, seed: u64, size: [f64; 2]) -> Result<Vec<PlacedShape>> {
+        let cell = self.positive("map.cell_size", m.cell_size.unwrap_or(1.0))?;
+        let origin = m.origin.unwrap_or([0.0, 0.0]);
+        self.finite("map.origin", &origin)?;
+        let seed = m.seed.unwrap_or(seed);
+        let grid = if m.source == "random" {
+            random_map(&RandomMapConfig {
+                density: m.density.unwrap_or(0.15),
+                seed,
+                ..Default::default()
+            })
+            .map_err(|e| self.err("map.density", e.to_string()))?
+            .grid
+        } else if let Ok(kind) = m.source.parse::<StaticMap>() {
+            if m.density.is_some() {
+                return Err(self.err("map.density", "applies only to `source = \"random\"`"));
+            }
+            static_map(kind, seed).grid
+        } else {
+            let file = self.path.parent().unwrap_or(Path::new("")).join(&m.source);
+            load_map(&file).map_err(|e| self.err("map.source", e.to_string()))?.grid
+        };
+        let extent = [
+            origin[0] + grid.width() as f64 * cell,
+            origin[1] + grid.height() as f64 * cell,
+        ];
+        if extent[0] > size[0] + 1e-9 || extent[1] > size[1] + 1e-9 || origin[0] < 0.0 || origin[1] < 0.0 {
+            return Err(self.err(
+                "map",
+                format!(
+                    "the {}×{} map of {cell} m cells at ({}, {}) spans to ({}, {}), outside the {} m × {} m world",
+                    grid.width(),
+                    grid.height(),
+                    origin[0],
+                    origin[1],
+                    extent[0],
+                    extent[1],
+                    size[0],
+                    size[1]
+                ),
+            ));
+        }
+        Ok(grid_boxes(&grid, cell, origin))
+    }
+
+    /// A moving obstacle's shape and angle.
+    fn moving_shape(&self, field: &str, shape: ShapeSpec) -> Result<(Shape, f64)> {
+        Ok(match shape {
+            ShapeSpec::Circle { radius } => (
+                Shape::Circle {
+                    radius: self.positive(&format!("{field}.shape.radius"), radius)?,
+                },
+                0.0,
+            ),
+            ShapeSpec::Box { size, angle } => {
+                self.finite(&format!("{field}.shape.angle"), &[angle])?;
+                (
+                    Shape::Box {
+                        half: [
+                            self.positive(&format!("{field}.shape.size[0]"), size[0])? / 2.0,
+                            self.positive(&format!("{field}.shape.size[1]"), size[1])? / 2.0,
+                        ],
+                    },
+                    angle,
+                )
+            }
+            ShapeSpec::Polygon { points } => {
+                self.polygon(&format!("{field}.shape.points"), &points)?;
+                (Shape::Polygon { points }, 0.0)
+            }
+        })
+    }
+
+    /// An obstacle script's points inside the world, speeds positive.
+    fn script(&self, s: &str, script: &Script, size: [f64; 2]) -> Result<()> {
+        match script {
+            Script::Waypoints { points, speed, .. } => {
+                if points.len() < 2 {
+                    return Err(self.err(format!("{s}.points"), "needs at least 2 points"));
+                }
+                for (k, p) in points.iter().enumerate() {
+                    self.inside(&format!("{s}.points[{k}]"), *p, size)?;
+                }
+                self.positive(&format!("{s}.speed"), *speed)?;
+            }
+            Script::Bounce { start, velocity } => {
+                self.inside(&format!("{s}.start"), *start, size)?;
+                self.finite(&format!("{s}.velocity"), velocity)?;
+            }
+            Script::RandomWalk {
+                start,
+                speed,
+                turn_every,
+            } => {
+                self.inside(&format!("{s}.start"), *start, size)?;
+                self.positive(&format!("{s}.speed"), *speed)?;
+                self.positive(&format!("{s}.turn_every"), *turn_every)?;
+            }
+            Script::Still { position } => self.inside(&format!("{s}.position"), *position, size)?,
+        }
+        Ok(())
+    }
+
+    fn moving(&self, field: &str, index: usize, m: MovingSpec, size: [f64; 2]) -> Result<MovingObstacle> {
+        let (shape, angle) = self.moving_shape(field, m.shape)?;
+        self.script(&format!("{field}.script"), &m.script, size)?;
+        let script = m.script;
+        let appear = self.non_negative(&format!("{field}.appear"), m.appear.unwrap_or(0.0))?;
+        let disappear = m.disappear.unwrap_or(f64::INFINITY);
+        if disappear.is_nan() || disappear <= appear {
+            return Err(self.err(
+                format!("{field}.disappear"),
+                format!("must be later than appear = {appear}"),
+            ));
+        }
+        let body = m.body.unwrap_or_default();
+        let mass = match (body, m.mass) {
+            (BodyKind::Kinematic, Some(_)) => {
+                return Err(self.err(
+                    format!("{field}.mass"),
+                    "only dynamic bodies have a mass; set body = \"dynamic\"",
+                ))
+            }
+            (BodyKind::Kinematic, None) => 0.0,
+            (BodyKind::Dynamic, mass) => self.positive(&format!("{field}.mass"), mass.unwrap_or(5.0))?,
+        };
+        Ok(MovingObstacle {
+            name: m.name.unwrap_or_else(|| format!("moving-{index}")),
+            shape,
+            angle,
+            script,
+            body,
+            mass,
+            appear,
+            disappear,
+        })
+    }
+}
+
+/// Area centroid of a simple polygon.
+fn centroid(points: &[[f64; 2]]) -> [f64; 2] {
+    let a = polygon_area(points);
+    let n = points.len();
+    let (mut cx, mut cy) = (0.0, 0.0);
+    for i in 0..n {
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        let cross = p[0] * q[1] - q[0] * p[1];
+        cx += (p[0] + q[0]) * cross;
+        cy += (p[1] + q[1]) * cross;
+    }
+    [cx / (6.0 * a), cy / (6.0 * a)]
+}
