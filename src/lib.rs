@@ -1,10 +1,26 @@
 //! gundamq — a navigation simulator and planner suite for mobile robots.
 //!
-//! The crate is layered bottom up (each layer imports only those below it):
-//! [`grid`] and [`metrics`] (pure data and functions) → [`scenario`] (map
-//! sources and generators) and [`plan`] (grid and sampling planners) →
-//! [`render`] → [`experiment`] (batch runs such as the MovingAI harness) → the
-//! `gundamq` binary, a thin CLI over this library.
+//! The crate is layered bottom up; each layer imports only those below it
+//! (never one above, and no cycle):
+//!
+//! 1. [`error`] and [`io`] (typed errors, file reading and atomic writing);
+//! 2. [`grid`] (occupancy grids, cells, inflation), then [`metrics`] (pure
+//!    functions over paths) and [`robot`] (URDF → differential drive, the
+//!    shipped robots);
+//! 3. [`scenario`] (scenario files, scripts, map files, generators, the
+//!    scenario builder) and [`plan`] (grid and sampling planners);
+//! 4. [`sim`] (the Rapier world, the grid world, the rasterizer);
+//! 5. [`control`] (controllers and the continuous stack's safety geometry),
+//!    then [`env`] (the RL environment in both modes, [`env::Mode`]);
+//! 6. [`agent`] (the GundamQ network, replay, exploration, the learner and
+//!    its checkpoints, models and the policy with its loop escape);
+//! 7. [`episode`] (one episode of a planner or a policy in either mode,
+//!    recorded the same way: [`episode::EpisodeRecord`], [`episode::Method`]);
+//! 8. [`render`] (ASCII, SVG, PNG, charts);
+//! 9. [`experiment`] (comparison runs, the MovingAI harness, the training
+//!    run and its model selection, the paper's report);
+//!
+//! and the `gundamq` binary, a thin CLI over this library.
 //!
 //! ```
 //! use gundamq::grid::Connectivity;

@@ -141,3 +141,66 @@ fn footprint_through_the_border_is_an_error() {
     let e = PhysicsWorld::new(&s, &r, 0).err().expect("an error").to_string();
     assert!(e.contains("overlaps the world's border"), "{e}");
 }
+
+/// A generated scenario built as a value equals the same world written as
+/// a scenario file with a `[map]` section and validated from its text.
+#[test]
+fn the_scenario_builder_makes_what_a_scenario_file_makes() {
+    use gundamq::scenario::{generated, MapFamily, StaticMap};
+    let cases = [
+        (MapFamily::Random, 20, 0.25, 7),
+        (MapFamily::Layout(StaticMap::Maze), 15, 0.0, 3),
+        (MapFamily::Layout(StaticMap::Complex), 20, 0.0, 11),
+    ];
+    for (family, side, density, seed) in cases {
+        let built = generated(family, side, density, seed, "robots/kobuki.urdf").unwrap();
+        let density_line = if family == MapFamily::Random {
+            format!("density = {density}\n")
+        } else {
+            String::new()
+        };
+        let (s, g) = (built.robot.start, built.goal.position);
+        let text = format!(
+            "name = \"{}-{seed}\"\nseed = {seed}\n[world]\nsize = [{side}.0, {side}.0]\nresolution = 0.25\n\
+             [timing]\ntime_limit = 200.0\n[robot]\nurdf = \"robots/kobuki.urdf\"\nstart = [{}, {}, {}]\n\
+             [goal]\nposition = [{}, {}]\ntolerance = 0.3\n[map]\nsource = \"{}\"\n{density_line}cell_size = 1.0\n",
+            family.name(),
+            s[0],
+            s[1],
+            s[2],
+            g[0],
+            g[1],
+            family.name()
+        );
+        let parsed = Scenario::from_toml(&text, Path::new("train.toml")).unwrap();
+        assert_eq!(built.name, parsed.name);
+        assert_eq!(
+            (built.seed, built.size, built.resolution),
+            (parsed.seed, parsed.size, parsed.resolution)
+        );
+        assert_eq!(built.timing, parsed.timing);
+        assert_eq!(
+            (built.robot.urdf.clone(), built.robot.start),
+            (parsed.robot.urdf.clone(), parsed.robot.start)
+        );
+        assert_eq!(built.goal, parsed.goal);
+        assert_eq!(built.statics, parsed.statics, "{family:?} seed {seed}");
+        assert!(!built.statics.is_empty());
+    }
+    // Start or goal inside an obstacle is refused, naming the field.
+    let grid = MapFamily::Layout(StaticMap::Maze).grid(0.0, 3).unwrap();
+    let blocked = (0..grid.len())
+        .map(|i| grid.cell(i))
+        .find(|&c| grid.is_blocked(c))
+        .unwrap();
+    let err = gundamq::scenario::ScenarioBuilder::new("bad", [15.0, 15.0])
+        .grid_map(&grid, 1.0)
+        .start([blocked.x as f64 + 0.5, blocked.y as f64 + 0.5, 0.0])
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("robot.start") && err.contains("inside a static obstacle"),
+        "{err}"
+    );
+}

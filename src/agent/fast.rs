@@ -93,8 +93,7 @@ fn tanh(x: f32) -> f32 {
 /// per output: the weights are stored `[c_out][ky][kx][c_in]` and each
 /// output position's input patch is gathered in that order (zeros where
 /// the padding is), so the 9·`c_in` products are one contiguous [`dot`]
-/// (the direct loop over `[c_in][ky][kx]` with bounds tests was half of
-/// a decision's time).
+/// without bounds tests in the inner loop.
 #[derive(Clone, Debug)]
 struct Conv {
     /// `[c_out][ky][kx][c_in]`.
