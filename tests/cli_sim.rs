@@ -119,8 +119,11 @@ fn run_rejects_bad_input() {
         "<robot name=\"r\" xmlns:xacro=\"http://ros.org/wiki/xacro\"><xacro:include filename=\"x\"/></robot>",
     )
     .unwrap();
+    // Unexpanded xacro in a file is expanded with xacrodoc; here the
+    // include names no file, so that fails (or xacrodoc is missing), and
+    // the error names the robot file.
     fails_with(
         &["run", "worlds/empty.toml", "--robot", xacro.to_str().unwrap()],
-        "expand it first",
+        "r.urdf:1: xacro: `<xacro:include>` in robot is unexpanded xacro",
     );
 }

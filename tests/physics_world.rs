@@ -14,40 +14,6 @@ fn drive(w: &mut gundamq::sim::PhysicsWorld, wheels: WheelSpeeds, seconds: f64) 
     (0..n).map(|_| w.control_step()).collect()
 }
 
-/// Least-squares circle through points (Kåsa fit): centre and radius.
-#[allow(clippy::needless_range_loop)] // Gauss–Jordan reads best with indices.
-fn fit_circle(p: &[[f64; 2]]) -> ([f64; 2], f64) {
-    // Solve [Σxx Σxy Σx; Σxy Σyy Σy; Σx Σy n] [a b c]ᵀ = [−Σx(x²+y²); −Σy(x²+y²); −Σ(x²+y²)].
-    let mut m = [[0.0f64; 4]; 3];
-    for q in p {
-        let (x, y, z) = (q[0], q[1], q[0] * q[0] + q[1] * q[1]);
-        let row = [x, y, 1.0];
-        for i in 0..3 {
-            for j in 0..3 {
-                m[i][j] += row[i] * row[j];
-            }
-            m[i][3] -= row[i] * z;
-        }
-    }
-    for i in 0..3 {
-        let pivot = m[i][i];
-        for j in i..4 {
-            m[i][j] /= pivot;
-        }
-        for k in 0..3 {
-            if k != i {
-                let f = m[k][i];
-                for j in i..4 {
-                    m[k][j] -= f * m[i][j];
-                }
-            }
-        }
-    }
-    let (a, b, c) = (m[0][3], m[1][3], m[2][3]);
-    let centre = [-a / 2.0, -b / 2.0];
-    (centre, (centre[0].powi(2) + centre[1].powi(2) - c).sqrt())
-}
-
 #[test]
 fn unequal_wheel_speeds_drive_the_analytic_circle() {
     for (robot, wheels) in [
@@ -62,7 +28,7 @@ fn unequal_wheel_speeds_drive_the_analytic_circle() {
         let expected = (b / 2.0) * (wheels.right + wheels.left) / (wheels.right - wheels.left);
         // Skip the acceleration transient (2 s).
         let pts: Vec<[f64; 2]> = states.iter().skip(20).map(|s| [s.x, s.y]).collect();
-        let (_, radius) = fit_circle(&pts);
+        let (_, radius) = common::fit_circle(&pts);
         assert!(
             (radius - expected.abs()).abs() < 0.02 * expected.abs(),
             "{robot}: radius {radius}, expected {expected}"

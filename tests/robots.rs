@@ -102,16 +102,30 @@ fn bad_urdfs_are_rejected_with_reasons() {
         &[("l", 0.1), ("r", -0.1)],
         r#"<xacro:property name="w" value="1"/>"#,
     ));
-    assert!(e.contains("xacro") && e.contains("expand it first"), "{e}");
+    // A .urdf that still holds xacro is expanded with xacrodoc; this one
+    // cannot be (its prefix is not even declared), and the error says
+    // which construct made it xacro, where.
+    assert!(
+        e.contains("r.urdf:6: xacro: `<xacro:…>`") && e.contains("unexpanded xacro"),
+        "{e}"
+    );
     let e = err_of(&urdf_with(&[("l", 0.1), ("r", -0.1)], "").replace("0.3 0.2 0.1", "${size}"));
-    assert!(e.contains("xacro"), "{e}");
+    assert!(e.contains("`${size}` in box/@size"), "{e}");
     let e = err_of("<robot name='x'><link name='a'></robot>");
     assert!(e.contains("urdf"), "{e}");
-    let e = err_of(
+    // A mesh-only body falls back to the wheels' extents and says so.
+    let (_d, p) = write_urdf(
         &urdf_with(&[("l", 0.1), ("r", -0.1)], "")
             .replace(r#"<box size="0.3 0.2 0.1"/>"#, r#"<mesh filename="b.stl"/>"#),
     );
-    assert!(e.contains("mesh `b.stl` cannot be projected"), "{e}");
+    let r = DiffDrive::from_urdf(&p).unwrap();
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.contains("no box, cylinder or sphere collision")),
+        "{:?}",
+        r.notes
+    );
     let e = err_of(&urdf_with(
         &[("l", 0.1), ("r", -0.1)],
         r#"<gundamq><limit name="linear.x.top_speed" value="1"/></gundamq>"#,

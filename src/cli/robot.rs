@@ -1,22 +1,58 @@
-//! `gundamq robot`: the differential-drive spec derived from a URDF.
+//! `gundamq robot`: the differential-drive spec derived from a URDF (or a
+//! xacro file, expanded with xacrodoc), with where each number came from.
 
 use clap::Args;
-use gundamq::robot::DiffDrive;
+use gundamq::robot::urdf::UrdfOptions;
+use gundamq::robot::xacro::{parse_arg, XacroOptions};
+use gundamq::robot::{DiffDrive, Source};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct RobotArgs {
-    /// The URDF file (plain URDF; expand xacro first).
+    /// The URDF file, or a xacro file (`.xacro`, or unexpanded xacro inside: expanded with xacrodoc).
     pub file: PathBuf,
+    /// A xacro argument NAME:=VALUE (repeatable).
+    #[arg(long = "xacro-arg", value_name = "NAME:=VALUE")]
+    pub xacro_args: Vec<String>,
+    /// A directory searched for the xacro file's packages, `$(find pkg)` (repeatable).
+    #[arg(long = "package-dir", value_name = "DIR")]
+    pub package_dirs: Vec<PathBuf>,
+    /// A ros2_control diff_drive_controller parameter file whose limits and kinematics win over the URDF's.
+    #[arg(long, value_name = "FILE.yaml")]
+    pub controller_params: Option<PathBuf>,
     /// Print exactly one JSON object.
     #[arg(long)]
     pub json: bool,
 }
 
+fn source(s: Source) -> &'static str {
+    match s {
+        Source::Scenario => "scenario",
+        Source::Controller => "controller file",
+        Source::Urdf => "URDF",
+        Source::WheelJoints => "URDF wheel joint limits",
+        Source::Default => "gundamq default",
+    }
+}
+
 pub fn run(args: RobotArgs) -> anyhow::Result<()> {
-    let r = DiffDrive::from_urdf(&args.file)?;
+    let args_parsed = args
+        .xacro_args
+        .iter()
+        .map(|a| parse_arg(a))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| super::with_flag(e, &[("xacro argument", "--xacro-arg")]))?;
+    let options = UrdfOptions {
+        controller: args.controller_params.clone(),
+        xacro: XacroOptions {
+            args: args_parsed,
+            package_dirs: args.package_dirs.clone(),
+        },
+        ..Default::default()
+    };
+    let r = DiffDrive::from_urdf_with(&args.file, &options)?;
+    let (l, s) = (r.limits, r.sources);
     if args.json {
-        let l = r.limits;
         let v = serde_json::json!({
             "name": r.name,
             "wheel_radius": r.wheel_radius,
@@ -30,30 +66,43 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
             "mass": r.mass,
             "left_wheels": r.left_wheels,
             "right_wheels": r.right_wheels,
+            "sources": r.sources,
+            "notes": r.notes,
         });
         outln!("{v}")?;
         return Ok(());
     }
     outln!("robot             {}", r.name)?;
     outln!("wheels            left {:?}, right {:?}", r.left_wheels, r.right_wheels)?;
-    outln!("wheel radius      {:.4} m", r.wheel_radius)?;
-    outln!("wheel separation  {:.4} m", r.wheel_separation)?;
+    outln!("wheel radius      {:.4} m ({})", r.wheel_radius, source(s.wheel_radius))?;
     outln!(
-        "footprint         {} vertices, radius {:.4} m",
+        "wheel separation  {:.4} m ({})",
+        r.wheel_separation,
+        source(s.wheel_separation)
+    )?;
+    outln!(
+        "footprint         {} vertices, radius {:.4} m ({})",
         r.footprint.len(),
-        r.footprint_radius
+        r.footprint_radius,
+        source(s.footprint)
     )?;
     outln!("mass              {:.3} kg", r.mass)?;
-    let l = r.limits;
     outln!(
-        "max speed         {:.3} m/s, {:.3} rad/s",
+        "max speed         {:.3} m/s ({}), {:.3} rad/s ({})",
         l.max_linear_speed,
-        l.max_angular_speed
+        source(s.max_linear_speed),
+        l.max_angular_speed,
+        source(s.max_angular_speed)
     )?;
     outln!(
-        "max acceleration  {:.3} m/s², {:.3} rad/s²",
+        "max acceleration  {:.3} m/s² ({}), {:.3} rad/s² ({})",
         l.max_linear_acceleration,
-        l.max_angular_acceleration
+        source(s.max_linear_acceleration),
+        l.max_angular_acceleration,
+        source(s.max_angular_acceleration)
     )?;
+    for note in &r.notes {
+        outln!("note              {note}")?;
+    }
     Ok(())
 }

@@ -34,6 +34,40 @@ pub struct DiffDrive {
     /// Total mass of all links, kg.
     pub mass: f64,
     pub limits: Limits,
+    /// Where the kinematics and each limit came from.
+    pub sources: Sources,
+    /// What the reader decided and the user should know (xacro expanded,
+    /// wheel radii averaged, meshes skipped, controller and URDF disagreeing).
+    pub notes: Vec<String>,
+}
+
+/// Where one number of a [`DiffDrive`] came from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Source {
+    /// The scenario's `[robot]` table (`[robot.limits]`, `footprint_radius`).
+    Scenario,
+    /// The controller parameter file.
+    Controller,
+    /// The URDF: its geometry or its `<gundamq>` limits.
+    Urdf,
+    /// The URDF's wheel joint `<limit>`s.
+    WheelJoints,
+    /// gundamq's default.
+    #[default]
+    Default,
+}
+
+/// The source of each derived number.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct Sources {
+    pub wheel_radius: Source,
+    pub wheel_separation: Source,
+    pub footprint: Source,
+    pub max_linear_speed: Source,
+    pub max_angular_speed: Source,
+    pub max_linear_acceleration: Source,
+    pub max_angular_acceleration: Source,
 }
 
 impl DiffDrive {
@@ -93,6 +127,8 @@ mod tests {
             footprint: vec![],
             footprint_radius: 0.1,
             mass: 1.0,
+            sources: Default::default(),
+            notes: vec![],
             limits: Limits::default(),
         }
     }

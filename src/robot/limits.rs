@@ -4,13 +4,19 @@
 //! 1. the scenario's `[robot.limits]` table (ros2_control `diff_drive_controller`
 //!    names: `linear.x.max_velocity`, `linear.x.max_acceleration`,
 //!    `angular.z.max_velocity`, `angular.z.max_acceleration`);
-//! 2. the URDF's `<gundamq>` element with `<limit name="…" value="…"/>`
+//! 2. the robot's controller parameter file
+//!    ([`super::controller_params`]: scenario `[robot] controller`,
+//!    `gundamq robot --controller-params`);
+//! 3. the URDF's `<gundamq>` element with `<limit name="…" value="…"/>`
 //!    children of the same names (URDF readers ignore unknown top-level
 //!    elements, as they do `<gazebo>`);
-//! 3. the driven wheel joints' `<limit velocity=… acceleration=…>`
+//! 4. the driven wheel joints' `<limit velocity=… acceleration=…>`
 //!    (rad/s, rad/s²): linear `r·ω_max`, angular `2·r·ω_max / b`;
-//! 4. the defaults of [`Limits::default`].
+//! 5. the defaults of [`Limits::default`].
+//!
+//! [`DiffDrive::sources`](super::DiffDrive::sources) says which one each came from.
 
+use super::Source;
 use serde::{Deserialize, Serialize};
 
 /// Base limits in SI units.
@@ -67,6 +73,29 @@ impl LimitOverrides {
             max_linear_acceleration: self.max_linear_acceleration.unwrap_or(d.max_linear_acceleration),
             max_angular_acceleration: self.max_angular_acceleration.unwrap_or(d.max_angular_acceleration),
         }
+    }
+
+    /// The limits from `layers`, first match per limit wins (defaults
+    /// where none sets it), with the source of each.
+    pub fn layered(layers: &[(Source, LimitOverrides)]) -> (Limits, [Source; 4]) {
+        let d = Limits::default();
+        let pick = |f: fn(&LimitOverrides) -> Option<f64>, default: f64| {
+            layers
+                .iter()
+                .find_map(|(src, l)| f(l).map(|v| (v, *src)))
+                .unwrap_or((default, Source::Default))
+        };
+        let (v, sv) = pick(|l| l.max_linear_speed, d.max_linear_speed);
+        let (w, sw) = pick(|l| l.max_angular_speed, d.max_angular_speed);
+        let (a, sa) = pick(|l| l.max_linear_acceleration, d.max_linear_acceleration);
+        let (al, sal) = pick(|l| l.max_angular_acceleration, d.max_angular_acceleration);
+        let limits = Limits {
+            max_linear_speed: v,
+            max_angular_speed: w,
+            max_linear_acceleration: a,
+            max_angular_acceleration: al,
+        };
+        (limits, [sv, sw, sa, sal])
     }
 
     /// Sets one limit by its ros2_control name; `false` for an unknown name.

@@ -6,24 +6,38 @@
 //!   cylinder (collision geometry, else visual); left or right by the sign
 //!   of the joint's lateral offset (y) in the root link's frame. Several per
 //!   side (skid steer) are fine. Names can be given instead.
-//! - **wheel radius**: that cylinder's radius (all wheels must agree to 1 %).
-//! - **wheel separation**: mean left y − mean right y.
+//!   Only joints that spin about the body's lateral axis count (a spinning
+//!   lidar on a continuous joint spins about z and is not a wheel).
+//! - **wheel radius**: that cylinder's radius (all wheels must agree to
+//!   1 %; slightly different radii are averaged, and the robot's notes say
+//!   so). A controller file's `wheel_radius` wins.
+//! - **wheel separation**: mean left y − mean right y, or the controller
+//!   file's `wheel_separation` (the notes give the difference).
 //! - **footprint**: every collision primitive of the links rigidly attached
 //!   to the root (fixed joints), projected to the ground plane, as a convex
 //!   hull; vertical cylinders and spheres become 32-gons. Expressed in the
-//!   body frame, whose origin is the wheels' mean position.
+//!   body frame, whose origin is the wheels' mean position. Meshes are
+//!   skipped (their files are rarely here); a body with only mesh collisions
+//!   falls back to the primitives of every link (wheels, casters), and a
+//!   scenario's `footprint_radius` replaces it with a disc.
 //! - **mass**: the sum of all links' `<inertial>` masses.
 //! - **limits**: see [`super::limits`].
 //!
-//! A file that still holds xacro (`${…}`, `$(…)`, `xacro:` elements) is
-//! rejected: run it through `xacro` first.
+//! Elements robot makers add (`<gazebo>`, `<transmission>`, `<ros2_control>`,
+//! PyBullet's `<contact>`), sensor links and mesh visuals are ignored. A
+//! file that still holds xacro ([`super::xacro`]) is expanded with xacrodoc
+//! when read from a file, and rejected naming the construct when given as
+//! text.
 
+use super::controller_params::ControllerParams;
+use super::footprint::{convex_hull, project_geometry};
 use super::limits::{LimitOverrides, LIMIT_NAMES};
-use super::DiffDrive;
+use super::xacro::{self, XacroOptions};
+use super::{DiffDrive, Source, Sources};
 use crate::{Error, Result};
-use rapier2d::na::{Isometry3, Point3, Translation3, UnitQuaternion};
+use rapier2d::na::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// How to read a URDF.
 #[derive(Clone, Debug, Default)]
@@ -33,6 +47,13 @@ pub struct UrdfOptions {
     pub right_wheels: Option<Vec<String>>,
     /// Limits that win over the URDF's (a scenario's `[robot.limits]`).
     pub limits: LimitOverrides,
+    /// A diff_drive_controller parameter file whose limits and kinematics
+    /// win over the URDF's.
+    pub controller: Option<PathBuf>,
+    /// A disc footprint of this radius instead of the collision geometry's.
+    pub footprint_radius: Option<f64>,
+    /// How to expand the file when it is xacro.
+    pub xacro: XacroOptions,
 }
 
 impl DiffDrive {
@@ -41,10 +62,64 @@ impl DiffDrive {
         Self::from_urdf_with(path, &UrdfOptions::default())
     }
 
-    /// [`Self::from_urdf`] with wheel names or limits given.
+    /// [`Self::from_urdf`] with wheel names or limits given. A xacro file
+    /// (a `.xacro` name, or unexpanded xacro inside) is expanded with
+    /// xacrodoc first ([`xacro::expand`]).
     pub fn from_urdf_with(path: &Path, options: &UrdfOptions) -> Result<DiffDrive> {
         let text = crate::io::read_text(path)?;
-        parse_urdf(&text, path, options)
+        let leftover = xacro::leftover(&text).ok().flatten();
+        let expanded = match (&leftover, xacro::is_xacro_name(path)) {
+            (None, false) => return parse_urdf(&text, path, options),
+            (_, true) => xacro::expand(path, &options.xacro)?,
+            // A .urdf that still holds xacro: say what made it xacro.
+            (Some(l), false) => xacro::expand(path, &options.xacro).map_err(|e| {
+                let e = match e {
+                    Error::Format { reason, .. } => reason,
+                    other => other.to_string(),
+                };
+                Error::format(
+                    path,
+                    l.line,
+                    "xacro",
+                    format!(
+                        "`{}` in {} is unexpanded xacro, and expanding the file failed: {e}",
+                        l.construct, l.place
+                    ),
+                )
+            })?,
+        };
+        let mut robot = parse_urdf(&expanded, path, options)?;
+        let args: Vec<String> = options.xacro.args.iter().map(|(n, v)| format!("{n}:={v}")).collect();
+        robot.notes.insert(
+            0,
+            format!(
+                "expanded from xacro by xacrodoc ({})",
+                if args.is_empty() {
+                    "no arguments".to_string()
+                } else {
+                    args.join(" ")
+                }
+            ),
+        );
+        Ok(robot)
+    }
+}
+
+/// Refuses text that still holds xacro, naming the line and the construct.
+fn reject_xacro(text: &str, path: &Path) -> Result<()> {
+    match xacro::leftover(text) {
+        Ok(Some(l)) => Err(Error::format(
+            path,
+            l.line,
+            "xacro",
+            format!(
+                "`{}` in {} is unexpanded xacro; load the file itself (gundamq expands xacro with xacrodoc: \
+                 `pip install xacrodoc`) or expand it: `xacrodoc FILE -o robot.urdf`",
+                l.construct, l.place
+            ),
+        )),
+        Ok(None) => Ok(()),
+        Err(e) => Err(Error::format(path, e.pos().row as usize, "urdf", e.to_string())),
     }
 }
 
@@ -54,8 +129,55 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::format(path, 0, "urdf", e.to_string()))?;
     let err = |field: &str, reason: String| Error::format(path, 0, field, reason);
     let tree = LinkTree::of(&robot, &err)?;
-    let wheels = Wheels::of(&robot, &tree, options, &err)?;
-    let footprint = convex_hull(tree.footprint_points(wheels.axle, &err)?);
+    let mut notes = Vec::new();
+    let wheels = Wheels::of(&robot, &tree, options, &err, &mut notes)?;
+    let controller = options.controller.as_deref().map(ControllerParams::load).transpose()?;
+    let mut sources = Sources {
+        wheel_radius: Source::Urdf,
+        wheel_separation: Source::Urdf,
+        footprint: Source::Urdf,
+        ..Default::default()
+    };
+    let (mut radius, mut separation) = (wheels.radius, wheels.separation);
+    if let Some(c) = &controller {
+        let stated = |urdf: f64, stated: Option<f64>, multiplier: f64, what: &str, notes: &mut Vec<String>| {
+            let value = stated.unwrap_or(urdf) * multiplier;
+            if (value - urdf).abs() > 1e-6 {
+                notes.push(format!(
+                    "{what}: the controller file's {value:.4} m is used; the URDF's geometry gives {urdf:.4} m"
+                ));
+            }
+            value
+        };
+        if c.wheel_radius.is_some() || c.wheel_radius_multiplier != 1.0 {
+            radius = stated(
+                radius,
+                c.wheel_radius,
+                c.wheel_radius_multiplier,
+                "wheel radius",
+                &mut notes,
+            );
+            sources.wheel_radius = Source::Controller;
+        }
+        if c.wheel_separation.is_some() || c.wheel_separation_multiplier != 1.0 {
+            let (b, m) = (c.wheel_separation, c.wheel_separation_multiplier);
+            separation = stated(separation, b, m, "wheel separation", &mut notes);
+            sources.wheel_separation = Source::Controller;
+        }
+        notes.extend(c.notes.iter().map(|n| format!("controller file: {n}")));
+    }
+    let footprint = match options.footprint_radius {
+        Some(r) => {
+            sources.footprint = Source::Scenario;
+            (0..32)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / 32.0;
+                    [r * a.cos(), r * a.sin()]
+                })
+                .collect()
+        }
+        None => convex_hull(tree.footprint_points(wheels.axle, &err, &mut notes)?),
+    };
     let footprint_radius = footprint.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
     let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
     if !(mass.is_finite() && mass > 0.0) {
@@ -65,22 +187,30 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
         ));
     }
     let all_wheels: Vec<&urdf_rs::Joint> = wheels.left.iter().chain(&wheels.right).copied().collect();
-    let wheel_limits = wheel_joint_limits(&all_wheels, wheels.radius, wheels.separation);
-    let limits = options
-        .limits
-        .or(urdf_limit_element(text, path)?)
-        .or(wheel_limits)
-        .resolve();
+    let (limits, [v, w, a, al]) = LimitOverrides::layered(&[
+        (Source::Scenario, options.limits),
+        (Source::Controller, controller.map(|c| c.limits).unwrap_or_default()),
+        (Source::Urdf, urdf_limit_element(text, path)?),
+        (Source::WheelJoints, wheel_joint_limits(&all_wheels, radius, separation)),
+    ]);
+    (
+        sources.max_linear_speed,
+        sources.max_angular_speed,
+        sources.max_linear_acceleration,
+        sources.max_angular_acceleration,
+    ) = (v, w, a, al);
     Ok(DiffDrive {
         name: robot.name.clone(),
-        wheel_radius: wheels.radius,
-        wheel_separation: wheels.separation,
+        wheel_radius: radius,
+        wheel_separation: separation,
         left_wheels: wheels.left.iter().map(|j| j.name.clone()).collect(),
         right_wheels: wheels.right.iter().map(|j| j.name.clone()).collect(),
         footprint,
         footprint_radius,
         mass,
         limits,
+        sources,
+        notes,
     })
 }
 
@@ -154,21 +284,37 @@ impl<'r> LinkTree<'r> {
         &self.pose[j.child.link.as_str()]
     }
 
-    /// The body's collision primitives on the ground plane, relative to `axle`.
-    fn footprint_points(&self, axle: [f64; 2], err: ErrFn) -> Result<Vec<[f64; 2]>> {
-        let mut points: Vec<[f64; 2]> = Vec::new();
-        for name in &self.rigid {
-            for c in &self.links[name].collision {
-                let frame = self.pose[name] * isometry(&c.origin);
-                project_geometry(&c.geometry, &frame, &mut points)
-                    .map_err(|reason| err(&format!("link `{name}` collision"), reason))?;
+    /// Whether a joint spins about the body's lateral (y) axis, within
+    /// 25°: a wheel does, a spinning lidar (about z) does not. The axis is
+    /// in the joint frame, which the child link's pose carries
+    /// (`rpy="-1.57 0 0"` with `axis="0 0 1"` is a wheel).
+    fn spins_laterally(&self, j: &urdf_rs::Joint) -> bool {
+        let [x, y, z] = j.axis.xyz.0;
+        let axis = self.child_pose(j).rotation * Vector3::new(x, y, z);
+        axis.norm() > 0.0 && axis.y.abs() >= 25f64.to_radians().cos() * axis.norm()
+    }
+
+    /// The body's collision primitives on the ground plane, relative to
+    /// `axle`; every link's when the body has only meshes.
+    fn footprint_points(&self, axle: [f64; 2], err: ErrFn, notes: &mut Vec<String>) -> Result<Vec<[f64; 2]>> {
+        let mut points = self.project(&self.rigid, err, notes)?;
+        if points.is_empty() {
+            let all: Vec<&str> = self.links.keys().copied().collect();
+            points = self.project(&all, err, &mut Vec::new())?;
+            if !points.is_empty() {
+                notes.push(format!(
+                    "the body (`{}` and the links fixed to it) has no box, cylinder or sphere collision: the footprint \
+                     is the hull of every link's (wheels, casters); set [robot] footprint_radius for the true one",
+                    self.root
+                ));
             }
         }
         if points.is_empty() {
             return Err(err(
                 "footprint",
                 format!(
-                    "no collision geometry on the root link `{}` or links fixed to it, so no footprint",
+                    "no box, cylinder or sphere collision geometry on any link (root `{}`), so no footprint; \
+                     set the scenario's [robot] footprint_radius",
                     self.root
                 ),
             ));
@@ -176,6 +322,27 @@ impl<'r> LinkTree<'r> {
         for p in &mut points {
             p[0] -= axle[0];
             p[1] -= axle[1];
+        }
+        Ok(points)
+    }
+
+    /// The ground-plane points of `links`' collision primitives; meshes are
+    /// counted into a note.
+    fn project(&self, links: &[&str], err: ErrFn, notes: &mut Vec<String>) -> Result<Vec<[f64; 2]>> {
+        let mut points: Vec<[f64; 2]> = Vec::new();
+        let mut meshes = 0;
+        for name in links {
+            for c in &self.links[name].collision {
+                let frame = self.pose[name] * isometry(&c.origin);
+                let projected = project_geometry(&c.geometry, &frame, &mut points)
+                    .map_err(|reason| err(&format!("link `{name}` collision"), reason))?;
+                meshes += !projected as usize;
+            }
+        }
+        if meshes > 0 {
+            notes.push(format!(
+                "{meshes} mesh collision(s) skipped for the footprint (meshes are not loaded)"
+            ));
         }
         Ok(points)
     }
@@ -205,7 +372,13 @@ struct Wheels<'r> {
 }
 
 impl<'r> Wheels<'r> {
-    fn of(robot: &'r urdf_rs::Robot, tree: &LinkTree, options: &UrdfOptions, err: ErrFn) -> Result<Wheels<'r>> {
+    fn of(
+        robot: &'r urdf_rs::Robot,
+        tree: &LinkTree,
+        options: &UrdfOptions,
+        err: ErrFn,
+        notes: &mut Vec<String>,
+    ) -> Result<Wheels<'r>> {
         let named = |names: &Option<Vec<String>>| -> Result<Option<Vec<&urdf_rs::Joint>>> {
             let Some(names) = names else { return Ok(None) };
             names
@@ -227,6 +400,7 @@ impl<'r> Wheels<'r> {
             .filter(|j| {
                 matches!(j.joint_type, urdf_rs::JointType::Continuous)
                     && wheel_cylinder(tree.links[j.child.link.as_str()]).is_some()
+                    && tree.spins_laterally(j)
             })
             .collect();
         let lateral = |j: &urdf_rs::Joint| tree.child_pose(j).translation.vector.y;
@@ -247,7 +421,7 @@ impl<'r> Wheels<'r> {
                 ),
             ));
         }
-        let radius = Self::radius(left.iter().chain(&right).copied(), tree, err)?;
+        let radius = Self::radius(left.iter().chain(&right).copied(), tree, err, notes)?;
         let mean = |js: &[&urdf_rs::Joint], f: &dyn Fn(&Isometry3<f64>) -> f64| {
             js.iter().map(|j| f(tree.child_pose(j))).sum::<f64>() / js.len() as f64
         };
@@ -273,7 +447,12 @@ impl<'r> Wheels<'r> {
     }
 
     /// The wheels' common radius (they may differ by 1 % at most).
-    fn radius<'j>(wheels: impl Iterator<Item = &'j urdf_rs::Joint>, tree: &LinkTree, err: ErrFn) -> Result<f64> {
+    fn radius<'j>(
+        wheels: impl Iterator<Item = &'j urdf_rs::Joint>,
+        tree: &LinkTree,
+        err: ErrFn,
+        notes: &mut Vec<String>,
+    ) -> Result<f64> {
         let mut radii = Vec::new();
         for j in wheels {
             let r = wheel_cylinder(tree.links[j.child.link.as_str()]).ok_or_else(|| {
@@ -294,6 +473,11 @@ impl<'r> Wheels<'r> {
         if radii.iter().any(|r| (r - radius).abs() > 0.01 * radius) {
             return Err(err("wheels", format!("wheel radii differ by more than 1 %: {radii:?}")));
         }
+        if radii.iter().any(|r| (r - radius).abs() > 1e-9) {
+            notes.push(format!(
+                "wheel radii differ ({radii:?} m): their mean {radius:.4} m is used"
+            ));
+        }
         Ok(radius)
     }
 }
@@ -307,113 +491,10 @@ fn joint_names(robot: &urdf_rs::Robot) -> String {
         .join(", ")
 }
 
-fn reject_xacro(text: &str, path: &Path) -> Result<()> {
-    for (i, line) in text.lines().enumerate() {
-        if let Some(m) = ["${", "$(", "xacro:"].into_iter().find(|m| line.contains(m)) {
-            return Err(Error::format(
-                path,
-                i + 1,
-                "xacro",
-                format!(
-                    "the file still holds xacro (`{m}`); expand it first, e.g. `xacro robot.urdf.xacro > robot.urdf`"
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 fn isometry(p: &urdf_rs::Pose) -> Isometry3<f64> {
     let [x, y, z] = p.xyz.0;
     let [r, pi, ya] = p.rpy.0;
     Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(r, pi, ya))
-}
-
-/// Adds the ground-plane outline points of one collision primitive.
-fn project_geometry(g: &urdf_rs::Geometry, frame: &Isometry3<f64>, out: &mut Vec<[f64; 2]>) -> Result<(), String> {
-    let mut push = |p: Point3<f64>| {
-        let q = frame * p;
-        out.push([q.x, q.y]);
-    };
-    let positive = |v: f64, what: &str| {
-        if v.is_finite() && v > 0.0 {
-            Ok(v)
-        } else {
-            Err(format!("{what} must be positive, got {v}"))
-        }
-    };
-    match g {
-        urdf_rs::Geometry::Box { size } => {
-            let [sx, sy, sz] = size.0;
-            let (hx, hy, hz) = (
-                positive(sx, "box size")? / 2.0,
-                positive(sy, "box size")? / 2.0,
-                positive(sz, "box size")? / 2.0,
-            );
-            for dx in [-hx, hx] {
-                for dy in [-hy, hy] {
-                    for dz in [-hz, hz] {
-                        push(Point3::new(dx, dy, dz));
-                    }
-                }
-            }
-        }
-        urdf_rs::Geometry::Cylinder { radius, length } | urdf_rs::Geometry::Capsule { radius, length } => {
-            let (r, h) = (
-                positive(*radius, "cylinder radius")?,
-                positive(*length, "cylinder length")? / 2.0,
-            );
-            // A cylinder's axis is its local z; sample both end circles so
-            // any orientation projects correctly.
-            for k in 0..32 {
-                let a = k as f64 * std::f64::consts::TAU / 32.0;
-                for z in [-h, h] {
-                    push(Point3::new(r * a.cos(), r * a.sin(), z));
-                }
-            }
-        }
-        urdf_rs::Geometry::Sphere { radius } => {
-            let r = positive(*radius, "sphere radius")?;
-            let centre = frame * Point3::origin();
-            for k in 0..32 {
-                let a = k as f64 * std::f64::consts::TAU / 32.0;
-                out.push([centre.x + r * a.cos(), centre.y + r * a.sin()]);
-            }
-        }
-        urdf_rs::Geometry::Mesh { filename, .. } => {
-            return Err(format!(
-                "mesh `{filename}` cannot be projected; use box, cylinder or sphere collision geometry"
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// Andrew's monotone chain; counter-clockwise, no repeated or collinear points.
-fn convex_hull(mut points: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
-    points.sort_by(|a, b| a[0].total_cmp(&b[0]).then(a[1].total_cmp(&b[1])));
-    points.dedup();
-    if points.len() < 3 {
-        return points;
-    }
-    let cross = |o: [f64; 2], a: [f64; 2], b: [f64; 2]| (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]);
-    let mut hull: Vec<[f64; 2]> = Vec::with_capacity(points.len() * 2);
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &[f64; 2]>> = if pass == 0 {
-            Box::new(points.iter())
-        } else {
-            Box::new(points.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 1e-12 {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
-    hull
 }
 
 /// Base limits implied by the wheel joints' `<limit>` (the slowest wheel).
@@ -469,22 +550,4 @@ fn urdf_limit_element(text: &str, path: &Path) -> Result<LimitOverrides> {
         }
     }
     Ok(out)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn hull_of_a_square_with_interior_points() {
-        let h = convex_hull(vec![
-            [0.0, 0.0],
-            [1.0, 0.0],
-            [1.0, 1.0],
-            [0.0, 1.0],
-            [0.5, 0.5],
-            [0.5, 0.0],
-        ]);
-        assert_eq!(h, vec![[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
-    }
 }

@@ -47,6 +47,16 @@ pub(super) struct RobotSection {
     pub(super) left_wheels: Option<Vec<String>>,
     pub(super) right_wheels: Option<Vec<String>>,
     pub(super) limits: Option<RosLimitsTable>,
+    /// A diff_drive_controller parameter file, relative to the scenario.
+    pub(super) controller: Option<String>,
+    /// A disc footprint of this radius, m, instead of the URDF's collisions.
+    pub(super) footprint_radius: Option<f64>,
+    /// `NAME:=VALUE` arguments for a xacro robot.
+    #[serde(default)]
+    pub(super) xacro_args: std::collections::BTreeMap<String, String>,
+    /// Directories searched for a xacro robot's packages, relative to the scenario.
+    #[serde(default)]
+    pub(super) package_dirs: Vec<String>,
 }
 
 #[derive(Deserialize)]

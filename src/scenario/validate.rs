@@ -9,6 +9,7 @@ use super::shapes::{is_convex_ccw, polygon_area, PlacedShape, Shape};
 use super::world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};
 use super::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
 use crate::robot::urdf::UrdfOptions;
+use crate::robot::xacro::XacroOptions;
 use crate::{Error, Result};
 use std::path::Path;
 
@@ -157,6 +158,9 @@ impl Validator<'_> {
             return Err(self.err("robot.start", format!("({x}, {y}) is inside a static obstacle")));
         }
         let base = self.path.parent().unwrap_or(Path::new(""));
+        if let Some(f) = r.footprint_radius {
+            self.positive("robot.footprint_radius", f)?;
+        }
         let robot = RobotSetup {
             urdf: base.join(&r.urdf),
             start: [x, y, theta],
@@ -164,6 +168,12 @@ impl Validator<'_> {
                 left_wheels: r.left_wheels,
                 right_wheels: r.right_wheels,
                 limits: r.limits.map(|l| l.overrides()).unwrap_or_default(),
+                controller: r.controller.map(|c| base.join(c)),
+                footprint_radius: r.footprint_radius,
+                xacro: XacroOptions {
+                    args: r.xacro_args.into_iter().collect(),
+                    package_dirs: r.package_dirs.iter().map(|d| base.join(d)).collect(),
+                },
             },
         };
         let lim = robot.options.limits;
