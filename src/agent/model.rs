@@ -142,6 +142,20 @@ pub struct Policy {
     /// weighted mean entry around that cell (0 = off: the network's choice
     /// alone). See [`revisit_penalties`](super::escape::revisit_penalties).
     pub revisit_penalty: f32,
+    /// FNV-1a 64 of the card's and the weights' bytes, in hex: which
+    /// model a run used (`in-memory` for a network not read from files).
+    pub fingerprint: String,
+}
+
+/// FNV-1a 64 over byte slices, in hex.
+fn fnv1a(parts: &[&[u8]]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &b in *part {
+            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
 }
 
 impl Policy {
@@ -175,6 +189,7 @@ impl Policy {
         }
         check_shapes(&card.observation, &card.network).map_err(|r| Error::model_file(&card_file, r))?;
         let net = card.network.init(&super::compute_device())?;
+        let fingerprint = fnv1a(&[card_json.as_bytes(), &weights]);
         let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights))
             .map_err(|e| Error::model_file(origin, format!("not a burnpack model file: {e}")))?;
         let net = net.try_load_record(record).map_err(|e| {
@@ -183,7 +198,10 @@ impl Policy {
                 format!("weights do not fit the network its card describes: {e}"),
             )
         })?;
-        Ok(Policy::from_net(card, net))
+        Ok(Policy {
+            fingerprint,
+            ..Policy::from_net(card, net)
+        })
     }
 
     /// A policy over a network in memory (validation during training).
@@ -194,6 +212,7 @@ impl Policy {
             net,
             epsilon: EVAL_EPSILON,
             revisit_penalty: REVISIT_PENALTY,
+            fingerprint: "in-memory".into(),
         }
     }
 

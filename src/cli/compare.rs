@@ -3,14 +3,10 @@
 use anyhow::Context;
 use clap::Args;
 use gundamq::env::Mode;
-use gundamq::episode::EpisodeRecord;
-use gundamq::experiment::compare::{
-    results_csv, results_json, run_compare, summarize, table, timings_csv, CompareConfig, Method,
-};
-use gundamq::experiment::pictures::scenario_svg;
+use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method};
+use gundamq::experiment::outputs::{table, write_outputs};
+use gundamq::experiment::shard::{episode_keys, write_shard, EpisodeKey, Manifest, RunArgs, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
-use gundamq::io::write_file_atomic;
-use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -50,6 +46,10 @@ pub struct CompareArgs {
     /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone.
     #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
     pub revisit_penalty: f32,
+    /// Run only slice K of N of the episode list (K in 0..N), for a cluster job array; the output folder
+    /// gets shard.json and episodes.json beside the usual files, for `gundamq merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
     /// Print exactly one JSON object with the summary rows.
     #[arg(long)]
     pub json: bool,
@@ -71,6 +71,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         algos: args.algos.clone().unwrap_or_else(Method::all),
         modes: args.modes.clone(),
         seeds: args.seeds,
+        shard: args.shard,
         ..Default::default()
     };
     if cfg.algos.contains(&Method::GundamQ) {
@@ -82,11 +83,11 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
-    let total = specs.len() * cfg.algos.len() * cfg.modes.len() * cfg.seeds as usize;
-    let bar = ProgressBar::new(total as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} episodes {elapsed} (eta {eta})").expect("valid template"),
-    );
+    let keys: Vec<EpisodeKey> = episode_keys(&specs, &cfg)
+        .into_iter()
+        .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))
+        .collect();
+    let bar = super::progress_bar(keys.len(), "episodes");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()?;
@@ -94,7 +95,12 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc(1)))?;
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
-    write_outputs(&args.out, &specs, &records, &cfg, wall)?;
+    write_outputs(&args.out, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
+    if let Some(shard) = cfg.shard {
+        let run_args = RunArgs::new("compare", &args.scenarios, &cfg)?;
+        let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
+        write_shard(&args.out, &Manifest::new(run_args, shard, model, keys), &records)?;
+    }
     let rows = summarize(&records, &cfg);
     if args.json {
         outln!("{}", serde_json::json!({ "rows": rows }))?;
@@ -102,78 +108,9 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     out!("{}", table(&rows))?;
     eprintln!(
-        "{} episodes in {:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
+        "{} episodes in {wall:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
         records.len(),
-        t0.elapsed().as_secs_f64(),
         args.out.display()
     );
-    Ok(())
-}
-
-/// Writes `results.csv`, `timings.csv`, `results.json`, `summary.md` and
-/// one SVG per scenario into `out_dir`; `wall` is the run's seconds.
-fn write_outputs(
-    out_dir: &std::path::Path,
-    specs: &[ScenarioSpec],
-    records: &[EpisodeRecord],
-    cfg: &CompareConfig,
-    wall: f64,
-) -> anyhow::Result<()> {
-    let rows = summarize(records, cfg);
-    std::fs::create_dir_all(out_dir).with_context(|| format!("creating {}", out_dir.display()))?;
-    let out = |name: &str| out_dir.join(name);
-    write_file_atomic(&out("results.csv"), results_csv(records).as_bytes())?;
-    write_file_atomic(&out("timings.csv"), timings_csv(records).as_bytes())?;
-    write_file_atomic(
-        &out("results.json"),
-        serde_json::to_string_pretty(&results_json(records))?.as_bytes(),
-    )?;
-    let mut md = format!(
-        "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds = {} episodes in {:.1} s.\n\n{}\n",
-        specs.len(),
-        cfg.algos.len(),
-        cfg.modes.len(),
-        cfg.seeds,
-        records.len(),
-        wall,
-        table(&rows)
-    );
-    md += "\nsuccess: reached the goal without collision before the time limit. paper SR: min(1, L_valid / L_optimal) \
-           with L_valid read as valid progress, L_optimal minus the optimal remaining distance from where the episode \
-           ended (1 on success). length, ratio (to the 8-connected octile optimum on the C-space grid), smoothness \
-           (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
-           cell displacements in grid mode) and std (of the length) are over successful episodes; time is the mean \
-           planning time per plan. Continuous paths cut corners, so their ratio can be below 1.\n\n## Per scenario\n\n";
-    for spec in specs {
-        let name = spec.name();
-        let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
-        md += &format!("### {name}\n\n{}\n", table(&summarize(&mine, cfg)));
-        write_scenario_svg(spec, &mine, cfg, &out(&format!("{}.svg", file_safe(&name))))?;
-    }
-    write_file_atomic(&out("summary.md"), md.as_bytes())?;
-    Ok(())
-}
-
-fn file_safe(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
-}
-
-/// Every algorithm's seed-0 trajectory in each mode over the scenario.
-fn write_scenario_svg(
-    spec: &ScenarioSpec,
-    records: &[EpisodeRecord],
-    cfg: &CompareConfig,
-    path: &std::path::Path,
-) -> anyhow::Result<()> {
-    let svg = scenario_svg(spec, records, &cfg.algos, &cfg.modes, cfg.first_seed)?;
-    write_file_atomic(path, svg.as_bytes())?;
     Ok(())
 }

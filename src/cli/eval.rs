@@ -5,11 +5,11 @@ use clap::Args;
 use gundamq::agent::curriculum::TRAIN_SEED_BASE;
 use gundamq::env::Mode;
 use gundamq::episode::EpisodeRecord;
-use gundamq::experiment::compare::{run_compare, summarize, table, CompareConfig, Method, SeedRange, SummaryRow};
+use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method, SeedRange};
+use gundamq::experiment::outputs::{eval_summary, table, write_outputs};
 use gundamq::experiment::reproduce::MAPS;
+use gundamq::experiment::shard::{episode_keys, write_shard, Manifest, RunArgs, Shard};
 use gundamq::experiment::suite::ScenarioSpec;
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -40,9 +40,28 @@ pub struct EvalArgs {
     /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone.
     #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
     pub revisit_penalty: f32,
+    /// Run only slice K of N of the episodes (K in 0..N), for a cluster job array; needs --out.
+    #[arg(long, value_name = "K/N", requires = "out")]
+    pub shard: Option<Shard>,
+    /// Also write compare's files (results.csv, results.json, …) into this folder (with --shard: a shard
+    /// folder for `gundamq merge`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Print exactly one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+/// The scenario arguments `eval` ran, as `ScenarioSpec::parse` reads them
+/// back (the default: the paper's four maps; `--map random`: `random:D`).
+fn specs_args(args: &EvalArgs) -> Vec<String> {
+    let mut out = args.scenarios.clone();
+    match args.map {
+        Some(MapSource::Random) => out.push(format!("random:{}", args.density)),
+        None if out.is_empty() => out.extend(MAPS.iter().map(|m| m.to_string())),
+        None => {}
+    }
+    out
 }
 
 /// Generated maps `eval` can draw per seed.
@@ -91,17 +110,25 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         seeds: args.seeds.count,
         first_seed: args.seeds.first,
         policy: Some(Arc::new(policy)),
+        shard: args.shard,
         ..Default::default()
     };
-    let total = specs.len() * cfg.modes.len() * cfg.seeds as usize;
-    let bar = if std::io::stderr().is_terminal() {
-        ProgressBar::new(total as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} episodes {elapsed}").expect("valid template"));
+    let keys: Vec<_> = episode_keys(&specs, &cfg)
+        .into_iter()
+        .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))
+        .collect();
+    let bar = super::progress_bar(keys.len(), "episodes");
     let records = run_compare(&specs, &cfg, &|| bar.inc(1))?;
     bar.finish_and_clear();
+    if let Some(out) = &args.out {
+        write_outputs(out, &specs, &records, &cfg)?;
+        if let Some(shard) = cfg.shard {
+            let scenarios: Vec<String> = specs_args(&args);
+            let run = RunArgs::new("eval", &scenarios, &cfg)?;
+            let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
+            write_shard(out, &Manifest::new(run, shard, model, keys), &records)?;
+        }
+    }
     print_results(args.json, &specs, &records, &cfg)
 }
 
@@ -113,51 +140,22 @@ fn print_results(
     records: &[EpisodeRecord],
     cfg: &CompareConfig,
 ) -> anyhow::Result<()> {
-    let rows = summarize(records, cfg);
-    let per_scenario: Vec<(String, Vec<SummaryRow>)> = specs
-        .iter()
-        .map(|spec| {
-            let name = spec.name();
-            let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
-            (name, summarize(&mine, cfg))
-        })
-        .collect();
-    let n = records.len().max(1) as f64;
-    let success = records.iter().filter(|r| r.success).count() as f64 / n;
-    let decision_ms = records.iter().map(|r| r.planning_ms).sum::<f64>() / n;
+    let summary = eval_summary(specs, records, cfg);
     if json {
-        let ratios: Vec<f64> = records.iter().filter(|r| r.success).filter_map(|r| r.ratio).collect();
-        let scenarios: Vec<serde_json::Value> = per_scenario
-            .iter()
-            .flat_map(|(name, rows)| {
-                rows.iter()
-                    .map(move |row| serde_json::json!({ "scenario": name, "summary": row }))
-            })
-            .collect();
-        outln!(
-            "{}",
-            serde_json::json!({
-                "episodes": records.len(),
-                "success_rate": success,
-                "paper_sr": records.iter().map(|r| r.paper_sr).sum::<f64>() / n,
-                "mean_ratio": (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
-                "mean_decision_ms": decision_ms,
-                "collisions": records.iter().filter(|r| r.collisions > 0).count(),
-                "rows": rows,
-                "scenarios": scenarios,
-            })
-        )?;
+        outln!("{summary}")?;
         return Ok(());
     }
-    out!("{}", table(&rows))?;
-    for (name, rows) in &per_scenario {
-        outln!("\n{name}\n{}", table(rows))?;
+    out!("{}", table(&summarize(records, cfg)))?;
+    for spec in specs {
+        let name = spec.name();
+        let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
+        outln!("\n{name}\n{}", table(&summarize(&mine, cfg)))?;
     }
     eprintln!(
         "{} episodes: success {:.1} %, mean decision {:.3} ms",
         records.len(),
-        100.0 * success,
-        decision_ms
+        100.0 * summary["success_rate"].as_f64().unwrap_or(0.0),
+        summary["mean_decision_ms"].as_f64().unwrap_or(0.0)
     );
     Ok(())
 }

@@ -20,6 +20,7 @@ macro_rules! out {
 
 mod compare;
 mod eval;
+mod merge;
 mod plan;
 mod reproduce;
 mod robot;
@@ -58,6 +59,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Train GundamQ (or an ablation or baseline) on generated maps.
     Train(train::TrainArgs),
+    /// Merge the shard folders of a sharded `compare` or `eval` into what one run would have written.
+    Merge(merge::MergeArgs),
 }
 
 /// A library error about a setting, with the flag that sets it named
@@ -96,7 +99,22 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Train(args) => train::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Reproduce(args) => reproduce::run(args),
+        Command::Merge(args) => merge::run(args),
     }
+}
+
+/// A progress bar of `total` `unit` on a terminal; without one, hidden
+/// (a cluster job's log gets no bar).
+pub fn progress_bar(total: usize, unit: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    let bar = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(total as u64)
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} (eta {{eta}})");
+    bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("valid template"));
+    bar
 }
 
 /// The model `--model` names, or the shipped default compiled into the binary.

@@ -3,7 +3,7 @@
 
 use crate::plan::Algorithm;
 use crate::{Error, Result};
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 /// A navigation method: a planner (planning and executing, replanning as
 /// configured) or the learned GundamQ policy.
@@ -52,5 +52,12 @@ impl std::str::FromStr for Method {
 impl Serialize for Method {
     fn serialize<S: Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
         s.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for Method {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
     }
 }

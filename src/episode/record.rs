@@ -11,11 +11,11 @@ use crate::plan::GridPlanner;
 use crate::scenario::Scenario;
 use crate::sim::{Rasterizer, RobotState};
 use crate::Result;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// One episode's numbers (one row of `results.csv`).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EpisodeRecord {
     pub scenario: String,
     #[serde(rename = "algo")]
@@ -47,8 +47,8 @@ pub struct EpisodeRecord {
     pub sim_time: f64,
     pub wall_ms: f64,
     pub final_distance: f64,
-    /// Robot positions, m (for pictures; not in the CSV).
-    #[serde(skip)]
+    /// Robot positions, m (for pictures; not in `results.csv` or
+    /// `results.json`, kept in a shard's `episodes.json`).
     pub trajectory: Vec<[f64; 2]>,
 }
 

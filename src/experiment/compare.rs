@@ -8,6 +8,7 @@
 //! `timings.csv` and in the summary's time column.
 
 use super::records::{std_dev, Records};
+use super::shard::Shard;
 use super::suite::ScenarioSpec;
 use crate::agent::model::Policy;
 use crate::env::Mode;
@@ -19,7 +20,6 @@ use crate::plan::Algorithm;
 use crate::{Error, Result};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::fmt::Write;
 use std::sync::Arc;
 
 /// One (algorithm, mode) row of the summary table.
@@ -92,6 +92,8 @@ pub struct CompareConfig {
     pub nav: NavConfig,
     /// The policy [`Method::GundamQ`] runs.
     pub policy: Option<Arc<Policy>>,
+    /// Only this slice of the episode list ([`super::shard`]).
+    pub shard: Option<Shard>,
 }
 
 impl Default for CompareConfig {
@@ -103,12 +105,14 @@ impl Default for CompareConfig {
             first_seed: 0,
             nav: NavConfig::default(),
             policy: None,
+            shard: None,
         }
     }
 }
 
-/// Runs every episode; `progress()` is called once per finished episode
-/// (from worker threads). Results come back in key order.
+/// Runs every episode (only the shard's when `cfg.shard` is set);
+/// `progress()` is called once per finished episode (from worker
+/// threads). Results come back in key order.
 pub fn run_compare(
     specs: &[ScenarioSpec],
     cfg: &CompareConfig,
@@ -123,6 +127,13 @@ pub fn run_compare(
                 }
             }
         }
+    }
+    if let Some(shard) = cfg.shard {
+        let mut i = 0;
+        jobs.retain(|_| {
+            i += 1;
+            shard.owns(i - 1)
+        });
     }
     // The robot does not depend on the seed: read each scenario's once.
     let robots = specs
@@ -177,105 +188,6 @@ pub fn summarize(records: &[EpisodeRecord], cfg: &CompareConfig) -> Vec<SummaryR
         }
     }
     rows
-}
-
-fn opt(v: Option<f64>, digits: usize) -> String {
-    v.map_or("–".into(), |x| format!("{x:.digits$}"))
-}
-
-/// The summary as a Markdown table (the paper's Table I columns).
-pub fn table(rows: &[SummaryRow]) -> String {
-    let mut out = String::from(
-        "| algorithm | mode | episodes | success | paper SR | length (m) | ratio | time (ms) | smoothness (rad) | jerk | std (m) |\n\
-         |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
-    );
-    for r in rows {
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {:.1} % | {:.3} | {} | {} | {:.3} | {} | {} | {} |",
-            r.method,
-            r.mode.name(),
-            r.episodes,
-            100.0 * r.success_rate,
-            r.paper_sr,
-            opt(r.mean_length, 2),
-            opt(r.mean_ratio, 3),
-            r.mean_time_ms,
-            opt(r.smoothness, 2),
-            opt(r.mean_jerk, 4),
-            opt(r.std, 2)
-        );
-    }
-    out
-}
-
-/// Per-episode results (deterministic columns only).
-pub fn results_csv(records: &[EpisodeRecord]) -> String {
-    let mut out = String::from(
-        "scenario,algo,mode,seed,success,reached,collisions,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance\n",
-    );
-    let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
-    for r in records {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6}",
-            r.scenario,
-            r.method,
-            r.mode.name(),
-            r.seed,
-            r.success,
-            r.reached,
-            r.collisions,
-            r.paper_sr,
-            r.length,
-            o(r.optimal),
-            o(r.ratio),
-            r.plans,
-            r.smoothness,
-            r.direction_changes,
-            r.mean_jerk,
-            r.sim_time,
-            r.final_distance
-        );
-    }
-    out
-}
-
-/// Per-episode wall-clock measurements.
-pub fn timings_csv(records: &[EpisodeRecord]) -> String {
-    let mut out = String::from("scenario,algo,mode,seed,plans,planning_ms_mean,planning_ms_total,wall_ms\n");
-    for r in records {
-        let _ = writeln!(
-            out,
-            "{},{},{},{},{},{:.4},{:.4},{:.3}",
-            r.scenario,
-            r.method,
-            r.mode.name(),
-            r.seed,
-            r.plans,
-            r.planning_ms,
-            r.planning_ms_total,
-            r.wall_ms
-        );
-    }
-    out
-}
-
-/// Per-episode results as JSON records (deterministic fields only).
-pub fn results_json(records: &[EpisodeRecord]) -> serde_json::Value {
-    serde_json::Value::Array(
-        records
-            .iter()
-            .map(|r| {
-                let mut v = serde_json::to_value(r).expect("records serialize");
-                let m = v.as_object_mut().expect("a record is an object");
-                for k in ["planning_ms", "planning_ms_total", "wall_ms"] {
-                    m.remove(k);
-                }
-                v
-            })
-            .collect(),
-    )
 }
 
 #[cfg(test)]

@@ -6,10 +6,12 @@
 //! ([`reproduce`]).
 
 pub mod compare;
+pub mod outputs;
 pub mod pictures;
 pub mod records;
 pub mod reproduce;
 pub mod scen;
+pub mod shard;
 pub mod suite;
 pub mod training;
 pub mod validation;

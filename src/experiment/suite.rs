@@ -43,9 +43,25 @@ pub enum ScenarioSpec {
 
 impl ScenarioSpec {
     /// `NAME` (a shipped world), `PATH.toml`, `dynamic:DENSITY` (e.g.
-    /// `dynamic:0.25`) or `dynamic:NAME` / `dynamic:PATH.toml` (that world
-    /// with obstacles appearing during the run).
+    /// `dynamic:0.25`), `dynamic:NAME` / `dynamic:PATH.toml` (that world
+    /// with obstacles appearing during the run) or `random:DENSITY` (a
+    /// static 20 m random map per seed, GundamQ's held-out test maps).
     pub fn parse(arg: &str) -> Result<Self> {
+        if let Some(d) = arg.strip_prefix("random:") {
+            let density: f64 = d.parse().map_err(|_| {
+                Error::invalid(
+                    "scenario",
+                    format!("`{arg}`: DENSITY must be a number, e.g. random:0.15"),
+                )
+            })?;
+            if !(0.0..0.5).contains(&density) {
+                return Err(Error::invalid(
+                    "scenario",
+                    format!("`{arg}`: density must be in [0, 0.5)"),
+                ));
+            }
+            return Ok(ScenarioSpec::RandomMap { density, size: 20 });
+        }
         if let Some(d) = arg.strip_prefix("dynamic:") {
             if d.parse::<f64>().is_err() {
                 return match Self::parse(d)? {

@@ -1,0 +1,37 @@
+//! `gundamq merge`: the shard folders of a sharded run into one output
+//! folder, byte-identical to an unsharded run's deterministic files.
+
+use anyhow::Context;
+use clap::Args;
+use gundamq::experiment::outputs::write_outputs;
+use gundamq::experiment::shard::merge;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The shard folders (each written by `compare --shard K/N` or `eval --shard K/N --out DIR`).
+    #[arg(required = true)]
+    pub shards: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(args: MergeArgs) -> anyhow::Result<()> {
+    let (run, records) = merge(&args.shards)?;
+    let specs = run.specs()?;
+    let cfg = run.config();
+    write_outputs(&args.out, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
+    if run.command == "eval" {
+        let summary = gundamq::experiment::outputs::eval_summary(&specs, &records, &cfg);
+        let text = serde_json::to_string_pretty(&summary)?;
+        gundamq::io::write_file_atomic(&args.out.join("eval.json"), text.as_bytes())?;
+    }
+    eprintln!(
+        "{} episodes from {} shards merged into {}",
+        records.len(),
+        args.shards.len(),
+        args.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,210 @@
+//! What a comparison run writes: per-episode `results.csv` and
+//! `results.json` (deterministic: the same arguments give the same bytes),
+//! `timings.csv` (wall-clock figures, which vary run to run), `summary.md`
+//! (the summary tables without their time column, so it is deterministic
+//! too) and one SVG per scenario with every method's seed-0 trajectory.
+//! A sharded run merged ([`super::shard`]) writes the same files.
+
+use super::compare::{summarize, CompareConfig, SummaryRow};
+use super::pictures::scenario_svg;
+use super::suite::ScenarioSpec;
+use crate::episode::EpisodeRecord;
+use crate::io::write_file_atomic;
+use crate::{Error, Result};
+use std::fmt::Write;
+use std::path::Path;
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("–".into(), |x| format!("{x:.digits$}"))
+}
+
+/// The summary as a Markdown table (the paper's Table I columns).
+pub fn table(rows: &[SummaryRow]) -> String {
+    table_of(rows, true)
+}
+
+/// [`table`] without the time column: the same rows give the same bytes.
+pub fn deterministic_table(rows: &[SummaryRow]) -> String {
+    table_of(rows, false)
+}
+
+fn table_of(rows: &[SummaryRow], time: bool) -> String {
+    let (head, rule) = if time { ("| time (ms) ", "---:|") } else { ("", "") };
+    let mut out = format!(
+        "| algorithm | mode | episodes | success | paper SR | length (m) | ratio {head}| smoothness (rad) | jerk | std (m) |\n\
+         |---|---|---:|---:|---:|---:|---:|{rule}---:|---:|---:|\n"
+    );
+    for r in rows {
+        let time = if time {
+            format!(" {:.3} |", r.mean_time_ms)
+        } else {
+            String::new()
+        };
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {:.1} % | {:.3} | {} | {} |{time} {} | {} | {} |",
+            r.method,
+            r.mode.name(),
+            r.episodes,
+            100.0 * r.success_rate,
+            r.paper_sr,
+            opt(r.mean_length, 2),
+            opt(r.mean_ratio, 3),
+            opt(r.smoothness, 2),
+            opt(r.mean_jerk, 4),
+            opt(r.std, 2)
+        );
+    }
+    out
+}
+
+/// Per-episode results (deterministic columns only).
+pub fn results_csv(records: &[EpisodeRecord]) -> String {
+    let mut out = String::from(
+        "scenario,algo,mode,seed,success,reached,collisions,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance\n",
+    );
+    let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
+    for r in records {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6}",
+            r.scenario,
+            r.method,
+            r.mode.name(),
+            r.seed,
+            r.success,
+            r.reached,
+            r.collisions,
+            r.paper_sr,
+            r.length,
+            o(r.optimal),
+            o(r.ratio),
+            r.plans,
+            r.smoothness,
+            r.direction_changes,
+            r.mean_jerk,
+            r.sim_time,
+            r.final_distance
+        );
+    }
+    out
+}
+
+/// Per-episode wall-clock measurements.
+pub fn timings_csv(records: &[EpisodeRecord]) -> String {
+    let mut out = String::from("scenario,algo,mode,seed,plans,planning_ms_mean,planning_ms_total,wall_ms\n");
+    for r in records {
+        let _ = writeln!(
+            out,
+            "{},{},{},{},{},{:.4},{:.4},{:.3}",
+            r.scenario,
+            r.method,
+            r.mode.name(),
+            r.seed,
+            r.plans,
+            r.planning_ms,
+            r.planning_ms_total,
+            r.wall_ms
+        );
+    }
+    out
+}
+
+/// Per-episode results as JSON records (deterministic fields only).
+pub fn results_json(records: &[EpisodeRecord]) -> serde_json::Value {
+    serde_json::Value::Array(
+        records
+            .iter()
+            .map(|r| {
+                let mut v = serde_json::to_value(r).expect("records serialize");
+                let m = v.as_object_mut().expect("a record is an object");
+                for k in ["planning_ms", "planning_ms_total", "wall_ms", "trajectory"] {
+                    m.remove(k);
+                }
+                v
+            })
+            .collect(),
+    )
+}
+
+/// A file name from a scenario name: ASCII letters, digits, `-` and `_`
+/// kept, everything else `_`.
+pub fn file_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+/// Writes every output of a comparison run into `out_dir`.
+pub fn write_outputs(
+    out_dir: &Path,
+    specs: &[ScenarioSpec],
+    records: &[EpisodeRecord],
+    cfg: &CompareConfig,
+) -> Result<()> {
+    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
+    let out = |name: &str| out_dir.join(name);
+    write_file_atomic(&out("results.csv"), results_csv(records).as_bytes())?;
+    write_file_atomic(&out("timings.csv"), timings_csv(records).as_bytes())?;
+    let json = serde_json::to_string_pretty(&results_json(records)).expect("records serialize");
+    write_file_atomic(&out("results.json"), json.as_bytes())?;
+    let rows = summarize(records, cfg);
+    let mut md = format!(
+        "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds = {} episodes (wall-clock times: \
+         `timings.csv`).\n\n{}\n",
+        specs.len(),
+        cfg.algos.len(),
+        cfg.modes.len(),
+        cfg.seeds,
+        records.len(),
+        deterministic_table(&rows)
+    );
+    md += "\nsuccess: reached the goal without collision before the time limit. paper SR: min(1, L_valid / L_optimal) \
+           with L_valid read as valid progress, L_optimal minus the optimal remaining distance from where the episode \
+           ended (1 on success). length, ratio (to the 8-connected octile optimum on the C-space grid), smoothness \
+           (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
+           cell displacements in grid mode) and std (of the length) are over successful episodes. Continuous paths \
+           cut corners, so their ratio can be below 1.\n\n## Per scenario\n\n";
+    for spec in specs {
+        let name = spec.name();
+        let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
+        md += &format!("### {name}\n\n{}\n", deterministic_table(&summarize(&mine, cfg)));
+        let svg = scenario_svg(spec, &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
+        write_file_atomic(&out(&format!("{}.svg", file_safe(&name))), svg.as_bytes())?;
+    }
+    write_file_atomic(&out("summary.md"), md.as_bytes())
+}
+
+/// `eval --json`'s object: the overall success rate, paper SR, mean ratio
+/// over successes, mean decision time and collisions, then the summary
+/// rows overall and per scenario.
+pub fn eval_summary(specs: &[ScenarioSpec], records: &[EpisodeRecord], cfg: &CompareConfig) -> serde_json::Value {
+    let n = records.len().max(1) as f64;
+    let ratios: Vec<f64> = records.iter().filter(|r| r.success).filter_map(|r| r.ratio).collect();
+    let scenarios: Vec<serde_json::Value> = specs
+        .iter()
+        .flat_map(|spec| {
+            let name = spec.name();
+            let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
+            summarize(&mine, cfg)
+                .into_iter()
+                .map(move |row| serde_json::json!({ "scenario": name.clone(), "summary": row }))
+        })
+        .collect();
+    serde_json::json!({
+        "episodes": records.len(),
+        "success_rate": records.iter().filter(|r| r.success).count() as f64 / n,
+        "paper_sr": records.iter().map(|r| r.paper_sr).sum::<f64>() / n,
+        "mean_ratio": (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
+        "mean_decision_ms": records.iter().map(|r| r.planning_ms).sum::<f64>() / n,
+        "collisions": records.iter().filter(|r| r.collisions > 0).count(),
+        "rows": summarize(records, cfg),
+        "scenarios": scenarios,
+    })
+}
