@@ -87,13 +87,13 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         .into_iter()
         .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))
         .collect();
-    let bar = super::progress_bar(keys.len(), "episodes");
+    let bar = super::Progress::new(keys.len(), "episodes");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()?;
     let t0 = Instant::now();
-    let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc(1)))?;
-    bar.finish_and_clear();
+    let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc()))?;
+    bar.finish();
     let wall = t0.elapsed().as_secs_f64();
     write_outputs(&args.out, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
     if let Some(shard) = cfg.shard {

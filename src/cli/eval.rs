@@ -117,9 +117,9 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         .into_iter()
         .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))
         .collect();
-    let bar = super::progress_bar(keys.len(), "episodes");
-    let records = run_compare(&specs, &cfg, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let bar = super::Progress::new(keys.len(), "episodes");
+    let records = run_compare(&specs, &cfg, &|| bar.inc())?;
+    bar.finish();
     if let Some(out) = &args.out {
         write_outputs(out, &specs, &records, &cfg)?;
         if let Some(shard) = cfg.shard {

@@ -103,18 +103,59 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// A progress bar of `total` `unit` on a terminal; without one, hidden
-/// (a cluster job's log gets no bar).
-pub fn progress_bar(total: usize, unit: &str) -> indicatif::ProgressBar {
-    use std::io::IsTerminal;
-    let bar = if std::io::stderr().is_terminal() {
-        indicatif::ProgressBar::new(total as u64)
-    } else {
-        indicatif::ProgressBar::hidden()
-    };
-    let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} (eta {{eta}})");
-    bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("valid template"));
-    bar
+/// Progress over `total` `unit`: a bar on a terminal; without one (a
+/// cluster job's log) a line every 30 s on stderr.
+pub struct Progress {
+    bar: indicatif::ProgressBar,
+    total: usize,
+    unit: &'static str,
+    done: std::sync::atomic::AtomicUsize,
+    started: std::time::Instant,
+    last_line: std::sync::Mutex<std::time::Instant>,
+}
+
+impl Progress {
+    pub fn new(total: usize, unit: &'static str) -> Self {
+        use std::io::IsTerminal;
+        let bar = if std::io::stderr().is_terminal() {
+            indicatif::ProgressBar::new(total as u64)
+        } else {
+            indicatif::ProgressBar::hidden()
+        };
+        let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} (eta {{eta}})");
+        bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("valid template"));
+        let now = std::time::Instant::now();
+        Progress {
+            bar,
+            total,
+            unit,
+            done: Default::default(),
+            started: now,
+            last_line: std::sync::Mutex::new(now),
+        }
+    }
+
+    /// One more done (from any thread).
+    pub fn inc(&self) {
+        self.bar.inc(1);
+        let done = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        if self.bar.is_hidden() {
+            let mut last = self.last_line.lock().unwrap_or_else(|e| e.into_inner());
+            if last.elapsed().as_secs() >= 30 || done == self.total {
+                eprintln!(
+                    "{done}/{} {} after {:.0} s",
+                    self.total,
+                    self.unit,
+                    self.started.elapsed().as_secs_f64()
+                );
+                *last = std::time::Instant::now();
+            }
+        }
+    }
+
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
 }
 
 /// The model `--model` names, or the shipped default compiled into the binary.

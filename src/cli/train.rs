@@ -3,24 +3,33 @@
 use clap::Args;
 use gundamq::agent::network::Variant;
 use gundamq::env::Mode;
-use gundamq::experiment::training::{train, RunFiles, TrainConfig};
+use gundamq::experiment::sweep::{Sweep, TrainSettings};
+use gundamq::experiment::training::{train, RunFiles};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct TrainArgs {
-    /// grid or continuous.
-    #[arg(long, default_value = "grid")]
-    pub mode: Mode,
-    /// full, a1 (w/o spatial attention), a2 (w/o multi-scale LSTM), a3 (w/o adaptive exploration), dqn, d3qn.
-    #[arg(long, default_value = "full")]
-    pub variant: Variant,
-    /// Environment steps.
-    #[arg(long, default_value_t = 60_000)]
-    pub steps: usize,
-    #[arg(long, default_value_t = 0)]
-    pub seed: u64,
+    /// grid or continuous (default grid).
+    #[arg(long)]
+    pub mode: Option<Mode>,
+    /// full (default), a1 (w/o spatial attention), a2 (w/o multi-scale LSTM), a3 (w/o adaptive exploration),
+    /// dqn, d3qn.
+    #[arg(long)]
+    pub variant: Option<Variant>,
+    /// Environment steps (default 60000).
+    #[arg(long)]
+    pub steps: Option<usize>,
+    /// Training seed (default 0).
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Run entry --index of this sweep file (sweeps/*.toml); options given here win over the entry's.
+    #[arg(long, value_name = "FILE.toml", requires = "index")]
+    pub sweep: Option<PathBuf>,
+    /// The sweep entry to run (0-based; a job array's $SLURM_ARRAY_TASK_ID).
+    #[arg(long, requires = "sweep")]
+    pub index: Option<usize>,
     /// Output folder: NAME.bpk + NAME.json (the model), NAME.episodes.csv, NAME.checkpoint/.
     #[arg(long, default_value = "out/train")]
     pub out: PathBuf,
@@ -30,6 +39,9 @@ pub struct TrainArgs {
     /// Continue from NAME.checkpoint/ (same mode, variant and seed).
     #[arg(long)]
     pub resume: bool,
+    /// Continue from NAME.checkpoint/ when it exists, else start afresh (a requeued cluster task).
+    #[arg(long, conflicts_with = "resume")]
+    pub resume_or_start: bool,
     /// One learning step every N environment steps.
     #[arg(long)]
     pub train_every: Option<usize>,
@@ -85,62 +97,47 @@ const FLAGS: [(&str, &str); 7] = [
     ),
 ];
 
-/// The run's settings: the paper's for the variant, with every option given.
-fn config(args: &TrainArgs) -> TrainConfig {
-    let mut cfg = TrainConfig::new(args.mode, args.variant, args.steps, args.seed);
-    if let Some(k) = args.train_every {
-        cfg.dqn.train_every = k;
+/// The options as training settings (unset ones stay unset).
+fn settings(args: &TrainArgs) -> TrainSettings {
+    TrainSettings {
+        mode: args.mode,
+        variant: args.variant,
+        steps: args.steps,
+        seed: args.seed,
+        name: args.name.clone(),
+        train_every: args.train_every,
+        target_every: args.target_every,
+        collision: args.collision,
+        collision_ends: args.collision_ends,
+        action_mask: args.action_mask,
+        escape: args.escape,
+        validate_escape: args.validate_escape,
+        validate_structured: args.validate_structured,
+        trail: args.trail,
+        gamma: args.gamma,
+        n_step: args.n_step,
+        validate_every: args.validate_every,
+        checkpoint_every: args.checkpoint_every,
     }
-    if let Some(k) = args.target_every {
-        cfg.dqn.target_every = k;
-    }
-    if let Some(c) = args.collision {
-        cfg.reward.collision = c;
-    }
-    if let Some(b) = args.collision_ends {
-        cfg.collision_ends_episode = b;
-    }
-    if let Some(b) = args.action_mask {
-        cfg.dqn.action_mask = b;
-    }
-    if let Some(c) = args.escape {
-        cfg.escape = c;
-        cfg.validation.escape = c;
-    }
-    if let Some(c) = args.validate_escape {
-        cfg.validation.escape = c;
-    }
-    if let Some(n) = args.validate_structured {
-        cfg.validation.structured = n;
-    }
-    if let Some(b) = args.trail {
-        cfg.dqn.observation.trail = b;
-    }
-    if let Some(g) = args.gamma {
-        cfg.dqn.gamma = g;
-    }
-    if let Some(k) = args.n_step {
-        cfg.dqn.n_step = k;
-    }
-    if let Some(k) = args.validate_every {
-        cfg.validation.every = k;
-    }
-    if let Some(k) = args.checkpoint_every {
-        cfg.checkpoint_every = k;
-    }
-    cfg
 }
 
 pub fn run(args: TrainArgs) -> anyhow::Result<()> {
-    let cfg = config(&args);
-    let name = args
-        .name
-        .clone()
-        .unwrap_or_else(|| format!("gundamq-{}", args.variant.name()));
+    let mut settings = settings(&args);
+    if let (Some(file), Some(index)) = (&args.sweep, args.index) {
+        let entry = Sweep::load(file)?.entry(index, file)?;
+        settings = settings.or(&entry);
+        eprintln!("sweep {} entry {index}: {}", file.display(), settings.name());
+    }
+    let cfg = settings.config();
+    let name = settings.name();
+    if name.contains(['/', '\\']) || name.is_empty() || name.starts_with('.') {
+        anyhow::bail!("--name: `{name}` must be a plain file name stem (no path separators), inside --out");
+    }
     // Bad settings are reported before anything on disk is looked at.
     cfg.validate().map_err(|e| super::with_flag(e, &FLAGS))?;
     let files = RunFiles::new(&args.out, &name);
-    if !args.resume && files.checkpoint.exists() {
+    let resume = args.resume || (args.resume_or_start && files.checkpoint.join("state.json").exists());
+    if !resume && !args.resume_or_start && files.checkpoint.exists() {
         anyhow::bail!(
             "{} exists: pass --resume to continue that run, or remove it to start afresh",
             files.checkpoint.display()
@@ -152,8 +149,8 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         .collect::<Vec<_>>()
         .join(" ");
     let summary = {
-        let mut progress = Progress::new(args.steps);
-        let summary = train(&cfg, &files, args.resume, &command, &mut |p| progress.show(p));
+        let mut progress = Progress::new(cfg.total_steps);
+        let summary = train(&cfg, &files, resume, &command, &mut |p| progress.show(p));
         progress.bar.finish_and_clear();
         summary?
     };

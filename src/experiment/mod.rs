@@ -13,6 +13,7 @@ pub mod reproduce;
 pub mod scen;
 pub mod shard;
 pub mod suite;
+pub mod sweep;
 pub mod training;
 pub mod validation;
 

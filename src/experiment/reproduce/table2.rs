@@ -10,7 +10,7 @@ use crate::agent::model::{Policy, REVISIT_PENALTY};
 use crate::agent::network::Variant;
 use crate::env::Mode;
 use crate::episode::{EpisodeRecord, Method};
-use crate::experiment::records::Records;
+use crate::experiment::records::{std_dev, Records};
 use crate::experiment::suite::ScenarioSpec;
 use crate::experiment::training::{train, RunFiles, TrainConfig};
 use crate::experiment::validation::{Snapshot, Validation};
@@ -26,21 +26,46 @@ const RANDOM: ScenarioSpec = ScenarioSpec::RandomMap {
     size: 20,
 };
 
-/// Table II's models: each variant's from `models/ablation/`, trained
-/// into the report folder when missing (last snapshots, no validation:
-/// the protocol of `models/ablation/`).
-pub fn models(run: &mut Run) -> Result<Vec<(Variant, Arc<Policy>)>> {
+/// Table II's models: each variant's from `models/ablation/`
+/// (`gundamq-VARIANT.bpk`, and a sweep's `gundamq-VARIANT-sSEED.bpk` for
+/// several training seeds), trained into the report folder when there is
+/// none (last snapshots, no validation: the protocol of `models/ablation/`).
+pub fn models(run: &mut Run) -> Result<Vec<(Variant, Vec<Arc<Policy>>)>> {
+    let dir = run.cfg.models.join("ablation");
     let mut out = Vec::new();
     for v in Variant::ALL {
-        let path = run
-            .cfg
-            .models
-            .join("ablation")
-            .join(format!("gundamq-{}.bpk", v.name()));
-        let path = if path.exists() { path } else { train_missing(run, v)? };
-        out.push((v, Arc::new(Policy::load(&path)?)));
+        let mut paths = seed_models(&dir, v);
+        let single = dir.join(format!("gundamq-{}.bpk", v.name()));
+        if single.exists() {
+            paths.insert(0, single);
+        }
+        if paths.is_empty() {
+            paths.push(train_missing(run, v)?);
+        }
+        let policies = paths
+            .iter()
+            .map(|p| Policy::load(p).map(Arc::new))
+            .collect::<Result<_>>()?;
+        out.push((v, policies));
     }
     Ok(out)
+}
+
+/// A sweep's models of `v` in `dir`, by training seed.
+fn seed_models(dir: &Path, v: Variant) -> Vec<std::path::PathBuf> {
+    let prefix = format!("gundamq-{}-s", v.name());
+    let mut found: Vec<(u64, std::path::PathBuf)> = std::fs::read_dir(dir)
+        .into_iter()
+        .flatten()
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().to_string_lossy().into_owned();
+            let seed = name.strip_prefix(&prefix)?.strip_suffix(".bpk")?.parse().ok()?;
+            Some((seed, e.path()))
+        })
+        .collect();
+    found.sort();
+    found.into_iter().map(|(_, p)| p).collect()
 }
 
 fn train_missing(run: &mut Run, v: Variant) -> Result<std::path::PathBuf> {
@@ -77,6 +102,8 @@ pub struct Row {
     /// Per decision, ms.
     pub time_ms: f64,
     pub success: f64,
+    /// Standard deviation of the success rate across training seeds (with several).
+    pub success_std: Option<f64>,
     pub paper_sr: f64,
 }
 
@@ -104,26 +131,28 @@ impl Table2 {
     pub fn run(
         run: &mut Run,
         maps: &[ScenarioSpec],
-        variants: &[(Variant, Arc<Policy>)],
+        variants: &[(Variant, Vec<Arc<Policy>>)],
         shipped: &Policy,
     ) -> Result<Table2> {
         let (mut rows, mut episodes) = (Vec::new(), 0);
-        let random_seeds = run.seeds.random;
-        for (v, p) in variants {
-            let name = v.name();
-            let fixed = run.stage(&format!("Table II {name} maps"), maps, &[Method::GundamQ], 1, p)?;
-            let rand = run.stage(
-                &format!("Table II {name} random"),
-                std::slice::from_ref(&RANDOM),
-                &[Method::GundamQ],
-                random_seeds,
-                p,
-            )?;
-            let all: Vec<EpisodeRecord> = fixed.into_iter().chain(rand).collect();
+        for (v, policies) in variants {
+            let mut all: Vec<EpisodeRecord> = Vec::new();
+            let mut per_seed: Vec<Vec<EpisodeRecord>> = Vec::new();
+            for p in policies {
+                let seed = if policies.len() > 1 {
+                    format!(" s{}", p.card.seed)
+                } else {
+                    String::new()
+                };
+                let records = variant_episodes(run, maps, &format!("{}{seed}", v.name()), p)?;
+                all.extend(records.iter().cloned());
+                per_seed.push(records);
+            }
             episodes += all.len();
             let r = Records::new(&all);
             let g = Method::GundamQ;
             for mode in Mode::ALL {
+                let rates: Vec<f64> = per_seed.iter().map(|s| Records::new(s).success(g, mode)).collect();
                 rows.push(Row {
                     variant: *v,
                     mode,
@@ -131,15 +160,22 @@ impl Table2 {
                     steps: r.mean_of_successes(g, mode, |e| Some(e.plans as f64)),
                     time_ms: r.mean(g, mode, |e| e.planning_ms),
                     success: r.success(g, mode),
+                    success_std: std_dev(&rates),
                     paper_sr: r.paper_sr(g, mode),
                 });
             }
         }
-        let full = variants.iter().find(|(v, _)| *v == Variant::Full).map(|(_, p)| p);
+        let full = variants
+            .iter()
+            .find(|(v, _)| *v == Variant::Full)
+            .and_then(|(_, p)| p.first());
         Ok(Table2 {
             rows,
             episodes,
-            models: variants.iter().map(|(v, p)| describe(*v, p)).collect(),
+            models: variants
+                .iter()
+                .flat_map(|(v, ps)| ps.iter().map(|p| describe(*v, p)))
+                .collect(),
             lottery: match full {
                 Some(full) => lottery(run, full, shipped)?,
                 None => None,
@@ -172,7 +208,7 @@ impl Table2 {
                 pv(0),
                 r.time_ms,
                 pv(1),
-                pct(r.success),
+                pct(r.success) + &r.success_std.map_or(String::new(), |s| format!(" ± {}", pct(s))),
                 pct(r.paper_sr),
                 pv(2)
             );
@@ -202,10 +238,14 @@ impl Table2 {
         md
     }
 
+    /// One row per (variant, mode); a `success_std` column (across
+    /// training seeds) when any variant has several.
     pub fn csv(&self) -> String {
-        let mut csv = String::from("variant,mode,episodes,steps,time_ms,success,paper_sr,paper_sr_published\n");
+        let seeds = self.rows.iter().any(|r| r.success_std.is_some());
+        let mut csv = String::from("variant,mode,episodes,steps,time_ms,success,paper_sr,paper_sr_published");
+        csv += if seeds { ",success_std\n" } else { "\n" };
         for r in &self.rows {
-            let _ = writeln!(
+            let _ = write!(
                 csv,
                 "{},{},{},{},{:.4},{:.4},{:.4},{}",
                 r.variant.name(),
@@ -217,6 +257,10 @@ impl Table2 {
                 r.paper_sr,
                 paper_cell(paper::row(&paper::TABLE2, r.variant.name()), 2)
             );
+            if seeds {
+                csv += &format!(",{}", fmt(r.success_std, 4));
+            }
+            csv.push('\n');
         }
         csv
     }
@@ -240,6 +284,21 @@ impl Table2 {
             })
             .collect()
     }
+}
+
+/// One model's episodes: the four maps at seed 0 and the held-out random maps.
+fn variant_episodes(run: &mut Run, maps: &[ScenarioSpec], name: &str, p: &Arc<Policy>) -> Result<Vec<EpisodeRecord>> {
+    let fixed = run.stage(&format!("Table II {name} maps"), maps, &[Method::GundamQ], 1, p)?;
+    let random_seeds = run.seeds.random;
+    let random = std::slice::from_ref(&RANDOM);
+    let rand = run.stage(
+        &format!("Table II {name} random"),
+        random,
+        &[Method::GundamQ],
+        random_seeds,
+        p,
+    )?;
+    Ok(fixed.into_iter().chain(rand).collect())
 }
 
 /// A model's card in words: variant, budget, which snapshot.

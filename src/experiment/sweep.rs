@@ -1,0 +1,175 @@
+//! Training settings as `gundamq train`'s options name them, and sweep
+//! files: lists of them (`sweeps/*.toml`), one training run an entry, so a
+//! cluster job array runs entry `$SLURM_ARRAY_TASK_ID`.
+//!
+//! ```toml
+//! [defaults]            # every field optional, for every run
+//! steps = 25000
+//! validate_every = 0
+//!
+//! [[run]]
+//! variant = "a1"
+//! seed = 2              # name defaults to gundamq-a1-s2
+//! ```
+
+use super::training::TrainConfig;
+use crate::agent::network::Variant;
+use crate::env::Mode;
+use crate::{Error, Result};
+use serde::Deserialize;
+use std::path::Path;
+
+/// One training run's settings; `None` keeps the paper's default.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrainSettings {
+    pub mode: Option<Mode>,
+    pub variant: Option<Variant>,
+    pub steps: Option<usize>,
+    pub seed: Option<u64>,
+    /// File name stem (default `gundamq-VARIANT`, in a sweep `gundamq-VARIANT-sSEED`).
+    pub name: Option<String>,
+    pub train_every: Option<usize>,
+    pub target_every: Option<usize>,
+    pub collision: Option<f64>,
+    pub collision_ends: Option<bool>,
+    pub action_mask: Option<bool>,
+    pub escape: Option<f32>,
+    pub validate_escape: Option<f32>,
+    pub validate_structured: Option<usize>,
+    pub trail: Option<bool>,
+    pub gamma: Option<f64>,
+    pub n_step: Option<usize>,
+    pub validate_every: Option<usize>,
+    pub checkpoint_every: Option<usize>,
+}
+
+macro_rules! or_fields {
+    ($a:expr, $b:expr, $($f:ident),*) => {
+        TrainSettings { $($f: $a.$f.clone().or($b.$f.clone()),)* }
+    };
+}
+
+impl TrainSettings {
+    /// `self`'s settings, `fallback`'s where `self` has none.
+    pub fn or(&self, fallback: &TrainSettings) -> TrainSettings {
+        or_fields!(
+            self,
+            fallback,
+            mode,
+            variant,
+            steps,
+            seed,
+            name,
+            train_every,
+            target_every,
+            collision,
+            collision_ends,
+            action_mask,
+            escape,
+            validate_escape,
+            validate_structured,
+            trail,
+            gamma,
+            n_step,
+            validate_every,
+            checkpoint_every
+        )
+    }
+
+    pub fn variant(&self) -> Variant {
+        self.variant.unwrap_or(Variant::Full)
+    }
+
+    /// The file name stem: `name`, else `gundamq-VARIANT`.
+    pub fn name(&self) -> String {
+        self.name
+            .clone()
+            .unwrap_or_else(|| format!("gundamq-{}", self.variant().name()))
+    }
+
+    /// The run's config: the paper's settings for the variant
+    /// ([`TrainConfig::new`], 60 000 steps, seed 0 by default) with every
+    /// setting given.
+    pub fn config(&self) -> TrainConfig {
+        let mode = self.mode.unwrap_or(Mode::Grid);
+        let mut cfg = TrainConfig::new(
+            mode,
+            self.variant(),
+            self.steps.unwrap_or(60_000),
+            self.seed.unwrap_or(0),
+        );
+        let d = &mut cfg.dqn;
+        (d.train_every, d.target_every) = (
+            self.train_every.unwrap_or(d.train_every),
+            self.target_every.unwrap_or(d.target_every),
+        );
+        d.action_mask = self.action_mask.unwrap_or(d.action_mask);
+        d.observation.trail = self.trail.unwrap_or(d.observation.trail);
+        (d.gamma, d.n_step) = (self.gamma.unwrap_or(d.gamma), self.n_step.unwrap_or(d.n_step));
+        cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);
+        cfg.collision_ends_episode = self.collision_ends.unwrap_or(cfg.collision_ends_episode);
+        if let Some(c) = self.escape {
+            (cfg.escape, cfg.validation.escape) = (c, c);
+        }
+        let v = &mut cfg.validation;
+        v.escape = self.validate_escape.unwrap_or(v.escape);
+        v.structured = self.validate_structured.unwrap_or(v.structured);
+        v.every = self.validate_every.unwrap_or(v.every);
+        cfg.checkpoint_every = self.checkpoint_every.unwrap_or(cfg.checkpoint_every);
+        cfg
+    }
+}
+
+/// A sweep file: `[defaults]` and a list of `[[run]]`s.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sweep {
+    #[serde(default)]
+    pub defaults: TrainSettings,
+    #[serde(default, rename = "run")]
+    pub runs: Vec<TrainSettings>,
+}
+
+impl Sweep {
+    pub fn load(path: &Path) -> Result<Sweep> {
+        let text = crate::io::read_text(path)?;
+        let sweep: Sweep = toml::from_str(&text).map_err(|e| {
+            let line = e
+                .span()
+                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+                .unwrap_or(0);
+            Error::format(path, line, "toml", e.message().trim().to_string())
+        })?;
+        if sweep.runs.is_empty() {
+            return Err(Error::format(path, 0, "run", "the sweep lists no [[run]]"));
+        }
+        Ok(sweep)
+    }
+
+    /// Entry `index` with the defaults filled in; named `gundamq-VARIANT-sSEED`
+    /// unless it names itself.
+    pub fn entry(&self, index: usize, path: &Path) -> Result<TrainSettings> {
+        let run = self.runs.get(index).ok_or_else(|| {
+            Error::format(
+                path,
+                0,
+                "run",
+                format!(
+                    "no entry {index}: the sweep has {} (0..{})",
+                    self.runs.len(),
+                    self.runs.len()
+                ),
+            )
+        })?;
+        let mut settings = run.or(&self.defaults);
+        if run.name.is_none() {
+            settings.name = Some(format!(
+                "gundamq-{}-s{}",
+                settings.variant().name(),
+                settings.seed.unwrap_or(0)
+            ));
+        }
+        Ok(settings)
+    }
+}
