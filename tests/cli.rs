@@ -306,3 +306,94 @@ fn scen_rejects_unreadable_input() {
         "the problem says 4×4, map `m.map` is 3×4",
     );
 }
+
+/// Closed standard output *and* error (`gundamq train … 2>&1 | head -1`)
+/// silence the progress lines; the run still ends with its model written.
+#[test]
+fn training_survives_closed_stdout_and_stderr() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args([
+            "train",
+            "--steps",
+            "150",
+            "--validate-every",
+            "0",
+            "--checkpoint-every",
+            "50",
+            "--out",
+        ])
+        .arg(dir.path())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    drop(child.stderr.take());
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status:?}");
+    assert!(dir.path().join("gundamq-full.bpk").exists() && dir.path().join("gundamq-full.json").exists());
+    // An error with stderr closed exits 1, not 101.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(["plan", "--map", "/no/such.map"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stderr.take());
+    assert_eq!(child.wait().unwrap().code(), Some(1));
+}
+
+/// SIGINT during training: a checkpoint at the next episode end, exit
+/// 130, and `--resume` continues the run's episodes without a gap.
+#[test]
+fn an_interrupted_training_checkpoints_and_resumes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let args = [
+        "train",
+        "--validate-every",
+        "0",
+        "--checkpoint-every",
+        "100000",
+        "--out",
+        out,
+    ];
+    let child = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(args)
+        .args(["--steps", "100000"])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_secs(4));
+    let kill = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    let o = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted at step") && err.contains("--resume"), "{err}");
+    let state: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("gundamq-full.checkpoint/state.json")).unwrap())
+            .unwrap();
+    let step = state["state"]["step"].as_u64().unwrap();
+    assert!(step > 0 && step < 100_000, "{step}");
+    let episodes = state["state"]["episode"].as_u64().unwrap();
+    // Resume to a few steps further: the log continues from the checkpoint's episodes.
+    let more = (step + 30).to_string();
+    let o = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(args)
+        .args(["--steps", &more, "--resume"])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let log = std::fs::read_to_string(dir.path().join("gundamq-full.episodes.csv")).unwrap();
+    let numbers: Vec<u64> = log
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(numbers, (1..=numbers.len() as u64).collect::<Vec<_>>());
+    assert!(numbers.len() as u64 > episodes);
+}

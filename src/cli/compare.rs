@@ -4,7 +4,7 @@ use anyhow::Context;
 use clap::Args;
 use gundamq::env::Mode;
 use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method};
-use gundamq::experiment::outputs::{table, write_outputs};
+use gundamq::experiment::outputs::{check_file_names, table, write_outputs};
 use gundamq::experiment::shard::{episode_keys, write_shard, EpisodeKey, Manifest, RunArgs, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
 use std::path::PathBuf;
@@ -67,6 +67,10 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     if args.seeds == 0 {
         anyhow::bail!("--seeds must be at least 1");
     }
+    if args.jobs == Some(0) {
+        anyhow::bail!("--jobs must be at least 1 (leave it out to use every core)");
+    }
+    check_file_names(&specs)?;
     let mut cfg = CompareConfig {
         algos: args.algos.clone().unwrap_or_else(Method::all),
         modes: args.modes.clone(),
@@ -107,7 +111,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     out!("{}", table(&rows))?;
-    eprintln!(
+    errln!(
         "{} episodes in {wall:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
         records.len(),
         args.out.display()

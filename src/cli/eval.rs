@@ -151,7 +151,7 @@ fn print_results(
         let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
         outln!("\n{name}\n{}", table(&summarize(&mine, cfg)))?;
     }
-    eprintln!(
+    errln!(
         "{} episodes: success {:.1} %, mean decision {:.3} ms",
         records.len(),
         100.0 * summary["success_rate"].as_f64().unwrap_or(0.0),

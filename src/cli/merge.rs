@@ -27,7 +27,7 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
         let text = serde_json::to_string_pretty(&summary)?;
         gundamq::io::write_file_atomic(&args.out.join("eval.json"), text.as_bytes())?;
     }
-    eprintln!(
+    errln!(
         "{} episodes from {} shards merged into {}",
         records.len(),
         args.shards.len(),

@@ -10,6 +10,15 @@ macro_rules! outln {
     }};
 }
 
+/// `eprintln!` that never panics: with standard error closed (`2>&1 |
+/// head -1`) progress and messages are dropped, and the work goes on.
+macro_rules! errln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 /// `print!` as [`outln!`] does `println!`.
 macro_rules! out {
     ($($arg:tt)*) => {{
@@ -142,7 +151,7 @@ impl Progress {
         if self.bar.is_hidden() {
             let mut last = self.last_line.lock().unwrap_or_else(|e| e.into_inner());
             if last.elapsed().as_secs() >= 30 || done == self.total {
-                eprintln!(
+                errln!(
                     "{done}/{} {} after {:.0} s",
                     self.total,
                     self.unit,

@@ -33,9 +33,9 @@ pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
     };
     let t0 = std::time::Instant::now();
     let report = reproduce(&cfg, &mut |line| {
-        eprintln!("[{:>6.1} s] {line}", t0.elapsed().as_secs_f64())
+        errln!("[{:>6.1} s] {line}", t0.elapsed().as_secs_f64())
     })?;
-    eprintln!(
+    errln!(
         "{} files in {} ({:.0} s); start with {}",
         report.files.len(),
         args.out.display(),

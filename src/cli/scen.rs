@@ -43,6 +43,9 @@ pub fn run(args: ScenArgs) -> anyhow::Result<()> {
     });
     bar.finish_and_clear();
     let summary = ScenSummary::of(&results?);
+    if summary.problems == 0 {
+        errln!("{}: the scenario file lists no problems", args.file.display());
+    }
     if args.json {
         outln!("{}", serde_json::to_string(&summary)?)?;
         return Ok(());

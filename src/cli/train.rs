@@ -4,7 +4,7 @@ use clap::Args;
 use gundamq::agent::network::Variant;
 use gundamq::env::Mode;
 use gundamq::experiment::sweep::{Sweep, TrainSettings};
-use gundamq::experiment::training::{train, RunFiles};
+use gundamq::experiment::training::{train_until, RunFiles};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -126,7 +126,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     if let (Some(file), Some(index)) = (&args.sweep, args.index) {
         let entry = Sweep::load(file)?.entry(index, file)?;
         settings = settings.or(&entry);
-        eprintln!("sweep {} entry {index}: {}", file.display(), settings.name());
+        errln!("sweep {} entry {index}: {}", file.display(), settings.name());
     }
     let cfg = settings.config();
     let name = settings.name();
@@ -150,12 +150,30 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         .join(" ");
     let summary = {
         let mut progress = Progress::new(cfg.total_steps);
-        let summary = train(&cfg, &files, resume, &command, &mut |p| progress.show(p));
+        // SIGINT / SIGTERM: checkpoint at the next episode end and exit; a
+        // second one exits at once.
+        let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = stop.clone();
+        let _ = ctrlc::set_handler(move || {
+            if flag.swap(true, std::sync::atomic::Ordering::SeqCst) {
+                std::process::exit(130);
+            }
+        });
+        let summary = train_until(&cfg, &files, (resume, &stop), &command, &mut |p| progress.show(p));
         progress.bar.finish_and_clear();
         summary?
     };
+    if summary.interrupted {
+        errln!(
+            "interrupted at step {} ({} episodes): checkpoint {} written; continue with the same command and --resume",
+            summary.state.step,
+            summary.state.episode,
+            files.checkpoint.display()
+        );
+        std::process::exit(130);
+    }
     let rate = summary.state.recent_success();
-    eprintln!(
+    errln!(
         "{} steps, {} episodes in {:.0} s; last-100 success {:.0}%; model {} (+ .json), log {}",
         summary.state.step,
         summary.state.episode,
@@ -165,7 +183,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         files.episodes.display()
     );
     if let Some(b) = &summary.card.selected {
-        eprintln!(
+        errln!(
             "the model is the snapshot of step {} (validation: {:.0}% success, paper-SR {:.3} on {})",
             b.step,
             b.success_rate * 100.0,
@@ -214,7 +232,7 @@ impl Progress {
         self.bar.set_position(p.step as u64);
         self.bar.set_message(msg.clone());
         if self.bar.is_hidden() && self.last_line.elapsed().as_secs() >= 30 {
-            eprintln!("step {}/{} {msg}", p.step, p.total);
+            errln!("step {}/{} {msg}", p.step, p.total);
             self.last_line = std::time::Instant::now();
         }
     }

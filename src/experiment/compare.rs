@@ -118,6 +118,7 @@ pub fn run_compare(
     cfg: &CompareConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<EpisodeRecord>> {
+    check_distinct(specs, cfg)?;
     let mut jobs = Vec::new();
     for (si, spec) in specs.iter().enumerate() {
         for &algo in &cfg.algos {
@@ -158,6 +159,32 @@ pub fn run_compare(
             Ok(record)
         })
         .collect()
+}
+
+/// Refuses a run whose rows could not be told apart: a method or mode
+/// given twice, or two scenarios of the same name.
+fn check_distinct(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<()> {
+    let twice = |field: &str, what: String| Err(Error::invalid(field, format!("{what} is given twice")));
+    for (i, m) in cfg.algos.iter().enumerate() {
+        if cfg.algos[..i].contains(m) {
+            return twice("algorithm", format!("`{m}`"));
+        }
+    }
+    for (i, m) in cfg.modes.iter().enumerate() {
+        if cfg.modes[..i].contains(m) {
+            return twice("mode", format!("`{m}`"));
+        }
+    }
+    let names: Vec<String> = specs.iter().map(|s| s.name()).collect();
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            return twice(
+                "scenario",
+                format!("a scenario named `{n}` (rows and pictures are keyed by name; give each its own `name`)"),
+            );
+        }
+    }
+    Ok(())
 }
 
 /// One row per (method, mode) that has episodes, in the order of `cfg`.

@@ -141,6 +141,34 @@ pub fn file_safe(name: &str) -> String {
         .collect()
 }
 
+/// Refuses scenarios whose pictures would overwrite each other (names
+/// that differ only outside ASCII letters and digits).
+pub fn check_file_names(specs: &[ScenarioSpec]) -> Result<()> {
+    let names: Vec<String> = specs.iter().map(|s| s.name()).collect();
+    if let Some(i) = (0..names.len()).find(|&i| names[..i].contains(&names[i])) {
+        return Err(Error::invalid(
+            "scenario",
+            format!(
+                "a scenario named `{}` is given twice (rows and pictures are keyed by name; give each its own `name`)",
+                names[i]
+            ),
+        ));
+    }
+    let files: Vec<String> = names.iter().map(|n| file_safe(n)).collect();
+    match (0..files.len()).find(|&i| files[..i].contains(&files[i])) {
+        Some(i) => Err(Error::invalid(
+            "scenario",
+            format!(
+                "`{}` and another scenario share the picture file `{}.svg`; give them names that differ in ASCII \
+                 letters or digits",
+                specs[i].name(),
+                files[i]
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 /// Writes every output of a comparison run into `out_dir`.
 pub fn write_outputs(
     out_dir: &Path,
@@ -171,6 +199,7 @@ pub fn write_outputs(
            (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
            cell displacements in grid mode) and std (of the length) are over successful episodes. Continuous paths \
            cut corners, so their ratio can be below 1.\n\n## Per scenario\n\n";
+    check_file_names(specs)?;
     for spec in specs {
         let name = spec.name();
         let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();

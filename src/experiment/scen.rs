@@ -235,11 +235,19 @@ pub fn run_scen(path: &Path, config: &ScenConfig, mut progress: impl FnMut(usize
     Ok(results)
 }
 
-/// Finds a map as named, or by its file name alone (scenario files often
-/// carry the benchmark's folder, e.g. `maps/arena.map`).
+/// Finds a map inside `dir` as named, or by its file name alone (scenario
+/// files often carry the benchmark's folder, e.g. `maps/arena.map`). A
+/// name that is absolute or climbs out with `..` is only looked up by its
+/// file name: a scenario file cannot make gundamq read any path.
 fn load_scen_map(dir: &Path, name: &str, scen: &Path, line: usize) -> Result<GridMap> {
-    let direct = dir.join(name);
-    let by_file_name = Path::new(name).file_name().map(|f| dir.join(f));
+    let named = Path::new(name);
+    let inside = named.components().all(|c| matches!(c, std::path::Component::Normal(_)));
+    let direct = dir.join(if inside {
+        named
+    } else {
+        Path::new(named.file_name().unwrap_or_default())
+    });
+    let by_file_name = named.file_name().map(|f| dir.join(f));
     for candidate in std::iter::once(direct.clone()).chain(by_file_name) {
         if candidate.is_file() {
             return load_map(&candidate);

@@ -183,6 +183,8 @@ const EPISODE_HEADER: &str =
 pub struct TrainSummary {
     pub state: TrainState,
     pub card: ModelCard,
+    /// Stopped by a signal at a checkpoint, before `total_steps`.
+    pub interrupted: bool,
 }
 
 /// What one training episode did: a row of the episode log.
@@ -221,6 +223,23 @@ pub fn train(
     cfg: &TrainConfig,
     files: &RunFiles,
     resume: bool,
+    command: &str,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<TrainSummary> {
+    let never = std::sync::atomic::AtomicBool::new(false);
+    train_until(cfg, files, (resume, &never), command, progress)
+}
+
+/// [`train`] that also stops at the first episode end after `stop` is
+/// set (SIGINT, SIGTERM): it writes a checkpoint there and returns the
+/// summary with `interrupted`, so `resume` continues the run. A resumed
+/// run's replay buffer starts empty and its episode draws restart from
+/// the checkpoint's step, so it does not learn the same bits as an
+/// uninterrupted one (the episode log and counters continue exactly).
+pub fn train_until(
+    cfg: &TrainConfig,
+    files: &RunFiles,
+    (resume, stop): (bool, &std::sync::atomic::AtomicBool),
     command: &str,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<TrainSummary> {
@@ -286,6 +305,16 @@ pub fn train(
             run.checkpoint()?;
             next_checkpoint += cfg.checkpoint_every;
             run.rng = rng_at(cfg.seed, run.state.step);
+        }
+        if stop.load(std::sync::atomic::Ordering::Relaxed) && run.state.step < cfg.total_steps {
+            log.flush().map_err(|e| Error::io(&files.episodes, e))?;
+            run.checkpoint()?;
+            let card = cfg.card(&run.state, command);
+            return Ok(TrainSummary {
+                state: run.state,
+                card,
+                interrupted: true,
+            });
         }
     }
     run.finish()
@@ -421,6 +450,7 @@ impl Run<'_> {
             return Ok(TrainSummary {
                 state: self.state,
                 card,
+                interrupted: false,
             });
         }
         let card = self.cfg.card(&self.state, self.command);
@@ -428,6 +458,7 @@ impl Run<'_> {
         Ok(TrainSummary {
             state: self.state,
             card,
+            interrupted: false,
         })
     }
 }

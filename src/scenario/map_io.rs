@@ -35,15 +35,19 @@ pub fn movingai_to_cell(x: usize, y: usize, height: usize) -> Cell {
 /// Reads a MovingAI or ASCII map file.
 pub fn load_map(path: &Path) -> Result<GridMap> {
     let text = crate::io::read_text(path)?;
+    // Editors on Windows write a UTF-8 byte-order mark first.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     if text.trim_start().starts_with("type") {
-        parse_movingai(&text, path)
+        parse_movingai(text, path)
     } else {
-        parse_ascii(&text, path)
+        parse_ascii(text, path)
     }
 }
 
 /// Parses a MovingAI `.map`; `path` only names the source in errors.
 pub fn parse_movingai(text: &str, path: &Path) -> Result<GridMap> {
+    // Editors on Windows write a UTF-8 byte-order mark first.
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     let (width, height) = movingai_header(&mut lines, path)?;
     // Rows are collected as read (top first) rather than allocated from the

@@ -138,16 +138,45 @@ pub fn polygon_area(points: &[[f64; 2]]) -> f64 {
 /// and no two consecutive vertices equal.
 pub fn is_convex_ccw(points: &[[f64; 2]]) -> bool {
     let n = points.len();
-    n >= 3
-        && (0..n).all(|i| {
-            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
-            (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]) > 0.0
-        })
+    if n < 3 {
+        return false;
+    }
+    // Every turn to the left, and the turns adding up to one revolution:
+    // a pentagram turns left at every vertex too, but twice round.
+    let mut total = 0.0;
+    for i in 0..n {
+        let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+        let (u, v) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+        let cross = u[0] * v[1] - u[1] * v[0];
+        if cross <= 0.0 {
+            return false;
+        }
+        total += cross.atan2(u[0] * v[0] + u[1] * v[1]);
+    }
+    total < std::f64::consts::TAU + 1e-6
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_pentagram_is_not_convex() {
+        let star: Vec<[f64; 2]> = (0..5)
+            .map(|k| {
+                let a = std::f64::consts::FRAC_PI_2 + k as f64 * 4.0 * std::f64::consts::PI / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert!(!is_convex_ccw(&star));
+        let pentagon: Vec<[f64; 2]> = (0..5)
+            .map(|k| {
+                let a = k as f64 * 2.0 * std::f64::consts::PI / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert!(is_convex_ccw(&pentagon));
+    }
 
     #[test]
     fn areas_perimeters_and_containment() {

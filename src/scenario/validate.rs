@@ -17,7 +17,32 @@ pub(super) struct Validator<'a> {
     pub path: &'a Path,
 }
 
+/// Physically sane ranges, beyond which a run would take forever, lose
+/// f32 precision in the physics or be silently wrong (`worlds/README.md`
+/// lists them).
+pub mod bounds {
+    /// World side, m.
+    pub const WORLD_SIZE: f64 = 10_000.0;
+    /// Physics step, s.
+    pub const DT: [f64; 2] = [1e-4, 0.1];
+    /// Control period, s.
+    pub const CONTROL_PERIOD: f64 = 1.0;
+    /// Episode time limit, s (10 h).
+    pub const TIME_LIMIT: f64 = 36_000.0;
+    /// Physics steps per episode (time_limit / dt).
+    pub const STEPS: f64 = 5e6;
+    /// |θ| of the start pose, rad.
+    pub const ANGLE: f64 = 1e3;
+}
+
 impl Validator<'_> {
+    fn at_most(&self, field: &str, v: f64, max: f64, why: &str) -> Result<f64> {
+        if v > max {
+            return Err(self.err(field, format!("{v} is more than {max}, {why}")));
+        }
+        Ok(v)
+    }
+
     fn err(&self, field: impl Into<String>, reason: impl Into<String>) -> Error {
         Error::format(self.path, 0, field, reason)
     }
@@ -74,8 +99,16 @@ impl Validator<'_> {
 
     pub fn scenario(&self, f: ScenarioFile) -> Result<Scenario> {
         let size = f.world.size;
-        self.positive("world.size[0]", size[0])?;
-        self.positive("world.size[1]", size[1])?;
+        for (i, side) in size.iter().enumerate() {
+            let field = format!("world.size[{i}]");
+            self.positive(&field, *side)?;
+            self.at_most(
+                &field,
+                *side,
+                bounds::WORLD_SIZE,
+                "the largest world gundamq simulates (m)",
+            )?;
+        }
         let resolution = self.positive("world.resolution", f.world.resolution)?;
         let cells = (size[0] / resolution).ceil() * (size[1] / resolution).ceil();
         if cells > 64e6 {
@@ -137,6 +170,39 @@ impl Validator<'_> {
             control_period: self.positive("timing.control_period", t.control_period.unwrap_or(d.control_period))?,
             time_limit: self.positive("timing.time_limit", t.time_limit.unwrap_or(d.time_limit))?,
         };
+        if timing.dt < bounds::DT[0] {
+            return Err(self.err(
+                "timing.dt",
+                format!(
+                    "{} is less than {} s: the episode would take hours of wall time",
+                    timing.dt,
+                    bounds::DT[0]
+                ),
+            ));
+        }
+        self.at_most("timing.dt", timing.dt, bounds::DT[1], "too coarse a physics step (s)")?;
+        self.at_most(
+            "timing.control_period",
+            timing.control_period,
+            bounds::CONTROL_PERIOD,
+            "the longest control period (s)",
+        )?;
+        self.at_most(
+            "timing.time_limit",
+            timing.time_limit,
+            bounds::TIME_LIMIT,
+            "the longest episode gundamq runs (s)",
+        )?;
+        let steps = timing.time_limit / timing.dt;
+        if steps > bounds::STEPS {
+            return Err(self.err(
+                "timing.time_limit",
+                format!(
+                    "{steps:.0} physics steps (time_limit / dt) is more than {:.0}; shorten the limit or take a coarser dt",
+                    bounds::STEPS
+                ),
+            ));
+        }
         let ratio = timing.control_period / timing.dt;
         if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
             return Err(self.err(
@@ -154,6 +220,12 @@ impl Validator<'_> {
         let [x, y, theta] = r.start;
         self.inside("robot.start", [x, y], size)?;
         self.finite("robot.start", &[theta])?;
+        if theta.abs() > bounds::ANGLE {
+            return Err(self.err(
+                "robot.start",
+                format!("θ = {theta} rad: give the heading within ±{} rad", bounds::ANGLE),
+            ));
+        }
         if statics.iter().any(|s| s.contains([x, y])) {
             return Err(self.err("robot.start", format!("({x}, {y}) is inside a static obstacle")));
         }

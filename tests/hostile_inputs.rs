@@ -1,0 +1,188 @@
+//! Inputs a hostile user brings: absurd numbers, star-shaped "convex"
+//! polygons, detached link cycles, duplicated arguments, scenario files
+//! that name arbitrary paths, byte-order marks. Each gets one clear error
+//! (or is accepted, for the BOM), never a panic, a hang or a silently
+//! wrong result. The inputs are generated here.
+
+mod common;
+
+use gundamq::robot::urdf::{parse_urdf, UrdfOptions};
+use gundamq::scenario::Scenario;
+use std::path::Path;
+use std::process::Command;
+
+fn scenario_err(body: &str) -> String {
+    let text = format!(
+        "[world]\nsize = [10.0, 10.0]\nresolution = 0.25\n[robot]\nurdf = \"{}\"\nstart = [1.0, 1.0, 0.0]\n[goal]\nposition = [8.0, 8.0]\n{body}",
+        common::worlds::robot_path("kobuki.urdf").display()
+    );
+    Scenario::from_toml(&text, Path::new("w.toml")).unwrap_err().to_string()
+}
+
+fn with_world(world: &str, timing: &str, start: &str) -> String {
+    let text = format!(
+        "[world]\n{world}\n[timing]\n{timing}\n[robot]\nurdf = \"r.urdf\"\nstart = {start}\n[goal]\nposition = [8.0, 8.0]\n"
+    );
+    Scenario::from_toml(&text, Path::new("w.toml")).unwrap_err().to_string()
+}
+
+#[test]
+fn absurd_scenario_numbers_are_refused_with_their_field() {
+    let world = "size = [10.0, 10.0]\nresolution = 0.25";
+    let cases = [
+        (
+            with_world("size = [1e7, 10.0]\nresolution = 1e6", "", "[1.0, 1.0, 0.0]"),
+            "world.size[0]",
+        ),
+        (
+            with_world(world, "dt = 1e-7\ncontrol_period = 1e-7", "[1.0, 1.0, 0.0]"),
+            "timing.dt",
+        ),
+        (
+            with_world(world, "time_limit = 1e12", "[1.0, 1.0, 0.0]"),
+            "timing.time_limit",
+        ),
+        (
+            with_world(
+                world,
+                "dt = 0.0001\ncontrol_period = 0.1\ntime_limit = 30000.0",
+                "[1.0, 1.0, 0.0]",
+            ),
+            "physics steps",
+        ),
+        (with_world(world, "", "[1.0, 1.0, 1e100]"), "robot.start"),
+    ];
+    for (e, needle) in cases {
+        assert!(e.contains("w.toml") && e.contains(needle), "{needle}: {e}");
+    }
+}
+
+#[test]
+fn a_pentagram_obstacle_is_not_convex() {
+    let star: Vec<String> = (0..5)
+        .map(|k| {
+            let a = std::f64::consts::FRAC_PI_2 + k as f64 * 4.0 * std::f64::consts::PI / 5.0;
+            format!("[{}, {}]", 5.0 + a.cos(), 5.0 + a.sin())
+        })
+        .collect();
+    let e = scenario_err(&format!(
+        "[[obstacles]]\nkind = \"polygon\"\npoints = [{}]\n",
+        star.join(", ")
+    ));
+    assert!(e.contains("obstacles[0].points") && e.contains("convex"), "{e}");
+}
+
+const INERTIA: &str = r#"<inertia ixx="1e-3" ixy="0" ixz="0" iyy="1e-3" iyz="0" izz="1e-3"/>"#;
+
+fn robot(extra: &str, base_mass: &str, wheel_y: &str) -> String {
+    let wheel = |name: &str, y: &str| {
+        format!(
+            r#"<joint name="{name}" type="continuous"><parent link="base"/><child link="{name}_l"/><origin xyz="0 {y} 0" rpy="-1.5708 0 0"/><axis xyz="0 0 1"/></joint>
+<link name="{name}_l"><collision><geometry><cylinder radius="0.05" length="0.02"/></geometry></collision><inertial><mass value="0.1"/>{INERTIA}</inertial></link>"#
+        )
+    };
+    format!(
+        r#"<robot name="r"><link name="base"><collision><geometry><box size="0.3 0.2 0.1"/></geometry></collision><inertial><mass value="{base_mass}"/>{INERTIA}</inertial></link>
+{}{}{extra}</robot>"#,
+        wheel("left", wheel_y),
+        wheel("right", &format!("-{wheel_y}"))
+    )
+}
+
+fn urdf_err(text: &str) -> String {
+    parse_urdf(text, Path::new("r.urdf"), &UrdfOptions::default())
+        .unwrap_err()
+        .to_string()
+}
+
+#[test]
+fn hostile_urdfs_get_clear_errors_not_panics() {
+    assert!(parse_urdf(&robot("", "2", "0.1"), Path::new("r.urdf"), &UrdfOptions::default()).is_ok());
+    // An origin of 1e300 m: refused before the physics sees it.
+    let far = r#"<joint name="far" type="fixed"><parent link="base"/><child link="far_l"/><origin xyz="1e300 0 0"/></joint>
+<link name="far_l"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision><inertial><mass value="0.1"/>INERTIA</inertial></link>"#;
+    let e = urdf_err(&robot(&far.replace("INERTIA", INERTIA), "2", "0.1"));
+    assert!(e.contains("r.urdf") && e.contains("footprint"), "{e}");
+    let e = urdf_err(&robot("", "-3", "0.1"));
+    assert!(e.contains("link `base`") && e.contains("mass -3"), "{e}");
+    // Two links joined only to each other: a cycle detached from the tree.
+    let cycle = r#"<link name="a"><inertial><mass value="0"/>INERTIA</inertial></link><link name="b"><inertial><mass value="0"/>INERTIA</inertial></link>
+<joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint><joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>"#;
+    let e = urdf_err(&robot(&cycle.replace("INERTIA", INERTIA), "2", "0.1"));
+    assert!(e.contains("not connected to the root"), "{e}");
+    // A top speed of 1e5 m/s from the wheel joints' limits.
+    let fast = robot("", "2", "0.1").replace(
+        r#"<axis xyz="0 0 1"/>"#,
+        r#"<axis xyz="0 0 1"/><limit effort="1" velocity="2e6"/>"#,
+    );
+    let e = urdf_err(&fast);
+    assert!(e.contains("linear.x.max_velocity") && e.contains("WheelJoints"), "{e}");
+    // Deep nesting is an XML error, not a stack overflow.
+    let deep = format!(
+        "<robot name=\"r\">{}{}</robot>",
+        "<a>".repeat(30_000),
+        "</a>".repeat(30_000)
+    );
+    let e = urdf_err(&deep);
+    assert!(e.contains("r.urdf:1: urdf: elements nested more than 200 deep"), "{e}");
+    // Inside `compare`'s worker threads (smaller stacks) too: a scenario naming it.
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("deep.urdf"), &deep).unwrap();
+    let world = dir.path().join("w.toml");
+    std::fs::write(&world, "[world]\nsize = [5.0, 5.0]\nresolution = 0.25\n[robot]\nurdf = \"deep.urdf\"\nstart = [1.0, 1.0, 0.0]\n[goal]\nposition = [4.0, 4.0]\n").unwrap();
+    fails_with(
+        &["compare", world.to_str().unwrap(), "--algos", "astar", "--seeds", "1"],
+        "nested more than 200 deep",
+    );
+}
+
+fn gundamq(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_gundamq")).args(args).output().unwrap()
+}
+
+fn fails_with(args: &[&str], needle: &str) {
+    let o = gundamq(args);
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && e.contains(needle), "{args:?}: {e}");
+    assert!(!e.contains("panicked"), "{e}");
+}
+
+#[test]
+fn duplicated_arguments_are_refused() {
+    fails_with(
+        &["compare", "simple", "--algos", "astar,astar", "--seeds", "1"],
+        "`astar` is given twice",
+    );
+    fails_with(
+        &["compare", "simple", "--modes", "grid,grid", "--algos", "astar"],
+        "`grid` is given twice",
+    );
+    fails_with(
+        &["compare", "simple", "simple", "--algos", "astar"],
+        "named `simple` is given twice",
+    );
+    fails_with(&["compare", "simple", "--jobs", "0"], "--jobs must be at least 1");
+}
+
+#[test]
+fn scenario_files_cannot_point_scen_at_any_path_and_maps_may_have_a_bom() {
+    let dir = tempfile::tempdir().unwrap();
+    let map = "\u{feff}type octile\nheight 2\nwidth 3\nmap\n...\n.@.\n";
+    std::fs::write(dir.path().join("bom.map"), map).unwrap();
+    let m = gundamq::scenario::load_map(&dir.path().join("bom.map")).unwrap();
+    assert_eq!((m.grid.width(), m.grid.height(), m.grid.blocked_count()), (3, 2, 1));
+    // A .scen naming /etc/passwd is looked up as `passwd` inside --map-dir.
+    let scen = dir.path().join("evil.scen");
+    std::fs::write(&scen, "version 1\n0\t/etc/passwd\t3\t2\t0\t0\t2\t0\t2\n").unwrap();
+    fails_with(&["scen", scen.to_str().unwrap()], "not found at");
+    let o = gundamq(&["scen", scen.to_str().unwrap()]);
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("root:"),
+        "the file must not be read"
+    );
+    // An empty scenario file exits 0 and says so.
+    let empty = dir.path().join("empty.scen");
+    std::fs::write(&empty, "version 1\n").unwrap();
+    let o = gundamq(&["scen", empty.to_str().unwrap(), "--json"]);
+    assert!(o.status.success() && String::from_utf8_lossy(&o.stderr).contains("lists no problems"));
+}
