@@ -51,6 +51,10 @@ fn absurd_scenario_numbers_are_refused_with_their_field() {
             "physics steps",
         ),
         (with_world(world, "", "[1.0, 1.0, 1e100]"), "robot.start"),
+        (
+            with_world("size = [30.0, 30.0]\nresolution = 25.0", "", "[1.0, 1.0, 0.0]"),
+            "in one cell",
+        ),
     ];
     for (e, needle) in cases {
         assert!(e.contains("w.toml") && e.contains(needle), "{needle}: {e}");
@@ -162,6 +166,14 @@ fn duplicated_arguments_are_refused() {
         "named `simple` is given twice",
     );
     fails_with(&["compare", "simple", "--jobs", "0"], "--jobs must be at least 1");
+    fails_with(
+        &["compare", "simple", "--algos", "astar", "--seeds", "100000000"],
+        "split it into smaller runs",
+    );
+    fails_with(
+        &["reproduce", "--models", "/no/models", "--quick"],
+        "--models /no/models: no such folder",
+    );
 }
 
 #[test]

@@ -341,3 +341,19 @@ fn the_shipped_model_solves_the_spiral_in_both_modes() {
     let without = successes(&alone, Mode::Grid);
     assert!(without <= 1, "without the loop escape: {without} of 5 seeds");
 }
+
+/// A model whose weights hold NaN (a diverged run) is refused on load,
+/// naming the file, instead of panicking or scoring 0 % silently.
+#[test]
+fn a_model_with_non_finite_weights_is_refused() {
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let card = std::fs::read_to_string(models.join("gundamq-default.json")).unwrap();
+    let mut weights = std::fs::read(models.join("gundamq-default.bpk")).unwrap();
+    // Overwrite the tail (tensor data) with 0xFF bytes: f32 NaNs.
+    let n = weights.len();
+    weights[n - 4096..].fill(0xFF);
+    let err = Policy::from_parts(&card, weights, Path::new("diverged.bpk"))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("diverged.bpk") && err.contains("non-finite"), "{err}");
+}

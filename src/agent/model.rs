@@ -198,10 +198,19 @@ impl Policy {
                 format!("weights do not fit the network its card describes: {e}"),
             )
         })?;
-        Ok(Policy {
+        let policy = Policy {
             fingerprint,
             ..Policy::from_net(card, net)
-        })
+        };
+        // Every weight takes part in a forward pass, and NaN or ∞ times
+        // anything (0 included) is not finite: a probe finds them all.
+        if policy.q_values(&policy.observation()).iter().any(|q| !q.is_finite()) {
+            return Err(Error::model_file(
+                origin,
+                "the weights hold non-finite numbers (a diverged training run?); retrain or pick another snapshot",
+            ));
+        }
+        Ok(policy)
     }
 
     /// A policy over a network in memory (validation during training).

@@ -87,6 +87,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
+    gundamq::experiment::compare::check_run(&specs, &cfg)?;
     let keys: Vec<EpisodeKey> = episode_keys(&specs, &cfg)
         .into_iter()
         .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))

@@ -113,6 +113,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         shard: args.shard,
         ..Default::default()
     };
+    gundamq::experiment::compare::check_run(&specs, &cfg)?;
     let keys: Vec<_> = episode_keys(&specs, &cfg)
         .into_iter()
         .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))

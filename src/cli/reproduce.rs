@@ -24,6 +24,12 @@ pub struct ReproduceArgs {
 }
 
 pub fn run(args: ReproduceArgs) -> anyhow::Result<()> {
+    if !args.models.is_dir() {
+        anyhow::bail!(
+            "--models {}: no such folder (it holds gundamq-default.bpk and ablation/)",
+            args.models.display()
+        );
+    }
     let cfg = ReproduceConfig {
         quick: args.quick,
         out: args.out.clone(),

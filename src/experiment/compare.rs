@@ -118,7 +118,7 @@ pub fn run_compare(
     cfg: &CompareConfig,
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<EpisodeRecord>> {
-    check_distinct(specs, cfg)?;
+    check_run(specs, cfg)?;
     let mut jobs = Vec::new();
     for (si, spec) in specs.iter().enumerate() {
         for &algo in &cfg.algos {
@@ -161,9 +161,21 @@ pub fn run_compare(
         .collect()
 }
 
-/// Refuses a run whose rows could not be told apart: a method or mode
-/// given twice, or two scenarios of the same name.
-fn check_distinct(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<()> {
+/// The most episodes one run (or one shard) lists: their records are held
+/// in memory until the run ends.
+pub const MAX_EPISODES: u64 = 2_000_000;
+
+/// Refuses a run that lists more than [`MAX_EPISODES`] episodes or whose
+/// rows could not be told apart: a method or mode given twice, or two
+/// scenarios of the same name. Cheap: call it before listing episodes.
+pub fn check_run(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<()> {
+    let total = specs.len() as u128 * cfg.algos.len() as u128 * cfg.modes.len() as u128 * cfg.seeds as u128;
+    if total > MAX_EPISODES as u128 {
+        return Err(Error::invalid(
+            "seeds",
+            format!("{total} episodes in one run is more than {MAX_EPISODES}; split it into smaller runs (fewer seeds or scenarios)"),
+        ));
+    }
     let twice = |field: &str, what: String| Err(Error::invalid(field, format!("{what} is given twice")));
     for (i, m) in cfg.algos.iter().enumerate() {
         if cfg.algos[..i].contains(m) {

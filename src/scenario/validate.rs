@@ -111,10 +111,13 @@ impl Validator<'_> {
         }
         let resolution = self.positive("world.resolution", f.world.resolution)?;
         let cells = (size[0] / resolution).ceil() * (size[1] / resolution).ceil();
-        if cells > 64e6 {
+        if cells > 16e6 {
             return Err(self.err(
                 "world.resolution",
-                format!("{cells} cells is too fine a grid (at most 64 million)"),
+                format!(
+                    "{cells} cells is too fine a grid (at most 16 million: each grid layer and its rasterized copies \
+                     are held per episode, times --jobs)"
+                ),
             ));
         }
         let timing = self.timing(f.timing.unwrap_or_default())?;
@@ -138,6 +141,18 @@ impl Validator<'_> {
             position: f.goal.position,
             tolerance: self.positive("goal.tolerance", f.goal.tolerance.unwrap_or(0.2))?,
         };
+        let cell = |p: [f64; 2]| [(p[0] / resolution).floor(), (p[1] / resolution).floor()];
+        let (start, to_goal) = ([robot.start[0], robot.start[1]], goal.position);
+        let apart = (start[0] - to_goal[0]).hypot(start[1] - to_goal[1]);
+        if cell(start) == cell(to_goal) && apart > goal.tolerance {
+            return Err(self.err(
+                "world.resolution",
+                format!(
+                    "{resolution} m cells put the start and the goal, {apart:.2} m apart, in one cell: grid mode \
+                     would count the episode done at once; use cells finer than the distance"
+                ),
+            ));
+        }
 
         let mut moving = Vec::new();
         for (i, m) in f.moving.into_iter().enumerate() {
