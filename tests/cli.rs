@@ -364,7 +364,13 @@ fn an_interrupted_training_checkpoints_and_resumes() {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    std::thread::sleep(std::time::Duration::from_secs(4));
+    // Signal once the first episode is logged: the handler is set by then.
+    let log = dir.path().join("gundamq-full.episodes.csv");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&log).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(t0.elapsed().as_secs() < 120, "no episode logged in 2 minutes");
+        std::thread::sleep(std::time::Duration::from_millis(100));
+    }
     let kill = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
