@@ -26,3 +26,13 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
         Error::io(path, e)
     })
 }
+
+/// A TOML parse error as a [`crate::Error::Format`] naming the file and
+/// the line the parser stopped at.
+pub fn toml_error(path: &Path, text: &str, e: toml::de::Error) -> crate::Error {
+    let line = e
+        .span()
+        .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
+        .unwrap_or(0);
+    crate::Error::format(path, line, "toml", e.message().trim().to_string())
+}

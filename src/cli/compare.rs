@@ -5,7 +5,7 @@ use clap::Args;
 use gundamq::env::Mode;
 use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method};
 use gundamq::experiment::outputs::{check_file_names, table, write_outputs};
-use gundamq::experiment::shard::{episode_keys, write_shard, EpisodeKey, Manifest, RunArgs, Shard};
+use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -87,11 +87,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
-    gundamq::experiment::compare::check_run(&specs, &cfg)?;
-    let keys: Vec<EpisodeKey> = episode_keys(&specs, &cfg)
-        .into_iter()
-        .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))
-        .collect();
+    let keys = run_keys(&specs, &cfg)?;
     let bar = super::Progress::new(keys.len(), "episodes");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
@@ -101,11 +97,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     bar.finish();
     let wall = t0.elapsed().as_secs_f64();
     write_outputs(&args.out, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
-    if let Some(shard) = cfg.shard {
-        let run_args = RunArgs::new("compare", &args.scenarios, &cfg)?;
-        let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
-        write_shard(&args.out, &Manifest::new(run_args, shard, model, keys), &records)?;
-    }
+    write_shard_files(&args.out, ("compare", &args.scenarios), &cfg, keys, &records)?;
     let rows = summarize(&records, &cfg);
     if args.json {
         outln!("{}", serde_json::json!({ "rows": rows }))?;

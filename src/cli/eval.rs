@@ -8,7 +8,7 @@ use gundamq::episode::EpisodeRecord;
 use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method, SeedRange};
 use gundamq::experiment::outputs::{eval_summary, table, write_outputs};
 use gundamq::experiment::reproduce::MAPS;
-use gundamq::experiment::shard::{episode_keys, write_shard, Manifest, RunArgs, Shard};
+use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
 use gundamq::experiment::suite::ScenarioSpec;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -113,22 +113,13 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         shard: args.shard,
         ..Default::default()
     };
-    gundamq::experiment::compare::check_run(&specs, &cfg)?;
-    let keys: Vec<_> = episode_keys(&specs, &cfg)
-        .into_iter()
-        .filter(|k| cfg.shard.is_none_or(|s| s.owns(k.index)))
-        .collect();
+    let keys = run_keys(&specs, &cfg)?;
     let bar = super::Progress::new(keys.len(), "episodes");
     let records = run_compare(&specs, &cfg, &|| bar.inc())?;
     bar.finish();
     if let Some(out) = &args.out {
         write_outputs(out, &specs, &records, &cfg)?;
-        if let Some(shard) = cfg.shard {
-            let scenarios: Vec<String> = specs_args(&args);
-            let run = RunArgs::new("eval", &scenarios, &cfg)?;
-            let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
-            write_shard(out, &Manifest::new(run, shard, model, keys), &records)?;
-        }
+        write_shard_files(out, ("eval", &specs_args(&args)), &cfg, keys, &records)?;
     }
     print_results(args.json, &specs, &records, &cfg)
 }

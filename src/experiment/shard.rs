@@ -162,6 +162,33 @@ pub fn episode_keys(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Vec<EpisodeK
     keys
 }
 
+/// The episodes of a run of `cfg` (its shard's only, when sharded),
+/// after [`check_run`](super::compare::check_run)'s refusals.
+pub fn run_keys(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<Vec<EpisodeKey>> {
+    super::compare::check_run(specs, cfg)?;
+    let mut keys = episode_keys(specs, cfg);
+    if let Some(s) = cfg.shard {
+        keys.retain(|k| s.owns(k.index));
+    }
+    Ok(keys)
+}
+
+/// Writes the shard files of a sharded run of `command` (no-op unsharded):
+/// `scenarios` are the scenario arguments as given, `keys` the shard's
+/// episodes and `records` their records in the same order.
+pub fn write_shard_files(
+    dir: &Path,
+    (command, scenarios): (&str, &[String]),
+    cfg: &CompareConfig,
+    keys: Vec<EpisodeKey>,
+    records: &[EpisodeRecord],
+) -> Result<()> {
+    let Some(shard) = cfg.shard else { return Ok(()) };
+    let args = RunArgs::new(command, scenarios, cfg)?;
+    let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
+    write_shard(dir, &Manifest::new(args, shard, model, keys), records)
+}
+
 /// What a shard folder holds, in `shard.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {

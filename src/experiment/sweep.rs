@@ -134,13 +134,7 @@ pub struct Sweep {
 impl Sweep {
     pub fn load(path: &Path) -> Result<Sweep> {
         let text = crate::io::read_text(path)?;
-        let sweep: Sweep = toml::from_str(&text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
-                .unwrap_or(0);
-            Error::format(path, line, "toml", e.message().trim().to_string())
-        })?;
+        let sweep: Sweep = toml::from_str(&text).map_err(|e| crate::io::toml_error(path, &text, e))?;
         if sweep.runs.is_empty() {
             return Err(Error::format(path, 0, "run", "the sweep lists no [[run]]"));
         }

@@ -9,7 +9,7 @@ use super::script::Script;
 use super::shapes::{PlacedShape, Shape};
 use super::validate::Validator;
 use crate::robot::urdf::UrdfOptions;
-use crate::{Error, Result};
+use crate::Result;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -128,13 +128,7 @@ impl Scenario {
 
     /// Parses scenario text; `path` names the file and anchors relative paths.
     pub fn from_toml(text: &str, path: &Path) -> Result<Scenario> {
-        let file: ScenarioFile = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1)
-                .unwrap_or(0);
-            Error::format(path, line, "toml", e.message().trim().to_string())
-        })?;
+        let file: ScenarioFile = toml::from_str(text).map_err(|e| crate::io::toml_error(path, text, e))?;
         Validator { path }.scenario(file)
     }
 
