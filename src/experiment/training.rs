@@ -247,17 +247,7 @@ pub fn train_until(
     let device = crate::agent::compute_device();
     device.seed(cfg.seed);
     let mut learner = Learner::new(cfg.dqn.clone(), &device)?;
-    let state = if resume {
-        let state = resume_from(cfg, files, &mut learner)?;
-        truncate_episode_log(&files.episodes, state.episode)?;
-        state
-    } else {
-        if let Some(dir) = files.episodes.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
-        }
-        write_file_atomic(&files.episodes, EPISODE_HEADER.as_bytes())?;
-        TrainState::default()
-    };
+    let state = start_state(cfg, files, resume, &mut learner)?;
     let mut log = std::fs::OpenOptions::new()
         .append(true)
         .open(&files.episodes)
@@ -461,6 +451,21 @@ impl Run<'_> {
             interrupted: false,
         })
     }
+}
+
+/// The state the run starts from: the checkpoint's (its log cut to its
+/// episodes) when resuming, else a fresh one with a new log.
+fn start_state(cfg: &TrainConfig, files: &RunFiles, resume: bool, learner: &mut Learner) -> Result<TrainState> {
+    if resume {
+        let state = resume_from(cfg, files, learner)?;
+        truncate_episode_log(&files.episodes, state.episode)?;
+        return Ok(state);
+    }
+    if let Some(dir) = files.episodes.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
+    }
+    write_file_atomic(&files.episodes, EPISODE_HEADER.as_bytes())?;
+    Ok(TrainState::default())
 }
 
 /// Restores `learner` from the run's checkpoint; returns the run's state.

@@ -3,6 +3,7 @@
 //! the limits a controller file states ([`controller_params`]), and the
 //! shipped robots ([`shipped`]).
 
+pub mod bounds;
 pub mod controller_params;
 mod diff_drive;
 mod footprint;

@@ -29,6 +29,7 @@
 //! when read from a file, and rejected naming the construct when given as
 //! text.
 
+use super::bounds::{check_magnitudes, check_xml_bounds, ErrFn, MAX_SIZE};
 use super::controller_params::ControllerParams;
 use super::footprint::{convex_hull, project_geometry};
 use super::limits::{LimitOverrides, LIMIT_NAMES};
@@ -124,70 +125,6 @@ fn reject_xacro(text: &str, path: &Path) -> Result<()> {
     }
 }
 
-/// The deepest element nesting and the largest file gundamq reads: the
-/// URDF reader recurses per level, so a hostile 30 000-deep file would
-/// overflow the stack (robot descriptions nest a few levels).
-pub const MAX_XML_DEPTH: usize = 200;
-pub const MAX_URDF_BYTES: usize = 32 << 20;
-
-/// Refuses XML nested deeper than [`MAX_XML_DEPTH`] or larger than
-/// [`MAX_URDF_BYTES`], before any parser sees it (comments, CDATA,
-/// processing instructions and quoted attribute values are skipped).
-pub fn check_xml_bounds(text: &str, path: &Path) -> Result<()> {
-    if text.len() > MAX_URDF_BYTES {
-        return Err(Error::format(
-            path,
-            0,
-            "urdf",
-            format!(
-                "{} bytes is larger than the {MAX_URDF_BYTES} a robot description may be",
-                text.len()
-            ),
-        ));
-    }
-    let b = text.as_bytes();
-    let (mut i, mut depth, mut line) = (0, 0usize, 1);
-    while i < b.len() {
-        match b[i] {
-            b'\n' => line += 1,
-            b'<' if b[i..].starts_with(b"<!--") => i += text[i..].find("-->").unwrap_or(b.len() - i),
-            b'<' if b[i..].starts_with(b"<![CDATA[") => i += text[i..].find("]]>").unwrap_or(b.len() - i),
-            b'<' if matches!(b.get(i + 1), Some(b'?') | Some(b'!')) => i += text[i..].find('>').unwrap_or(b.len() - i),
-            b'<' if b.get(i + 1) == Some(&b'/') => depth = depth.saturating_sub(1),
-            b'<' => {
-                // An opening tag: skip to its end, quotes respected.
-                let mut quote = None;
-                let mut j = i + 1;
-                while j < b.len() {
-                    match (quote, b[j]) {
-                        (None, b'"' | b'\'') => quote = Some(b[j]),
-                        (Some(q), c) if c == q => quote = None,
-                        (None, b'>') => break,
-                        _ => {}
-                    }
-                    j += 1;
-                }
-                if b[j.saturating_sub(1)] != b'/' {
-                    depth += 1;
-                    if depth > MAX_XML_DEPTH {
-                        return Err(Error::format(
-                            path,
-                            line,
-                            "urdf",
-                            format!("elements nested more than {MAX_XML_DEPTH} deep; this is not a robot description"),
-                        ));
-                    }
-                }
-                line += text[i..j.min(b.len())].matches('\n').count();
-                i = j;
-            }
-            _ => {}
-        }
-        i += 1;
-    }
-    Ok(())
-}
-
 /// Parses URDF text; `path` names the source in errors.
 pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffDrive> {
     check_xml_bounds(text, path)?;
@@ -204,34 +141,7 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
         footprint: Source::Urdf,
         ..Default::default()
     };
-    let (mut radius, mut separation) = (wheels.radius, wheels.separation);
-    if let Some(c) = &controller {
-        let stated = |urdf: f64, stated: Option<f64>, multiplier: f64, what: &str, notes: &mut Vec<String>| {
-            let value = stated.unwrap_or(urdf) * multiplier;
-            if (value - urdf).abs() > 1e-6 {
-                notes.push(format!(
-                    "{what}: the controller file's {value:.4} m is used; the URDF's geometry gives {urdf:.4} m"
-                ));
-            }
-            value
-        };
-        if c.wheel_radius.is_some() || c.wheel_radius_multiplier != 1.0 {
-            radius = stated(
-                radius,
-                c.wheel_radius,
-                c.wheel_radius_multiplier,
-                "wheel radius",
-                &mut notes,
-            );
-            sources.wheel_radius = Source::Controller;
-        }
-        if c.wheel_separation.is_some() || c.wheel_separation_multiplier != 1.0 {
-            let (b, m) = (c.wheel_separation, c.wheel_separation_multiplier);
-            separation = stated(separation, b, m, "wheel separation", &mut notes);
-            sources.wheel_separation = Source::Controller;
-        }
-        notes.extend(c.notes.iter().map(|n| format!("controller file: {n}")));
-    }
+    let (radius, separation) = kinematics(&wheels, controller.as_ref(), &mut sources, &mut notes);
     let footprint = match options.footprint_radius {
         Some(r) => {
             sources.footprint = Source::Scenario;
@@ -251,23 +161,7 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
             format!("reaches {footprint_radius} m from the axle: check the collision origins and sizes (at most {MAX_SIZE} m)"),
         ));
     }
-    if let Some(l) = robot
-        .links
-        .iter()
-        .find(|l| !(l.inertial.mass.value.is_finite() && l.inertial.mass.value >= 0.0))
-    {
-        return Err(err(
-            &format!("link `{}`", l.name),
-            format!("mass {} must be a finite number ≥ 0", l.inertial.mass.value),
-        ));
-    }
-    let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
-    if !(mass.is_finite() && mass > 0.0) {
-        return Err(err(
-            "mass",
-            format!("the links' <inertial> masses sum to {mass}; give the links masses"),
-        ));
-    }
+    let mass = total_mass(&robot, &err)?;
     let all_wheels: Vec<&urdf_rs::Joint> = wheels.left.iter().chain(&wheels.right).copied().collect();
     let (limits, [v, w, a, al]) = LimitOverrides::layered(&[
         (Source::Scenario, options.limits),
@@ -297,57 +191,66 @@ pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<Diff
     })
 }
 
-/// The largest base speed (m/s), turn rate (rad/s), acceleration (m/s²,
-/// rad/s²) and size (m) gundamq simulates: beyond them grid ticks vanish
-/// and the physics loses f32 precision.
-pub const MAX_SPEED: f64 = 50.0;
-pub const MAX_TURN_RATE: f64 = 100.0;
-pub const MAX_ACCELERATION: f64 = 1_000.0;
-pub const MAX_SIZE: f64 = 100.0;
-
-/// Refuses limits and kinematics past the sane bounds, naming the source.
-fn check_magnitudes(l: &super::Limits, s: &Sources, radius: f64, separation: f64, err: ErrFn) -> Result<()> {
-    let checks = [
-        (
-            "linear.x.max_velocity",
-            l.max_linear_speed,
-            MAX_SPEED,
-            s.max_linear_speed,
-        ),
-        (
-            "angular.z.max_velocity",
-            l.max_angular_speed,
-            MAX_TURN_RATE,
-            s.max_angular_speed,
-        ),
-        (
-            "linear.x.max_acceleration",
-            l.max_linear_acceleration,
-            MAX_ACCELERATION,
-            s.max_linear_acceleration,
-        ),
-        (
-            "angular.z.max_acceleration",
-            l.max_angular_acceleration,
-            MAX_ACCELERATION,
-            s.max_angular_acceleration,
-        ),
-        ("wheel radius", radius, MAX_SIZE, s.wheel_radius),
-        ("wheel separation", separation, MAX_SIZE, s.wheel_separation),
-    ];
-    for (name, v, max, source) in checks {
-        if !(v.is_finite() && v > 0.0 && v <= max) {
-            return Err(err(
-                name,
-                format!("{v} (from the {source:?} source) is outside (0, {max}], the range gundamq simulates"),
+/// Wheel radius and separation: the URDF geometry's, or the controller
+/// file's where it states them (times its multipliers), with a note when
+/// they differ.
+fn kinematics(
+    wheels: &Wheels,
+    controller: Option<&ControllerParams>,
+    sources: &mut Sources,
+    notes: &mut Vec<String>,
+) -> (f64, f64) {
+    let (mut radius, mut separation) = (wheels.radius, wheels.separation);
+    let Some(c) = controller else {
+        return (radius, separation);
+    };
+    let mut stated = |urdf: f64, stated: Option<f64>, multiplier: f64, what: &str| {
+        let value = stated.unwrap_or(urdf) * multiplier;
+        if (value - urdf).abs() > 1e-6 {
+            notes.push(format!(
+                "{what}: the controller file's {value:.4} m is used; the URDF's geometry gives {urdf:.4} m"
             ));
         }
+        value
+    };
+    if c.wheel_radius.is_some() || c.wheel_radius_multiplier != 1.0 {
+        radius = stated(radius, c.wheel_radius, c.wheel_radius_multiplier, "wheel radius");
+        sources.wheel_radius = Source::Controller;
     }
-    Ok(())
+    if c.wheel_separation.is_some() || c.wheel_separation_multiplier != 1.0 {
+        separation = stated(
+            separation,
+            c.wheel_separation,
+            c.wheel_separation_multiplier,
+            "wheel separation",
+        );
+        sources.wheel_separation = Source::Controller;
+    }
+    notes.extend(c.notes.iter().map(|n| format!("controller file: {n}")));
+    (radius, separation)
 }
 
-/// How parsing names a field and a reason in its error.
-type ErrFn<'e> = &'e dyn Fn(&str, String) -> Error;
+/// The links' total mass; every link's must be finite and ≥ 0, the sum > 0.
+fn total_mass(robot: &urdf_rs::Robot, err: ErrFn) -> Result<f64> {
+    if let Some(l) = robot
+        .links
+        .iter()
+        .find(|l| !(l.inertial.mass.value.is_finite() && l.inertial.mass.value >= 0.0))
+    {
+        return Err(err(
+            &format!("link `{}`", l.name),
+            format!("mass {} must be a finite number ≥ 0", l.inertial.mass.value),
+        ));
+    }
+    let mass: f64 = robot.links.iter().map(|l| l.inertial.mass.value).sum();
+    if !(mass.is_finite() && mass > 0.0) {
+        return Err(err(
+            "mass",
+            format!("the links' <inertial> masses sum to {mass}; give the links masses"),
+        ));
+    }
+    Ok(mass)
+}
 
 /// The link tree: every link by name, its pose in the root link's frame,
 /// and the links rigidly fixed to the root (the body).
