@@ -129,6 +129,9 @@ fn hostile_urdfs_get_clear_errors_not_panics() {
     );
     let e = urdf_err(&deep);
     assert!(e.contains("r.urdf:1: urdf: elements nested more than 200 deep"), "{e}");
+    // The line counts the lines of comments skipped before it.
+    let e = urdf_err(&format!("<!-- a\nb\nc -->\n{deep}"));
+    assert!(e.contains("r.urdf:4: urdf: elements nested"), "{e}");
     // Inside `compare`'s worker threads (smaller stacks) too: a scenario naming it.
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("deep.urdf"), &deep).unwrap();

@@ -70,7 +70,6 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     if args.jobs == Some(0) {
         anyhow::bail!("--jobs must be at least 1 (leave it out to use every core)");
     }
-    check_file_names(&specs)?;
     let mut cfg = CompareConfig {
         algos: args.algos.clone().unwrap_or_else(Method::all),
         modes: args.modes.clone(),
@@ -88,6 +87,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
     let keys = run_keys(&specs, &cfg)?;
+    check_file_names(&specs)?;
     let bar = super::Progress::new(keys.len(), "episodes");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))

@@ -131,7 +131,7 @@ impl Progress {
         } else {
             indicatif::ProgressBar::hidden()
         };
-        let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} (eta {{eta}})");
+        let template = format!("{{bar:40}} {{pos}}/{{len}} {unit} {{elapsed}} (eta {{eta}}) {{msg}}");
         bar.set_style(indicatif::ProgressStyle::with_template(&template).expect("valid template"));
         let now = std::time::Instant::now();
         Progress {
@@ -148,17 +148,32 @@ impl Progress {
     pub fn inc(&self) {
         self.bar.inc(1);
         let done = self.done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
-        if self.bar.is_hidden() {
-            let mut last = self.last_line.lock().unwrap_or_else(|e| e.into_inner());
-            if last.elapsed().as_secs() >= 30 || done == self.total {
-                errln!(
-                    "{done}/{} {} after {:.0} s",
-                    self.total,
-                    self.unit,
-                    self.started.elapsed().as_secs_f64()
-                );
-                *last = std::time::Instant::now();
-            }
+        self.line(done, "");
+    }
+
+    /// `done` so far, with a message (training's figures).
+    pub fn set(&self, done: usize, message: &str) {
+        self.bar.set_position(done as u64);
+        self.bar.set_message(message.to_string());
+        self.done.store(done, std::sync::atomic::Ordering::Relaxed);
+        self.line(done, message);
+    }
+
+    /// Without a terminal: a line every 30 s, and one at the end.
+    fn line(&self, done: usize, message: &str) {
+        if !self.bar.is_hidden() {
+            return;
+        }
+        let mut last = self.last_line.lock().unwrap_or_else(|e| e.into_inner());
+        if last.elapsed().as_secs() >= 30 || done == self.total {
+            let sep = if message.is_empty() { "" } else { " · " };
+            errln!(
+                "{done}/{} {} after {:.0} s{sep}{message}",
+                self.total,
+                self.unit,
+                self.started.elapsed().as_secs_f64()
+            );
+            *last = std::time::Instant::now();
         }
     }
 

@@ -5,8 +5,6 @@ use gundamq::agent::network::Variant;
 use gundamq::env::Mode;
 use gundamq::experiment::sweep::{Sweep, TrainSettings};
 use gundamq::experiment::training::{train_until, RunFiles};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -149,7 +147,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
         .collect::<Vec<_>>()
         .join(" ");
     let summary = {
-        let mut progress = Progress::new(cfg.total_steps);
+        let progress = super::Progress::new(cfg.total_steps, "steps");
         // SIGINT / SIGTERM: checkpoint at the next episode end and exit; a
         // second one exits at once.
         let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
@@ -159,8 +157,10 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
                 std::process::exit(130);
             }
         });
-        let summary = train_until(&cfg, &files, (resume, &stop), &command, &mut |p| progress.show(p));
-        progress.bar.finish_and_clear();
+        let summary = train_until(&cfg, &files, (resume, &stop), &command, &mut |p| {
+            progress.set(p.step, &message(p))
+        });
+        progress.finish();
         summary?
     };
     if summary.interrupted {
@@ -194,46 +194,17 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The progress bar on a terminal, else a line every 30 s on stderr.
-struct Progress {
-    bar: ProgressBar,
-    last_line: std::time::Instant,
-}
-
-impl Progress {
-    fn new(steps: usize) -> Self {
-        let bar = if std::io::stderr().is_terminal() {
-            ProgressBar::new(steps as u64)
-        } else {
-            ProgressBar::hidden()
-        };
-        bar.set_style(
-            ProgressStyle::with_template("{bar:30} {pos}/{len} steps {elapsed} (eta {eta}) {msg}")
-                .expect("valid template"),
-        );
-        Progress {
-            bar,
-            last_line: std::time::Instant::now(),
-        }
-    }
-
-    fn show(&mut self, p: &gundamq::experiment::training::Progress) {
-        let best = p
-            .best_validation
-            .map_or(String::new(), |v| format!(" · best validation {:.0}%", v * 100.0));
-        let msg = format!(
-            "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s{best}",
-            p.episode,
-            p.success_rate * 100.0,
-            p.epsilon,
-            p.loss,
-            p.steps_per_s
-        );
-        self.bar.set_position(p.step as u64);
-        self.bar.set_message(msg.clone());
-        if self.bar.is_hidden() && self.last_line.elapsed().as_secs() >= 30 {
-            errln!("step {}/{} {msg}", p.step, p.total);
-            self.last_line = std::time::Instant::now();
-        }
-    }
+/// Training's figures as the progress message.
+fn message(p: &gundamq::experiment::training::Progress) -> String {
+    let best = p
+        .best_validation
+        .map_or(String::new(), |v| format!(" · best validation {:.0}%", v * 100.0));
+    format!(
+        "ep {} · success {:.0}% · ε {:.2} · loss {:.4} · {:.0} steps/s{best}",
+        p.episode,
+        p.success_rate * 100.0,
+        p.epsilon,
+        p.loss,
+        p.steps_per_s
+    )
 }

@@ -119,23 +119,12 @@ pub fn run_compare(
     progress: &(dyn Fn() + Sync),
 ) -> Result<Vec<EpisodeRecord>> {
     check_run(specs, cfg)?;
-    let mut jobs = Vec::new();
-    for (si, spec) in specs.iter().enumerate() {
-        for &algo in &cfg.algos {
-            for &mode in &cfg.modes {
-                for seed in cfg.first_seed..cfg.first_seed + cfg.seeds {
-                    jobs.push((si, spec, algo, mode, seed));
-                }
-            }
-        }
-    }
-    if let Some(shard) = cfg.shard {
-        let mut i = 0;
-        jobs.retain(|_| {
-            i += 1;
-            shard.owns(i - 1)
-        });
-    }
+    let jobs: Vec<(usize, Method, Mode, u64)> = episode_list(specs, cfg)
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| cfg.shard.is_none_or(|s| s.owns(*i)))
+        .map(|(_, job)| job)
+        .collect();
     // The robot does not depend on the seed: read each scenario's once.
     let robots = specs
         .iter()
@@ -145,7 +134,8 @@ pub fn run_compare(
         return Err(Error::invalid("policy", "the gundamq method needs a policy to run"));
     }
     jobs.par_iter()
-        .map(|&(si, spec, method, mode, seed)| {
+        .map(|&(si, method, mode, seed)| {
+            let spec = &specs[si];
             let scenario = spec.scenario(seed)?;
             let mut record = match method {
                 Method::Planner(algo) => run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?,
@@ -165,6 +155,28 @@ pub fn run_compare(
 /// in memory until the run ends.
 pub const MAX_EPISODES: u64 = 2_000_000;
 
+/// Every episode of a run as (scenario index, method, mode, seed), in
+/// the canonical order: scenarios, then methods, modes and seeds as given.
+/// Shards ([`super::shard`]) slice this list by index.
+pub fn episode_list(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Vec<(usize, Method, Mode, u64)> {
+    let mut list = Vec::new();
+    for si in 0..specs.len() {
+        for &method in &cfg.algos {
+            for &mode in &cfg.modes {
+                for seed in cfg.first_seed..cfg.first_seed + cfg.seeds {
+                    list.push((si, method, mode, seed));
+                }
+            }
+        }
+    }
+    list
+}
+
+/// The first element that stands earlier in `v` too.
+pub fn first_repeat<T: PartialEq>(v: &[T]) -> Option<&T> {
+    v.iter().enumerate().find(|(i, x)| v[..*i].contains(x)).map(|(_, x)| x)
+}
+
 /// Refuses a run that lists more than [`MAX_EPISODES`] episodes or whose
 /// rows could not be told apart: a method or mode given twice, or two
 /// scenarios of the same name. Cheap: call it before listing episodes.
@@ -176,25 +188,20 @@ pub fn check_run(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<()> {
             format!("{total} episodes in one run is more than {MAX_EPISODES}; split it into smaller runs (fewer seeds or scenarios)"),
         ));
     }
-    let twice = |field: &str, what: String| Err(Error::invalid(field, format!("{what} is given twice")));
-    for (i, m) in cfg.algos.iter().enumerate() {
-        if cfg.algos[..i].contains(m) {
-            return twice("algorithm", format!("`{m}`"));
-        }
+    if let Some(m) = first_repeat(&cfg.algos) {
+        return Err(Error::invalid("algorithm", format!("`{m}` is given twice")));
     }
-    for (i, m) in cfg.modes.iter().enumerate() {
-        if cfg.modes[..i].contains(m) {
-            return twice("mode", format!("`{m}`"));
-        }
+    if let Some(m) = first_repeat(&cfg.modes) {
+        return Err(Error::invalid("mode", format!("`{m}` is given twice")));
     }
     let names: Vec<String> = specs.iter().map(|s| s.name()).collect();
-    for (i, n) in names.iter().enumerate() {
-        if names[..i].contains(n) {
-            return twice(
-                "scenario",
-                format!("a scenario named `{n}` (rows and pictures are keyed by name; give each its own `name`)"),
-            );
-        }
+    if let Some(n) = first_repeat(&names) {
+        return Err(Error::invalid(
+            "scenario",
+            format!(
+                "a scenario named `{n}` is given twice (rows and pictures are keyed by name; give each its own `name`)"
+            ),
+        ));
     }
     Ok(())
 }

@@ -5,7 +5,7 @@
 //! too) and one SVG per scenario with every method's seed-0 trajectory.
 //! A sharded run merged ([`super::shard`]) writes the same files.
 
-use super::compare::{summarize, CompareConfig, SummaryRow};
+use super::compare::{first_repeat, summarize, CompareConfig, SummaryRow};
 use super::pictures::scenario_svg;
 use super::suite::ScenarioSpec;
 use crate::episode::EpisodeRecord;
@@ -142,29 +142,21 @@ pub fn file_safe(name: &str) -> String {
 }
 
 /// Refuses scenarios whose pictures would overwrite each other (names
-/// that differ only outside ASCII letters and digits).
+/// that differ only outside ASCII letters and digits; equal names are
+/// [`check_run`](super::compare::check_run)'s to refuse).
 pub fn check_file_names(specs: &[ScenarioSpec]) -> Result<()> {
-    let names: Vec<String> = specs.iter().map(|s| s.name()).collect();
-    if let Some(i) = (0..names.len()).find(|&i| names[..i].contains(&names[i])) {
-        return Err(Error::invalid(
-            "scenario",
-            format!(
-                "a scenario named `{}` is given twice (rows and pictures are keyed by name; give each its own `name`)",
-                names[i]
-            ),
-        ));
-    }
-    let files: Vec<String> = names.iter().map(|n| file_safe(n)).collect();
-    match (0..files.len()).find(|&i| files[..i].contains(&files[i])) {
-        Some(i) => Err(Error::invalid(
-            "scenario",
-            format!(
-                "`{}` and another scenario share the picture file `{}.svg`; give them names that differ in ASCII \
-                 letters or digits",
-                specs[i].name(),
-                files[i]
-            ),
-        )),
+    let files: Vec<String> = specs.iter().map(|s| file_safe(&s.name())).collect();
+    match first_repeat(&files) {
+        Some(f) => {
+            let names: Vec<String> = specs.iter().map(|s| s.name()).filter(|n| file_safe(n) == *f).collect();
+            Err(Error::invalid(
+                "scenario",
+                format!(
+                    "`{}` share the picture file `{f}.svg`; give them names that differ in ASCII letters or digits",
+                    names.join("` and `")
+                ),
+            ))
+        }
         None => Ok(()),
     }
 }

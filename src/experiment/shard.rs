@@ -142,24 +142,18 @@ pub struct EpisodeKey {
 
 /// Every episode of a run, in canonical order.
 pub fn episode_keys(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Vec<EpisodeKey> {
-    let mut keys = Vec::new();
-    for spec in specs {
-        let scenario = spec.name();
-        for &method in &cfg.algos {
-            for &mode in &cfg.modes {
-                for seed in cfg.first_seed..cfg.first_seed + cfg.seeds {
-                    keys.push(EpisodeKey {
-                        index: keys.len(),
-                        scenario: scenario.clone(),
-                        method,
-                        mode,
-                        seed,
-                    });
-                }
-            }
-        }
-    }
-    keys
+    let names: Vec<String> = specs.iter().map(|s| s.name()).collect();
+    super::compare::episode_list(specs, cfg)
+        .into_iter()
+        .enumerate()
+        .map(|(index, (si, method, mode, seed))| EpisodeKey {
+            index,
+            scenario: names[si].clone(),
+            method,
+            mode,
+            seed,
+        })
+        .collect()
 }
 
 /// The episodes of a run of `cfg` (its shard's only, when sharded),

@@ -48,18 +48,7 @@ impl ScenarioSpec {
     /// static 20 m random map per seed, GundamQ's held-out test maps).
     pub fn parse(arg: &str) -> Result<Self> {
         if let Some(d) = arg.strip_prefix("random:") {
-            let density: f64 = d.parse().map_err(|_| {
-                Error::invalid(
-                    "scenario",
-                    format!("`{arg}`: DENSITY must be a number, e.g. random:0.15"),
-                )
-            })?;
-            if !(0.0..0.5).contains(&density) {
-                return Err(Error::invalid(
-                    "scenario",
-                    format!("`{arg}`: density must be in [0, 0.5)"),
-                ));
-            }
+            let density = density_of(arg, d, "random")?;
             return Ok(ScenarioSpec::RandomMap { density, size: 20 });
         }
         if let Some(d) = arg.strip_prefix("dynamic:") {
@@ -72,18 +61,7 @@ impl ScenarioSpec {
                     )),
                 };
             }
-            let density: f64 = d.parse().map_err(|_| {
-                Error::invalid(
-                    "scenario",
-                    format!("`{arg}`: DENSITY must be a number, e.g. dynamic:0.15"),
-                )
-            })?;
-            if !(0.0..0.5).contains(&density) {
-                return Err(Error::invalid(
-                    "scenario",
-                    format!("`{arg}`: density must be in [0, 0.5)"),
-                ));
-            }
+            let density = density_of(arg, d, "dynamic")?;
             return Ok(ScenarioSpec::Dynamic { density });
         }
         let path = Path::new(arg);
@@ -129,6 +107,23 @@ impl ScenarioSpec {
             }
         }
     }
+}
+
+/// The obstacle density `d` of the argument `arg` (`PREFIX:DENSITY`), in [0, 0.5).
+fn density_of(arg: &str, d: &str, prefix: &str) -> Result<f64> {
+    let density: f64 = d.parse().map_err(|_| {
+        Error::invalid(
+            "scenario",
+            format!("`{arg}`: DENSITY must be a number, e.g. {prefix}:0.15"),
+        )
+    })?;
+    if !(0.0..0.5).contains(&density) {
+        return Err(Error::invalid(
+            "scenario",
+            format!("`{arg}`: density must be in [0, 0.5)"),
+        ));
+    }
+    Ok(density)
 }
 
 /// The default suite: every shipped world.

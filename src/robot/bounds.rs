@@ -31,10 +31,9 @@ pub fn check_xml_bounds(text: &str, path: &Path) -> Result<()> {
         ));
     }
     let b = text.as_bytes();
-    let (mut i, mut depth, mut line) = (0, 0usize, 1);
+    let (mut i, mut depth) = (0, 0usize);
     while i < b.len() {
         match b[i] {
-            b'\n' => line += 1,
             b'<' if b[i..].starts_with(b"<!--") => i += text[i..].find("-->").unwrap_or(b.len() - i),
             b'<' if b[i..].starts_with(b"<![CDATA[") => i += text[i..].find("]]>").unwrap_or(b.len() - i),
             b'<' if matches!(b.get(i + 1), Some(b'?') | Some(b'!')) => i += text[i..].find('>').unwrap_or(b.len() - i),
@@ -55,15 +54,15 @@ pub fn check_xml_bounds(text: &str, path: &Path) -> Result<()> {
                 if b[j.saturating_sub(1)] != b'/' {
                     depth += 1;
                     if depth > MAX_XML_DEPTH {
+                        // The line is counted only for the error.
                         return Err(Error::format(
                             path,
-                            line,
+                            text[..i].matches('\n').count() + 1,
                             "urdf",
                             format!("elements nested more than {MAX_XML_DEPTH} deep; this is not a robot description"),
                         ));
                     }
                 }
-                line += text[i..j.min(b.len())].matches('\n').count();
                 i = j;
             }
             _ => {}

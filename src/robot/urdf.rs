@@ -69,9 +69,10 @@ impl DiffDrive {
     pub fn from_urdf_with(path: &Path, options: &UrdfOptions) -> Result<DiffDrive> {
         let text = crate::io::read_text(path)?;
         check_xml_bounds(&text, path)?;
-        let leftover = xacro::leftover(&text).ok().flatten();
+        let leftover = xacro::leftover(&text).map_err(|e| xacro::xml_error(path, e))?;
         let expanded = match (&leftover, xacro::is_xacro_name(path)) {
-            (None, false) => return parse_urdf(&text, path, options),
+            // Bounds and xacro checked already: parse.
+            (None, false) => return parse_checked(&text, path, options),
             (_, true) => xacro::expand(path, &options.xacro)?,
             // A .urdf that still holds xacro: say what made it xacro.
             (Some(l), false) => xacro::expand(path, &options.xacro).map_err(|e| {
@@ -107,28 +108,15 @@ impl DiffDrive {
     }
 }
 
-/// Refuses text that still holds xacro, naming the line and the construct.
-fn reject_xacro(text: &str, path: &Path) -> Result<()> {
-    match xacro::leftover(text) {
-        Ok(Some(l)) => Err(Error::format(
-            path,
-            l.line,
-            "xacro",
-            format!(
-                "`{}` in {} is unexpanded xacro; load the file itself (gundamq expands xacro with xacrodoc: \
-                 `pip install xacrodoc`) or expand it: `xacrodoc FILE -o robot.urdf`",
-                l.construct, l.place
-            ),
-        )),
-        Ok(None) => Ok(()),
-        Err(e) => Err(Error::format(path, e.pos().row as usize, "urdf", e.to_string())),
-    }
-}
-
 /// Parses URDF text; `path` names the source in errors.
 pub fn parse_urdf(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffDrive> {
     check_xml_bounds(text, path)?;
-    reject_xacro(text, path)?;
+    xacro::reject(text, path)?;
+    parse_checked(text, path, options)
+}
+
+/// [`parse_urdf`] of text whose bounds and xacro were checked.
+fn parse_checked(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffDrive> {
     let robot = urdf_rs::read_from_string(text).map_err(|e| Error::format(path, 0, "urdf", e.to_string()))?;
     let err = |field: &str, reason: String| Error::format(path, 0, field, reason);
     let tree = LinkTree::of(&robot, &err)?;

@@ -105,6 +105,29 @@ pub fn leftover(text: &str) -> std::result::Result<Option<Leftover>, roxmltree::
     Ok(None)
 }
 
+/// Refuses text that still holds xacro, naming the line and the construct.
+pub fn reject(text: &str, path: &Path) -> Result<()> {
+    match leftover(text) {
+        Ok(Some(l)) => Err(Error::format(
+            path,
+            l.line,
+            "xacro",
+            format!(
+                "`{}` in {} is unexpanded xacro; load the file itself (gundamq expands xacro with xacrodoc: \
+                 `pip install xacrodoc`) or expand it: `xacrodoc FILE -o robot.urdf`",
+                l.construct, l.place
+            ),
+        )),
+        Ok(None) => Ok(()),
+        Err(e) => Err(xml_error(path, e)),
+    }
+}
+
+/// Malformed XML, with its line.
+pub fn xml_error(path: &Path, e: roxmltree::Error) -> Error {
+    Error::format(path, e.pos().row as usize, "urdf", e.to_string())
+}
+
 /// Whether `path` names a xacro file (`….xacro`).
 pub fn is_xacro_name(path: &Path) -> bool {
     path.extension().is_some_and(|e| e == "xacro")
