@@ -76,7 +76,7 @@ fn network(c: &mut Criterion) {
     // Without a loop escape: the network's share (the escape's is below).
     let mut memory = Memory::default();
     let here = env.decision_cell();
-    policy.act_epsilon_greedy(&mut memory, &obs, here);
+    policy.act_epsilon_greedy(&mut memory, &obs, here).unwrap();
     group.bench_function("policy decision B=1 incremental, plain arrays", |b| {
         b.iter(|| black_box(policy.act_epsilon_greedy(&mut memory, &obs, here)))
     });

@@ -201,3 +201,86 @@ fn scenario_files_cannot_point_scen_at_any_path_and_maps_may_have_a_bom() {
     let o = gundamq(&["scen", empty.to_str().unwrap(), "--json"]);
     assert!(o.status.success() && String::from_utf8_lossy(&o.stderr).contains("lists no problems"));
 }
+
+fn listing(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
+/// An output folder holds one run's files whole: a later run replaces the
+/// set (an SVG of a scenario no longer run is gone), a killed run leaves
+/// the previous set as it was, and a folder of someone else's files is
+/// refused before any work.
+#[test]
+fn output_sets_are_replaced_whole_and_never_mixed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let o = out.to_str().unwrap();
+    let ok = |args: &[&str]| {
+        let r = gundamq(args);
+        assert!(r.status.success(), "{args:?}: {}", String::from_utf8_lossy(&r.stderr));
+    };
+    ok(&[
+        "compare", "simple", "empty", "--algos", "astar", "--seeds", "1", "--out", o,
+    ]);
+    assert!(out.join("simple.svg").exists() && out.join("empty.svg").exists());
+    ok(&["compare", "empty", "--algos", "astar", "--seeds", "1", "--out", o]);
+    assert!(!out.join("simple.svg").exists(), "the previous run's SVG stays");
+    let first = std::fs::read(out.join("results.csv")).unwrap();
+    // Killed while it works, a run leaves the set it would replace intact.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(["compare", "--seeds", "40", "--jobs", "1", "--out", o])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), first);
+    assert!(!out.join("simple.svg").exists());
+    // The next run clears the killed run's staging folder.
+    ok(&["compare", "empty", "--algos", "bfs", "--seeds", "1", "--out", o]);
+    assert_eq!(listing(dir.path()), vec!["out"]);
+    assert_ne!(std::fs::read(out.join("results.csv")).unwrap(), first);
+    // Someone else's folder is refused before any work, and left alone.
+    let mine = dir.path().join("thesis");
+    std::fs::create_dir(&mine).unwrap();
+    std::fs::write(mine.join("chapter1.tex"), "mine").unwrap();
+    fails_with(
+        &[
+            "compare",
+            "empty",
+            "--algos",
+            "astar",
+            "--seeds",
+            "1",
+            "--out",
+            mine.to_str().unwrap(),
+        ],
+        "which gundamq did not write",
+    );
+    assert_eq!(listing(&mine), vec!["chapter1.tex"]);
+}
+
+#[test]
+fn a_run_past_the_memory_budget_is_refused_before_it_starts() {
+    fails_with(
+        &[
+            "compare",
+            "simple",
+            "--algos",
+            "astar",
+            "--seeds",
+            "1",
+            "--memory-budget",
+            "0.001",
+        ],
+        "raise --memory-budget",
+    );
+    fails_with(&["compare", "simple", "--memory-budget=-1"], "not a number above 0");
+    fails_with(&["eval", "--memory-budget", "nan"], "not a number above 0");
+}

@@ -81,3 +81,38 @@ fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
         }
     }
 }
+
+/// No episode of the default suite moves faster than its robot's top
+/// speed, in either mode and for every method: in grid mode a sampling
+/// planner's robot walks every cell between its waypoints, one tick each.
+#[test]
+fn no_episode_of_the_default_suite_outruns_its_robot() {
+    use gundamq::experiment::compare::{run_compare, CompareConfig};
+    use gundamq::experiment::suite::default_suite;
+    let specs = default_suite().unwrap();
+    let policy = std::sync::Arc::new(gundamq::agent::model::Policy::shipped().unwrap());
+    let cfg = CompareConfig {
+        algos: gundamq::episode::Method::all(),
+        seeds: 2,
+        policy: Some(policy),
+        ..Default::default()
+    };
+    let records = run_compare(&specs, &cfg, &|| {}).unwrap();
+    assert_eq!(records.len(), specs.len() * 8 * 2 * 2);
+    for spec in &specs {
+        let v_max = spec.scenario(0).unwrap().robot.load().unwrap().limits.max_linear_speed;
+        for r in records.iter().filter(|r| r.scenario == spec.name() && r.sim_time > 0.0) {
+            let speed = r.length / r.sim_time;
+            assert!(
+                speed <= v_max * (1.0 + 1e-9),
+                "{} {} {} seed {}: {:.3} m in {:.2} s is {speed:.3} m/s, above {v_max} m/s",
+                r.scenario,
+                r.method,
+                r.mode,
+                r.seed,
+                r.length,
+                r.sim_time
+            );
+        }
+    }
+}

@@ -239,7 +239,40 @@ fn models_from_before_the_trail_still_load_and_act() {
     let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
     let (obs, _) = env.reset(0);
     assert_eq!(obs.frame_len(), 5 * 16 * 16);
-    assert!(policy.greedy_action(obs) < ACTIONS);
+    assert!(policy.greedy_action(obs).unwrap() < ACTIONS);
+}
+
+/// A model that passed the load probe but meets an input that drives its
+/// Q-values out of range is an error naming it, not a silent pick.
+#[test]
+fn a_non_finite_q_value_at_run_time_is_an_error_naming_the_model() {
+    let policy = gundamq::agent::model::Policy::shipped().unwrap();
+    let s = common::worlds::scenario("kobuki.urdf", [2.0, 2.0, 0.0], "[goal]\nposition = [15.0, 12.0]\n");
+    let mut env = GridEnv::new(&s, &robot(&s), policy.card.observation, RewardConfig::default()).unwrap();
+    let mut obs = env.reset(0).0.clone();
+    let here = env.decision_cell();
+    let mut memory = gundamq::agent::model::Memory::new(0);
+    assert!(policy.act_epsilon_greedy(&mut memory, &obs, here).is_ok());
+    // A NaN speed, as a broken sensor would report it.
+    obs.vector.iter_mut().for_each(|v| *v = f32::NAN);
+    let err = policy.greedy_action(&obs).unwrap_err().to_string();
+    assert!(err.contains("gundamq-default.bpk") && err.contains("Q-value"), "{err}");
+    // The plain-array path of the episode's decisions, with NaN, overflowing
+    // and infinite inputs.
+    for v in [f32::NAN, f32::MAX, f32::INFINITY] {
+        let mut o = obs.clone();
+        o.frames.iter_mut().for_each(|x| *x = v);
+        o.vector.iter_mut().for_each(|x| *x = v);
+        let mut memory = gundamq::agent::model::Memory::new(0);
+        let err = policy
+            .act_epsilon_greedy(&mut memory, &o, here)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("gundamq-default.bpk") && err.contains("Q-value"),
+            "{v}: {err}"
+        );
+    }
 }
 
 #[test]
@@ -293,7 +326,7 @@ fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
     let q = masked(&policy.q_values(&obs), &free_moves(&obs));
     let greedy = argmax(&q);
     let mut memory = gundamq::agent::model::Memory::new(0);
-    assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here), greedy);
+    assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here).unwrap(), greedy);
     // The escape has seen the robot in the greedy move's target cell often.
     let m = gundamq::grid::MOVES_8[greedy];
     let worn = gundamq::grid::Cell::new(
@@ -311,7 +344,7 @@ fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
     let expected = argmax(&lowered);
     assert_ne!(expected, greedy, "50 entries outweigh the greedy margin");
     let mut memory = gundamq::agent::model::Memory::new(0).with_escape(escape);
-    assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here), expected);
+    assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here).unwrap(), expected);
 }
 
 /// The shipped model with its defaults (evaluation ε 0.05, loop escape on)

@@ -148,7 +148,7 @@ impl Conv {
                 }
                 for o in 0..self.c_out {
                     let s = self.b[o] + dot(&self.w[o * len..(o + 1) * len], &patch);
-                    out[(o * m + oy) * m + ox] = s.max(0.0);
+                    out[(o * m + oy) * m + ox] = relu(s);
                 }
             }
         }
@@ -351,7 +351,7 @@ impl FastNet {
         y2.extend_from_slice(&vector[..self.vector.min(vector.len())]);
         let mut e = vec![0.0; self.project.d_out];
         self.project.apply(&y2, &mut e);
-        e.iter_mut().for_each(|v| *v = v.max(0.0));
+        e.iter_mut().for_each(|v| *v = relu(*v));
         e
     }
 
@@ -431,7 +431,7 @@ impl FastNet {
             Head::Weighted { adv, value, w1, w2 } => {
                 let (a, v) = (apply(adv), apply(value)[0]);
                 let mut hidden = apply(w1);
-                hidden.iter_mut().for_each(|x| *x = x.max(0.0));
+                hidden.iter_mut().for_each(|x| *x = relu(*x));
                 let mut logits = vec![0.0; w2.d_out];
                 w2.apply(&hidden, &mut logits);
                 let m = logits.iter().copied().fold(f32::NEG_INFINITY, f32::max);
@@ -480,6 +480,16 @@ impl Attention {
         let mut out = vec![0.0; self.output.d_out];
         self.output.apply(&context, &mut out);
         out
+    }
+}
+
+/// ReLU that keeps NaN, as burn's does (`f32::max` would turn it into 0
+/// and hide a non-finite input from the Q-value check).
+fn relu(v: f32) -> f32 {
+    if v < 0.0 {
+        0.0
+    } else {
+        v
     }
 }
 

@@ -145,6 +145,9 @@ pub struct Policy {
     /// FNV-1a 64 of the card's and the weights' bytes, in hex: which
     /// model a run used (`in-memory` for a network not read from files).
     pub fingerprint: String,
+    /// The model file, named in run-time errors (`in-memory` for a network
+    /// not read from files).
+    pub origin: PathBuf,
 }
 
 /// FNV-1a 64 over byte slices, in hex.
@@ -188,7 +191,10 @@ impl Policy {
             ));
         }
         check_shapes(&card.observation, &card.network).map_err(|r| Error::model_file(&card_file, r))?;
-        let net = card.network.init(&super::compute_device())?;
+        let net = card
+            .network
+            .init(&super::compute_device())
+            .map_err(|e| Error::model_file(&card_file, format!("network: {e}")))?;
         let fingerprint = fnv1a(&[card_json.as_bytes(), &weights]);
         let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights))
             .map_err(|e| Error::model_file(origin, format!("not a burnpack model file: {e}")))?;
@@ -200,6 +206,7 @@ impl Policy {
         })?;
         let policy = Policy {
             fingerprint,
+            origin: origin.to_path_buf(),
             ..Policy::from_net(card, net)
         };
         // Every weight takes part in a forward pass, and NaN or ∞ times
@@ -222,6 +229,7 @@ impl Policy {
             epsilon: EVAL_EPSILON,
             revisit_penalty: REVISIT_PENALTY,
             fingerprint: "in-memory".into(),
+            origin: PathBuf::from("in-memory"),
         }
     }
 
@@ -256,8 +264,26 @@ impl Policy {
 
     /// The greedy action of the network alone (over the free moves when the
     /// model is masked): no ε, no loop escape.
-    pub fn greedy_action(&self, obs: &Observation) -> usize {
-        argmax(&self.allowed(self.q_values(obs), obs))
+    pub fn greedy_action(&self, obs: &Observation) -> Result<usize> {
+        let q = self.finite(self.q_values(obs))?;
+        Ok(argmax(&self.allowed(q, obs)))
+    }
+
+    /// `q`, or an error naming the model when a Q-value is NaN or ∞: the
+    /// load-time probe passed, so some input drives the network out of
+    /// range, and acting on it would score silently wrong.
+    fn finite(&self, q: Vec<f32>) -> Result<Vec<f32>> {
+        match q.iter().position(|v| !v.is_finite()) {
+            None => Ok(q),
+            Some(a) => Err(Error::model_file(
+                &self.origin,
+                format!(
+                    "the network's Q-value for action {a} is {} on this observation; the model is unusable here \
+                     (retrain it, or pick another snapshot)",
+                    q[a]
+                ),
+            )),
+        }
     }
 
     /// Q-values like [`q_values`](Self::q_values), computed by the
@@ -286,16 +312,22 @@ impl Policy {
     /// [`q_values_incremental`](Self::q_values_incremental): over the
     /// allowed moves, lowered by the memory's loop escape, then with
     /// probability [`epsilon`](Self::epsilon) uniformly random, else greedy.
-    pub fn act_epsilon_greedy(&self, memory: &mut Memory, obs: &Observation, here: Cell) -> usize {
-        let mut q = self.allowed(self.q_values_incremental(memory, obs), obs);
+    /// An error names the model when a Q-value is not finite.
+    pub fn act_epsilon_greedy(&self, memory: &mut Memory, obs: &Observation, here: Cell) -> Result<usize> {
+        let q = self.finite(self.q_values_incremental(memory, obs))?;
+        let mut q = self.allowed(q, obs);
         if let Some(escape) = &mut memory.escape {
             escape.lower(&mut q, here);
         }
         if self.epsilon > 0.0 && memory.rng.random_bool(self.epsilon.min(1.0)) {
             let choices: Vec<usize> = (0..q.len()).filter(|&a| q[a] > f32::NEG_INFINITY).collect();
-            return choices[memory.rng.random_range(0..choices.len())];
+            // With every move masked there is nothing to draw from: the
+            // greedy pick below stands still in the same way.
+            if !choices.is_empty() {
+                return Ok(choices[memory.rng.random_range(0..choices.len())]);
+            }
         }
-        argmax(&q)
+        Ok(argmax(&q))
     }
 }
 

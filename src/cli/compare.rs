@@ -7,6 +7,7 @@ use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method
 use gundamq::experiment::outputs::{check_file_names, table, write_outputs};
 use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
+use gundamq::io::OutputSet;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -50,6 +51,11 @@ pub struct CompareArgs {
     /// gets shard.json and episodes.json beside the usual files, for `gundamq merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<Shard>,
+    /// Refuse a run whose estimated memory (episodes at once × their grids and motion, plus the records)
+    /// exceeds this many GiB.
+    #[arg(long, value_name = "GIB", default_value_t = gundamq::experiment::memory::DEFAULT_BUDGET_GIB,
+          value_parser = super::positive_f64)]
+    pub memory_budget: f64,
     /// Print exactly one JSON object with the summary rows.
     #[arg(long)]
     pub json: bool,
@@ -75,6 +81,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         modes: args.modes.clone(),
         seeds: args.seeds,
         shard: args.shard,
+        memory_budget_gib: args.memory_budget,
         ..Default::default()
     };
     if cfg.algos.contains(&Method::GundamQ) {
@@ -88,6 +95,8 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     cfg.nav.smooth = args.smooth;
     let keys = run_keys(&specs, &cfg)?;
     check_file_names(&specs)?;
+    // Refuses a folder of someone else's files before any work.
+    let mut set = OutputSet::create(&args.out)?;
     let bar = super::Progress::new(keys.len(), "episodes");
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
@@ -96,8 +105,9 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc()))?;
     bar.finish();
     let wall = t0.elapsed().as_secs_f64();
-    write_outputs(&args.out, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
-    write_shard_files(&args.out, ("compare", &args.scenarios), &cfg, keys, &records)?;
+    write_outputs(&mut set, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
+    write_shard_files(&mut set, ("compare", &args.scenarios), &cfg, keys, &records)?;
+    set.commit()?;
     let rows = summarize(&records, &cfg);
     if args.json {
         outln!("{}", serde_json::json!({ "rows": rows }))?;

@@ -10,6 +10,7 @@ use gundamq::experiment::outputs::{eval_summary, table, write_outputs};
 use gundamq::experiment::reproduce::MAPS;
 use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
 use gundamq::experiment::suite::ScenarioSpec;
+use gundamq::io::OutputSet;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -47,6 +48,11 @@ pub struct EvalArgs {
     /// folder for `gundamq merge`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Refuse a run whose estimated memory (episodes at once × their grids and motion, plus the records)
+    /// exceeds this many GiB.
+    #[arg(long, value_name = "GIB", default_value_t = gundamq::experiment::memory::DEFAULT_BUDGET_GIB,
+          value_parser = super::positive_f64)]
+    pub memory_budget: f64,
     /// Print exactly one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -111,15 +117,18 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         first_seed: args.seeds.first,
         policy: Some(Arc::new(policy)),
         shard: args.shard,
+        memory_budget_gib: args.memory_budget,
         ..Default::default()
     };
     let keys = run_keys(&specs, &cfg)?;
+    let set = args.out.as_deref().map(OutputSet::create).transpose()?;
     let bar = super::Progress::new(keys.len(), "episodes");
     let records = run_compare(&specs, &cfg, &|| bar.inc())?;
     bar.finish();
-    if let Some(out) = &args.out {
-        write_outputs(out, &specs, &records, &cfg)?;
-        write_shard_files(out, ("eval", &specs_args(&args)), &cfg, keys, &records)?;
+    if let Some(mut set) = set {
+        write_outputs(&mut set, &specs, &records, &cfg)?;
+        write_shard_files(&mut set, ("eval", &specs_args(&args)), &cfg, keys, &records)?;
+        set.commit()?;
     }
     print_results(args.json, &specs, &records, &cfg)
 }

@@ -5,6 +5,7 @@ use anyhow::Context;
 use clap::Args;
 use gundamq::experiment::outputs::write_outputs;
 use gundamq::experiment::shard::merge;
+use gundamq::io::OutputSet;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -21,12 +22,13 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     let (run, records) = merge(&args.shards)?;
     let specs = run.specs()?;
     let cfg = run.config();
-    write_outputs(&args.out, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
+    let mut set = OutputSet::create(&args.out)?;
+    write_outputs(&mut set, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
     if run.command == "eval" {
         let summary = gundamq::experiment::outputs::eval_summary(&specs, &records, &cfg);
-        let text = serde_json::to_string_pretty(&summary)?;
-        gundamq::io::write_file_atomic(&args.out.join("eval.json"), text.as_bytes())?;
+        set.write("eval.json", serde_json::to_string_pretty(&summary)?.as_bytes())?;
     }
+    set.commit()?;
     errln!(
         "{} episodes from {} shards merged into {}",
         records.len(),

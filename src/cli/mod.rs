@@ -83,6 +83,14 @@ pub fn with_flag(e: gundamq::Error, flags: &[(&str, &str)]) -> anyhow::Error {
     e.into()
 }
 
+/// Parses a finite number above 0 (clap's value parser).
+pub fn positive_f64(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{s}` is not a number above 0")),
+    }
+}
+
 /// A failed write to standard output, saying so.
 pub fn stdout_error(e: std::io::Error) -> anyhow::Error {
     anyhow::Error::new(e).context("writing to standard output")

@@ -36,7 +36,7 @@ pub fn run_learned(
     let outcome = match mode {
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            let (cells, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| out.push(e.cell()));
+            let (cells, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| out.push(e.cell()))?;
             Outcome {
                 reached: info.reached,
                 collisions: info.collision as usize,
@@ -53,7 +53,7 @@ pub fn run_learned(
             let (states, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| match e.periods() {
                 [] => out.push(e.world().state()),
                 periods => out.extend_from_slice(periods),
-            });
+            })?;
             Outcome {
                 reached: info.reached,
                 collisions: env.world().collision_events(),
@@ -83,7 +83,7 @@ fn policy_episode<E: Env, T>(
     policy: &Policy,
     seed: u64,
     at: impl Fn(&E, &mut Vec<T>),
-) -> (Vec<T>, StepInfo, (usize, f64)) {
+) -> Result<(Vec<T>, StepInfo, (usize, f64))> {
     let mut memory = policy.episode_memory(env, seed);
     let (obs, mut info) = env.reset(seed);
     let mut obs = obs.clone();
@@ -92,7 +92,7 @@ fn policy_episode<E: Env, T>(
     let (mut decisions, mut ms) = (0, 0.0);
     while !(info.terminated || info.truncated || info.reached) {
         let t0 = Instant::now();
-        let a = policy.act_epsilon_greedy(&mut memory, &obs, env.decision_cell());
+        let a = policy.act_epsilon_greedy(&mut memory, &obs, env.decision_cell())?;
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;
         let (next, i) = env.step(a);
@@ -100,5 +100,5 @@ fn policy_episode<E: Env, T>(
         info = i;
         at(env, &mut trace);
     }
-    (trace, info, (decisions, ms))
+    Ok((trace, info, (decisions, ms)))
 }

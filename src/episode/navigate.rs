@@ -12,9 +12,12 @@
 //! its stopping distance, would touch a moving obstacle.
 //!
 //! **Grid mode** ([`GridWorld`]): the same planners on the same C-space
-//! grid, the robot moving one cell per tick, obstacles moving along the
-//! same scripts; replans when the next cell is blocked and at the same
-//! period. It waits in place when no path exists.
+//! grid, the robot moving one cell per tick (a diagonal takes √2 ticks),
+//! obstacles moving along the same scripts; replans when the next cell is
+//! blocked and at the same period. RRT / RRT* waypoints become the
+//! 8-connected cells between them ([`walk`]), so a sampling planner's
+//! robot also steps through, and is checked in, every cell at top speed.
+//! It waits in place when no path exists.
 //!
 //! Both record the metrics of DESIGN.md (see [`EpisodeRecord`]).
 
@@ -24,7 +27,7 @@ use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Re
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
 use crate::env::Mode;
-use crate::grid::Cell;
+use crate::grid::{walk, Cell};
 use crate::plan::continuous_space::ContinuousSpace;
 use crate::plan::space::Space;
 use crate::plan::Algorithm;
@@ -333,6 +336,11 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             plans += 1;
             next_plan = gw.time() + cfg.replan_period;
             path = found.map(|p| p.cells).unwrap_or_default();
+            if algo.is_sampling() {
+                // Waypoints become the cells between them, one tick each,
+                // each checked against the moving layer like grid search's.
+                path = walk_waypoints(&path, |c| occupancy.is_free(c));
+            }
             step = 0;
         }
         let mut dt = tick;
@@ -364,4 +372,13 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         ..Outcome::of_cells(&cells, res, gw.time())
     };
     Ok(record(episode(&reference), outcome))
+}
+
+/// The 8-connected walk through `waypoints` ([`walk`] of each segment).
+fn walk_waypoints(waypoints: &[Cell], is_free: impl Fn(Cell) -> bool) -> Vec<Cell> {
+    let mut cells = waypoints.first().copied().into_iter().collect::<Vec<_>>();
+    for pair in waypoints.windows(2) {
+        cells.extend(walk(pair[0], pair[1], &is_free).into_iter().skip(1));
+    }
+    cells
 }

@@ -94,6 +94,11 @@ pub struct CompareConfig {
     pub policy: Option<Arc<Policy>>,
     /// Only this slice of the episode list ([`super::shard`]).
     pub shard: Option<Shard>,
+    /// The most memory the run may need, GiB ([`super::memory`]).
+    pub memory_budget_gib: f64,
+    /// Keep every episode's trajectory; by default only `first_seed`'s,
+    /// the ones the pictures draw, so memory does not grow with seeds.
+    pub all_trajectories: bool,
 }
 
 impl Default for CompareConfig {
@@ -106,6 +111,8 @@ impl Default for CompareConfig {
             nav: NavConfig::default(),
             policy: None,
             shard: None,
+            memory_budget_gib: super::memory::DEFAULT_BUDGET_GIB,
+            all_trajectories: false,
         }
     }
 }
@@ -133,6 +140,12 @@ pub fn run_compare(
     if cfg.algos.contains(&Method::GundamQ) && cfg.policy.is_none() {
         return Err(Error::invalid("policy", "the gundamq method needs a policy to run"));
     }
+    let mut largest = 0;
+    for (spec, robot) in specs.iter().zip(&robots) {
+        largest = largest.max(super::memory::episode_bytes(&spec.scenario(cfg.first_seed)?, robot));
+    }
+    let workers = rayon::current_num_threads().min(jobs.len().max(1));
+    super::memory::check_budget(largest, workers, jobs.len() as u64, cfg.memory_budget_gib)?;
     jobs.par_iter()
         .map(|&(si, method, mode, seed)| {
             let spec = &specs[si];
@@ -145,6 +158,9 @@ pub fn run_compare(
                 }
             };
             record.scenario = spec.name();
+            if seed != cfg.first_seed && !cfg.all_trajectories {
+                record.trajectory = Vec::new();
+            }
             progress();
             Ok(record)
         })

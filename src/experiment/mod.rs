@@ -1,11 +1,13 @@
 //! Batch runs over many episodes: the comparison run ([`compare`], the
 //! main job) over the embedded suite ([`suite`]) with its [`pictures`]
-//! and the queries every table makes of its [`records`],
+//! and the queries every table makes of its [`records`], the run's
+//! [`memory`] budget,
 //! the MovingAI harness ([`scen`]), GundamQ's [`training`] run with its
 //! model selection ([`validation`]), and the paper's tables
 //! ([`reproduce`]).
 
 pub mod compare;
+pub mod memory;
 pub mod outputs;
 pub mod pictures;
 pub mod records;

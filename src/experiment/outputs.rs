@@ -9,10 +9,9 @@ use super::compare::{first_repeat, summarize, CompareConfig, SummaryRow};
 use super::pictures::scenario_svg;
 use super::suite::ScenarioSpec;
 use crate::episode::EpisodeRecord;
-use crate::io::write_file_atomic;
+use crate::io::OutputSet;
 use crate::{Error, Result};
 use std::fmt::Write;
-use std::path::Path;
 
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("–".into(), |x| format!("{x:.digits$}"))
@@ -163,17 +162,15 @@ pub fn check_file_names(specs: &[ScenarioSpec]) -> Result<()> {
 
 /// Writes every output of a comparison run into `out_dir`.
 pub fn write_outputs(
-    out_dir: &Path,
+    set: &mut OutputSet,
     specs: &[ScenarioSpec],
     records: &[EpisodeRecord],
     cfg: &CompareConfig,
 ) -> Result<()> {
-    std::fs::create_dir_all(out_dir).map_err(|e| Error::io(out_dir, e))?;
-    let out = |name: &str| out_dir.join(name);
-    write_file_atomic(&out("results.csv"), results_csv(records).as_bytes())?;
-    write_file_atomic(&out("timings.csv"), timings_csv(records).as_bytes())?;
+    set.write("results.csv", results_csv(records).as_bytes())?;
+    set.write("timings.csv", timings_csv(records).as_bytes())?;
     let json = serde_json::to_string_pretty(&results_json(records)).expect("records serialize");
-    write_file_atomic(&out("results.json"), json.as_bytes())?;
+    set.write("results.json", json.as_bytes())?;
     let rows = summarize(records, cfg);
     let mut md = format!(
         "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds = {} episodes (wall-clock times: \
@@ -197,9 +194,9 @@ pub fn write_outputs(
         let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
         md += &format!("### {name}\n\n{}\n", deterministic_table(&summarize(&mine, cfg)));
         let svg = scenario_svg(spec, &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
-        write_file_atomic(&out(&format!("{}.svg", file_safe(&name))), svg.as_bytes())?;
+        set.write(&format!("{}.svg", file_safe(&name)), svg.as_bytes())?;
     }
-    write_file_atomic(&out("summary.md"), md.as_bytes())
+    set.write("summary.md", md.as_bytes())
 }
 
 /// `eval --json`'s object: the overall success rate, paper SR, mean ratio

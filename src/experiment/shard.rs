@@ -17,7 +17,7 @@ use super::compare::{CompareConfig, Method};
 use super::suite::{default_suite, ScenarioSpec};
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
-use crate::io::write_file_atomic;
+use crate::io::OutputSet;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -171,7 +171,7 @@ pub fn run_keys(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<Vec<Episo
 /// `scenarios` are the scenario arguments as given, `keys` the shard's
 /// episodes and `records` their records in the same order.
 pub fn write_shard_files(
-    dir: &Path,
+    set: &mut OutputSet,
     (command, scenarios): (&str, &[String]),
     cfg: &CompareConfig,
     keys: Vec<EpisodeKey>,
@@ -180,7 +180,7 @@ pub fn write_shard_files(
     let Some(shard) = cfg.shard else { return Ok(()) };
     let args = RunArgs::new(command, scenarios, cfg)?;
     let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
-    write_shard(dir, &Manifest::new(args, shard, model, keys), records)
+    write_shard(set, &Manifest::new(args, shard, model, keys), records)
 }
 
 /// What a shard folder holds, in `shard.json`.
@@ -224,9 +224,9 @@ impl Manifest {
 
 /// Writes a shard's `episodes.json` and, last, its `shard.json` (a folder
 /// without the manifest is not a complete shard).
-pub fn write_shard(dir: &Path, manifest: &Manifest, records: &[EpisodeRecord]) -> Result<()> {
-    write_file_atomic(&dir.join("episodes.json"), pretty(&records).as_bytes())?;
-    write_file_atomic(&dir.join("shard.json"), pretty(manifest).as_bytes())
+pub fn write_shard(set: &mut OutputSet, manifest: &Manifest, records: &[EpisodeRecord]) -> Result<()> {
+    set.write("episodes.json", pretty(&records).as_bytes())?;
+    set.write("shard.json", pretty(manifest).as_bytes())
 }
 
 fn pretty<T: Serialize + ?Sized>(v: &T) -> String {

@@ -13,7 +13,7 @@ mod occupancy;
 mod reach;
 
 pub use cell::{Cell, Connectivity, Move, MOVES_4, MOVES_8, SQRT_2};
-pub use line::supercover;
+pub use line::{supercover, walk};
 pub use occupancy::OccupancyGrid;
 
 /// Octile distance between two cells: the 8-connected path length on an

@@ -29,8 +29,8 @@ use super::suite::ScenarioSpec;
 use crate::agent::model::Policy;
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
-use crate::io::write_file_atomic;
-use crate::{Error, Result};
+use crate::io::OutputSet;
+use crate::Result;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
@@ -97,6 +97,8 @@ pub const MAPS: [&str; 4] = ["maze", "simple", "complex", "spiral"];
 /// files written, and the log of progress lines.
 pub struct Run<'a> {
     pub cfg: &'a ReproduceConfig,
+    /// The report folder's files, swapped in whole at the end.
+    pub set: OutputSet,
     pub seeds: Seeds,
     pub report: ReproduceReport,
     log: &'a mut dyn FnMut(&str),
@@ -131,30 +133,30 @@ impl Run<'_> {
         (self.log)(line)
     }
 
-    /// Writes `name` in the report folder (atomically).
+    /// Writes `name` into the report's output set.
     pub fn write(&mut self, name: &str, text: &str) -> Result<()> {
-        let path = self.cfg.out.join(name);
-        write_file_atomic(&path, text.as_bytes())?;
-        self.report.files.push(path);
+        self.write_bytes(name, text.as_bytes())
+    }
+
+    fn write_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+        self.set.write(name, bytes)?;
+        self.report.files.push(self.set.final_path(name));
         Ok(())
     }
 
     /// A figure as SVG and, beside it, PNG at 2 px per SVG unit.
     pub fn figure(&mut self, name: &str, svg: &str) -> Result<()> {
         self.write(name, svg)?;
-        let path = self.cfg.out.join(name).with_extension("png");
-        write_file_atomic(&path, &crate::render::png::svg_to_png(svg, 2.0)?)?;
-        self.report.files.push(path);
-        Ok(())
+        let png = std::path::Path::new(name).with_extension("png");
+        self.write_bytes(&png.to_string_lossy(), &crate::render::png::svg_to_png(svg, 2.0)?)
     }
 }
 
 /// Runs every stage and writes the report.
 pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<ReproduceReport> {
     let t_all = Instant::now();
-    let figures_dir = cfg.out.join("figures");
-    std::fs::create_dir_all(&figures_dir).map_err(|e| Error::io(&figures_dir, e))?;
     let mut run = Run {
+        set: OutputSet::create(&cfg.out)?,
         cfg,
         seeds: Seeds::new(cfg.quick),
         report: ReproduceReport::default(),
@@ -191,6 +193,7 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     let resolution = maps[0].scenario(0)?.resolution;
     let text = readme::text(&run, &policy, &claims, curve, t_all.elapsed().as_secs_f64(), resolution);
     run.write("README.md", &(text + "\n" + &tables.join("\n")))?;
+    run.set.commit()?;
     Ok(run.report)
 }
 

@@ -78,7 +78,7 @@ fn train_missing(run: &mut Run, v: Variant) -> Result<std::path::PathBuf> {
         v.name()
     ));
     let t0 = Instant::now();
-    let files = RunFiles::new(&run.cfg.out.join("models"), &format!("gundamq-{}", v.name()));
+    let files = RunFiles::new(&run.set.dir("models")?, &format!("gundamq-{}", v.name()));
     let _ = std::fs::remove_dir_all(&files.checkpoint);
     let command = format!(
         "gundamq train --variant {} --steps {steps} --seed 0 --validate-every 0",

@@ -1,5 +1,9 @@
 //! File input and output shared by every layer: reading a text file with
-//! its name in the error, and writing an output file atomically.
+//! its name in the error, writing an output file atomically, and replacing
+//! a whole set of output files at once ([`OutputSet`]).
+
+mod output_set;
+pub use output_set::OutputSet;
 
 use crate::{Error, Result};
 use std::path::Path;
