@@ -284,3 +284,23 @@ fn a_run_past_the_memory_budget_is_refused_before_it_starts() {
     fails_with(&["compare", "simple", "--memory-budget=-1"], "not a number above 0");
     fails_with(&["eval", "--memory-budget", "nan"], "not a number above 0");
 }
+
+/// Grid ticks are capped like physics steps: a fast robot on fine cells
+/// with a long limit would otherwise tick for hours.
+#[test]
+fn grid_mode_refuses_more_ticks_than_the_step_cap() {
+    let dir = tempfile::tempdir().unwrap();
+    let world = dir.path().join("long.toml");
+    let text = format!(
+        "[world]\nsize = [10.0, 10.0]\nresolution = 0.01\n[timing]\ndt = 0.01\ntime_limit = 36000.0\n\
+         [robot]\nurdf = \"{}\"\nstart = [1.0, 1.0, 0.0]\n[robot.limits]\nlinear.x.max_velocity = 5.0\n\
+         [goal]\nposition = [8.0, 8.0]\n",
+        common::worlds::robot_path("kobuki.urdf").display()
+    );
+    std::fs::write(&world, text).unwrap();
+    let w = world.to_str().unwrap();
+    fails_with(
+        &["compare", w, "--algos", "astar", "--modes", "grid", "--seeds", "1"],
+        "grid mode would take 18000000 ticks",
+    );
+}

@@ -2,6 +2,7 @@
 
 mod common;
 
+use gundamq::control::Follower;
 use gundamq::env::Mode;
 use gundamq::episode::navigate::{run_navigation, NavConfig};
 use gundamq::plan::Algorithm;
@@ -29,8 +30,10 @@ fn astar_reaches_the_goal_in_every_static_world_in_both_modes() {
                 "{name} {mode:?}: collisions {} end {:.2} m from goal",
                 e.collisions, e.final_distance
             );
+            // A continuous path may beat the 8-connected optimum by up to
+            // the octile/Euclidean gap (1 − cos 22.5° ≈ 7.6 %).
             let ratio = e.ratio.unwrap();
-            assert!((0.95..1.6).contains(&ratio), "{name} {mode:?}: ratio {ratio}");
+            assert!((0.92..1.6).contains(&ratio), "{name} {mode:?}: ratio {ratio}");
         }
     }
 }
@@ -66,9 +69,11 @@ fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
                 "{algo} {mode:?} replanning: {}",
                 brief(&replan)
             );
+            // Plan once and follow blindly (pure pursuit, no stop): hit it.
             let blind = NavConfig {
                 replanning: false,
                 emergency_stop: false,
+                local: Follower::PurePursuit,
                 ..Default::default()
             };
             let once = run_navigation(&s, &r, algo, mode, 1, &blind).unwrap();
@@ -78,6 +83,16 @@ fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
                 brief(&once)
             );
             assert_eq!(once.plans, 1);
+            if mode == Mode::Continuous {
+                // The DWA sees the block coming even on a stale plan.
+                let local = NavConfig {
+                    replanning: false,
+                    emergency_stop: false,
+                    ..Default::default()
+                };
+                let dwa = run_navigation(&s, &r, algo, mode, 1, &local).unwrap();
+                assert_eq!(dwa.collisions, 0, "{algo} plan-once with the DWA: {}", brief(&dwa));
+            }
         }
     }
 }
@@ -115,4 +130,31 @@ fn no_episode_of_the_default_suite_outruns_its_robot() {
             );
         }
     }
+}
+
+/// The tracker knows only what it observed: its velocity is the finite
+/// difference of positions, so a walker that turns round is seen going the
+/// old way until the next observation, never foreseen from its script.
+#[test]
+fn the_tracker_estimates_from_observations_and_does_not_foresee_a_turn() {
+    let mut world = common::worlds::world(
+        "kobuki.urdf",
+        [1.0, 1.0, 0.0],
+        "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+         script = { kind = \"waypoints\", points = [[5.0, 5.0], [6.0, 5.0]], speed = 0.5, mode = \"yoyo\" }\n",
+    );
+    let mut tracker = gundamq::control::tracker::Tracker::default();
+    let mut seen = Vec::new();
+    for _ in 0..30 {
+        world.control_step();
+        let t = world.time();
+        seen.push((t, tracker.observe(&world)[0].velocity[0]));
+    }
+    // The first observation has nothing to difference.
+    assert_eq!(seen[0].1, 0.0);
+    let at = |t: f64| seen.iter().find(|(s, _)| (*s - t).abs() < 1e-6).unwrap().1;
+    assert!((at(1.0) - 0.5).abs() < 0.05, "cruising +x: {}", at(1.0));
+    // The turn at 2 s shows only in the period that contains it, and fully after.
+    assert!(at(2.0) > 0.4, "no foresight of the turn: {}", at(2.0));
+    assert!((at(2.5) + 0.5).abs() < 0.05, "heading back: {}", at(2.5));
 }

@@ -40,6 +40,10 @@ pub struct CompareArgs {
     /// Smooth grid planners' paths by line of sight in continuous mode.
     #[arg(long)]
     pub smooth: bool,
+    /// What drives the robot along the planners' paths in continuous mode: pure-pursuit (with the
+    /// emergency stop) or dwa (the Dynamic Window Approach against tracked moving obstacles).
+    #[arg(long, default_value = "dwa")]
+    pub follower: gundamq::control::Follower,
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
@@ -93,6 +97,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
+    cfg.nav.local = args.follower;
     let keys = run_keys(&specs, &cfg)?;
     check_file_names(&specs)?;
     // Refuses a folder of someone else's files before any work.

@@ -21,7 +21,7 @@ pub struct MergeArgs {
 pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     let (run, records) = merge(&args.shards)?;
     let specs = run.specs()?;
-    let cfg = run.config();
+    let cfg = run.config()?;
     let mut set = OutputSet::create(&args.out)?;
     write_outputs(&mut set, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
     if run.command == "eval" {

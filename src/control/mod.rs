@@ -1,16 +1,53 @@
 //! Controllers: what turns the robot's measured state into wheel commands.
 
 pub mod cell_step;
+pub mod dwa;
 mod goal_seek;
 pub mod heading;
 pub mod pure_pursuit;
 pub mod safety;
+pub mod tracker;
 
 pub use goal_seek::GoalSeek;
 
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::sim::RobotState;
 use crate::{Error, Result};
+
+/// What drives the robot along a global path in continuous mode. The DWA
+/// is the default: on the default suite every grid planner succeeds more
+/// often in continuous mode with it (89–100 % against 78–89 %).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Follower {
+    /// Regulated pure pursuit ([`pure_pursuit`]) with the emergency stop.
+    PurePursuit,
+    /// The Dynamic Window Approach ([`dwa`]) against tracked obstacles.
+    #[default]
+    Dwa,
+}
+
+impl Follower {
+    pub const ALL: [Follower; 2] = [Follower::PurePursuit, Follower::Dwa];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Follower::PurePursuit => "pure-pursuit",
+            Follower::Dwa => "dwa",
+        }
+    }
+}
+
+impl std::str::FromStr for Follower {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        Follower::ALL.into_iter().find(|f| f.name() == s).ok_or_else(|| {
+            Error::invalid(
+                "follower",
+                format!("unknown follower `{s}`; expected pure-pursuit or dwa"),
+            )
+        })
+    }
+}
 
 /// A feedback controller for a differential-drive robot.
 pub trait Controller {

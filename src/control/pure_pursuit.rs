@@ -75,9 +75,10 @@ impl PurePursuit {
         self.progress
     }
 
-    /// Advances `progress` to the segment nearest the robot, looking a few
-    /// segments ahead only, so a path that doubles back is not skipped.
-    fn update_progress(&mut self, p: [f64; 2]) {
+    /// Advances `progress` to the segment nearest the robot at `p`, looking
+    /// a few segments ahead only, so a path that doubles back is not skipped
+    /// (also for a local planner that follows this path).
+    pub fn update_progress(&mut self, p: [f64; 2]) {
         let n = self.path.len();
         if n < 2 {
             return;

@@ -43,7 +43,7 @@ impl GridEnv {
         let goal = g
             .nearest_free(cell(scenario.goal.position))
             .ok_or_else(|| none("goal.position"))?;
-        let tick = world.tick(robot.limits.max_linear_speed);
+        let tick = world.tick(robot.limits.max_linear_speed)?;
         let trail = obs.trail.then(|| Trail::new(g.width(), g.height()));
         Ok(GridEnv {
             scenario: scenario.clone(),

@@ -24,10 +24,13 @@
 use super::method::Method;
 use super::planner::{NavPlanner, SamplingConfig};
 use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
+use crate::control::dwa::{Dwa, DwaConfig};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
+use crate::control::tracker::Tracker;
+use crate::control::Follower;
 use crate::env::Mode;
-use crate::grid::{walk, Cell};
+use crate::grid::{walk, Cell, DistanceField};
 use crate::plan::continuous_space::ContinuousSpace;
 use crate::plan::space::Space;
 use crate::plan::Algorithm;
@@ -70,6 +73,9 @@ pub struct NavConfig {
     /// own paths are what the robot follows.
     pub smooth: bool,
     pub follower: PurePursuitConfig,
+    /// What drives the robot along the path in continuous mode.
+    pub local: Follower,
+    pub dwa: DwaConfig,
     pub sampling: SamplingConfig,
 }
 
@@ -87,6 +93,8 @@ impl Default for NavConfig {
             emergency_stop: true,
             smooth: false,
             follower: PurePursuitConfig::default(),
+            local: Follower::default(),
+            dwa: DwaConfig::default(),
             sampling: SamplingConfig::default(),
         }
     }
@@ -235,6 +243,17 @@ fn continuous(
         cfg.replan_period
     };
     let mut follower: Option<PurePursuit> = None;
+    // The DWA's view: static clearance from the bare static grid, moving
+    // obstacles as the tracker estimates them.
+    let mut local = match cfg.local {
+        Follower::Dwa => Some((
+            Dwa::new(cfg.dwa),
+            DistanceField::new(Rasterizer::new(scenario, 0.0)?.static_grid()),
+            Tracker::default(),
+        )),
+        Follower::PurePursuit => None,
+    };
+    let control_period = scenario.timing.control_period;
     let (mut plans, mut planning) = (0usize, 0.0f64);
     let mut next_plan = 0.0;
     let mut blocked_ahead = false;
@@ -252,11 +271,31 @@ fn continuous(
             next_plan = world.time() + period;
             follower = path.map(|p| PurePursuit::new(cfg.follower, p));
         }
-        let mut cmd = match &mut follower {
-            Some(f) => f.command_checked(&s, robot, &drive_free),
-            None => WheelSpeeds::default(),
+        let tracks = local.as_mut().map(|(_, _, tracker)| tracker.observe(&world));
+        let mut cmd = match (&mut follower, &local) {
+            (Some(f), Some((dwa, field, _))) => {
+                f.update_progress([s.x, s.y]);
+                let ahead = &f.path()[f.progress()..];
+                // Exact within the clearance the DWA scores, plus two cells.
+                let limit = robot.footprint_radius + cfg.dwa.clearance_cap + 2.0 * scenario.resolution;
+                let clearance = |p: [f64; 2]| field.clearance_within(p, limit);
+                let (v, w) = dwa.choose(
+                    &s,
+                    robot,
+                    control_period,
+                    ahead,
+                    &clearance,
+                    tracks.as_deref().unwrap_or(&[]),
+                );
+                robot.wheel_speeds(v, w)
+            }
+            (Some(f), None) => f.command_checked(&s, robot, &drive_free),
+            (None, _) => WheelSpeeds::default(),
         };
-        if cfg.emergency_stop && imminent_collision(&world, &s, robot, cfg.stop_margin) {
+        // The last resort. Under the DWA only for a command that drives
+        // forward: one that backs away from a walker must not be stopped.
+        let applies = local.is_none() || robot.body_velocity(cmd).0 > 0.0;
+        if cfg.emergency_stop && applies && imminent_collision(&world, &s, robot, cfg.stop_margin) {
             cmd = WheelSpeeds::default();
         }
         world.set_wheel_speeds(cmd);
@@ -302,7 +341,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     };
     let mut gw = GridWorld::new(scenario, radius, seed)?;
     gw.set_prediction(cfg.prediction);
-    let tick = gw.tick(robot.limits.max_linear_speed);
+    let tick = gw.tick(robot.limits.max_linear_speed)?;
     let res = scenario.resolution;
     let mut planner = NavPlanner::new(algo, seed);
     let (Some(start), Some(goal)) = (reference.start, reference.goal) else {

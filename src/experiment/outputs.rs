@@ -187,7 +187,11 @@ pub fn write_outputs(
            ended (1 on success). length, ratio (to the 8-connected octile optimum on the C-space grid), smoothness \
            (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
            cell displacements in grid mode) and std (of the length) are over successful episodes. Continuous paths \
-           cut corners, so their ratio can be below 1.\n\n## Per scenario\n\n";
+           cut corners, so their ratio can be below 1.\n\n";
+    md += &format!(
+        "Continuous mode drives the planners' paths with `--follower {}`.\n\n## Per scenario\n\n",
+        cfg.nav.local.name()
+    );
     check_file_names(specs)?;
     for spec in specs {
         let name = spec.name();

@@ -70,6 +70,10 @@ pub struct RunArgs {
     pub seeds: u64,
     pub replanning: bool,
     pub smooth: bool,
+    /// The continuous-mode follower's name (shards written before it
+    /// existed ran pure pursuit).
+    #[serde(default = "pure_pursuit")]
+    pub follower: String,
     /// GundamQ's evaluation ε and loop escape (when it runs).
     pub epsilon: f64,
     pub revisit_penalty: f32,
@@ -93,6 +97,7 @@ impl RunArgs {
             seeds: cfg.seeds,
             replanning: cfg.nav.replanning,
             smooth: cfg.nav.smooth,
+            follower: cfg.nav.local.name().into(),
             epsilon: cfg.policy.as_ref().map_or(0.0, |p| p.epsilon),
             revisit_penalty: cfg.policy.as_ref().map_or(0.0, |p| p.revisit_penalty),
         })
@@ -104,7 +109,7 @@ impl RunArgs {
     }
 
     /// The run's config without a policy (what merging needs).
-    pub fn config(&self) -> CompareConfig {
+    pub fn config(&self) -> Result<CompareConfig> {
         let mut cfg = CompareConfig {
             algos: self.methods.clone(),
             modes: self.modes.clone(),
@@ -114,8 +119,13 @@ impl RunArgs {
         };
         cfg.nav.replanning = self.replanning;
         cfg.nav.smooth = self.smooth;
-        cfg
+        cfg.nav.local = self.follower.parse()?;
+        Ok(cfg)
     }
+}
+
+fn pure_pursuit() -> String {
+    crate::control::Follower::PurePursuit.name().into()
 }
 
 /// A scenario argument with a file path made absolute (`dynamic:PATH` too).
@@ -308,7 +318,7 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
         )));
     }
     let args = first.manifest.args.clone();
-    let keys = episode_keys(&args.specs()?, &args.config());
+    let keys = episode_keys(&args.specs()?, &args.config()?);
     let mut slots: Vec<Option<(EpisodeRecord, &Path)>> = vec![None; keys.len()];
     for s in &shards {
         for (key, record) in s.manifest.episodes.iter().zip(&s.records) {

@@ -7,12 +7,14 @@
 //! corner, `y` up. Storage is flat and row-major: index `y·width + x`.
 
 mod cell;
+mod distance;
 mod inflate;
 mod line;
 mod occupancy;
 mod reach;
 
 pub use cell::{Cell, Connectivity, Move, MOVES_4, MOVES_8, SQRT_2};
+pub use distance::DistanceField;
 pub use line::{supercover, walk};
 pub use occupancy::OccupancyGrid;
 

@@ -18,9 +18,10 @@
 use super::geometry::{pose, shared_shape};
 use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
+use crate::scenario::bounds;
 use crate::scenario::script::obstacle_seed;
 use crate::scenario::{Scenario, ScriptState};
-use crate::Result;
+use crate::{Error, Result};
 use rapier2d::parry::shape::SharedShape;
 
 struct GridObstacle {
@@ -95,9 +96,26 @@ impl GridWorld {
         self.time
     }
 
-    /// Seconds per straight move for a robot of top speed `v_max`.
-    pub fn tick(&self, v_max: f64) -> f64 {
-        self.scenario.resolution / v_max
+    /// Seconds per straight move for a robot of top speed `v_max`; an
+    /// error when the time limit holds more than [`bounds::STEPS`] ticks
+    /// (the same per-episode cap as physics steps), naming the fields.
+    pub fn tick(&self, v_max: f64) -> Result<f64> {
+        let tick = self.scenario.resolution / v_max;
+        let ticks = self.scenario.timing.time_limit / tick;
+        if !(tick.is_finite() && tick > 0.0) || ticks > bounds::STEPS {
+            return Err(Error::format(
+                &self.scenario.path,
+                0,
+                "timing.time_limit",
+                format!(
+                    "grid mode would take {ticks:.0} ticks (time_limit × top speed {v_max} m/s / resolution {} m), \
+                     more than {:.0}; shorten the limit or take coarser cells",
+                    self.scenario.resolution,
+                    bounds::STEPS
+                ),
+            ));
+        }
+        Ok(tick)
     }
 
     /// Advances the clock and the obstacle scripts by `dt` seconds (the

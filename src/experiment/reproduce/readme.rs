@@ -100,7 +100,10 @@ fn why_ours_differ(policy: &Policy, resolution: f64) -> String {
          - Continuous mode is a Rapier physics world with a Kobuki from URDF; the grid-trained policy's move is \
          driven there by a cell-step controller (to the neighbouring cell's centre, braking to stop before sharp \
          turns), which the paper does not have. Stopping and turning on the spot costs time the grid clock does \
-         not charge.\n",
+         not charge. The planners' paths are driven by a Dynamic Window Approach local planner (Fox et al. 1997) \
+         against the moving obstacles at velocities a tracker estimates from their observed positions (`--follower \
+         dwa`, the default: it succeeds more often than regulated pure pursuit with an emergency stop). In grid mode \
+         RRT and RRT* walk every cell between their waypoints, one tick each.\n",
         card.machine,
         card.wall_s / 60.0,
         NEIGHBOURHOOD_SIGMA,

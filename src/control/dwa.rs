@@ -1,0 +1,411 @@
+//! The Dynamic Window Approach local planner (Fox, Burgard & Thrun, "The
+//! Dynamic Window Approach to Collision Avoidance", IEEE Robotics &
+//! Automation Magazine 4(1), 1997), following a global path.
+//!
+//! Each control period it samples body velocities (v, ω) inside the
+//! *dynamic window*: those the acceleration limits can reach from the
+//! **measured** velocity within one period, and within the robot's speed
+//! limits (a little reverse included). Each sample is rolled out as a
+//! constant-velocity arc over `horizon` seconds and checked against the
+//! static obstacles (a distance field of the bare static grid) and the
+//! moving obstacles extrapolated at their tracked velocity. Admissible
+//! rollouts keep `margin` of clearance throughout; among them the score
+//! weighs the cost to go along the global path from the rollout's end,
+//! its distance from the path, its heading to the path ahead, its
+//! clearance and its speed (the critics of Nav2's DWB, after the paper's
+//! heading, distance and velocity terms).
+//!
+//! When no rollout is admissible and something is coming, the robot gets
+//! out of the way: it takes the rollout that stays clear longest (then the
+//! one with the most clearance), which may back off or turn aside, instead
+//! of waiting to be hit.
+//!
+//! ```
+//! use gundamq::control::dwa::{Dwa, DwaConfig, Track};
+//! use gundamq::sim::RobotState;
+//! let robot = gundamq::robot::shipped::load("kobuki.urdf".as_ref(), &Default::default()).unwrap();
+//! let dwa = Dwa::new(DwaConfig::default());
+//! let path = [[0.0, 0.0], [5.0, 0.0]];
+//! let here = RobotState::default();
+//! // Open space, path straight ahead: drive forward.
+//! let open = |_: [f64; 2]| 10.0;
+//! let (v, w) = dwa.choose(&here, &robot, 0.1, &path, &open, &[]);
+//! assert!(v > 0.0 && w.abs() < 0.2);
+//! // A walker coming head-on: the chosen arc avoids it.
+//! let walker = Track { position: [1.2, 0.0], velocity: [-0.5, 0.0], radius: 0.3 };
+//! let (v2, w2) = dwa.choose(&here, &robot, 0.1, &path, &open, &[walker]);
+//! assert!(v2 < v || w2.abs() > 0.1);
+//! ```
+
+use crate::robot::DiffDrive;
+use crate::sim::RobotState;
+
+/// A moving obstacle as a tracker reports it: where it is, its estimated
+/// velocity and a disc that bounds its shape.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Track {
+    pub position: [f64; 2],
+    pub velocity: [f64; 2],
+    pub radius: f64,
+}
+
+/// Tuning of the local planner.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DwaConfig {
+    /// Rollout length, s.
+    pub horizon: f64,
+    /// Rollout step, s.
+    pub step: f64,
+    /// Samples of v and of ω across the window.
+    pub v_samples: usize,
+    pub w_samples: usize,
+    /// Reverse allowed, as a share of the top speed.
+    pub reverse: f64,
+    /// Clearance an admissible rollout keeps from every obstacle, m.
+    pub margin: f64,
+    /// Weight of the cost to go along the path (per m).
+    pub cost_to_go: f64,
+    /// Weight of the end's distance from the path (per m).
+    pub path_distance: f64,
+    /// Weight of the end heading's angle to the path ahead (per rad).
+    pub heading: f64,
+    /// Weight of the clearance (per m, up to `clearance_cap`).
+    pub clearance: f64,
+    pub clearance_cap: f64,
+    /// Weight of the speed (per m/s).
+    pub speed: f64,
+    /// How far ahead of the end's projection the heading aims, m.
+    pub lookahead: f64,
+}
+
+impl Default for DwaConfig {
+    fn default() -> Self {
+        DwaConfig {
+            horizon: 2.0,
+            step: 0.1,
+            v_samples: 9,
+            w_samples: 15,
+            reverse: 0.3,
+            margin: 0.05,
+            cost_to_go: 1.0,
+            path_distance: 1.5,
+            heading: 0.3,
+            clearance: 0.4,
+            clearance_cap: 0.5,
+            speed: 0.3,
+            lookahead: 0.6,
+        }
+    }
+}
+
+/// The local planner (stateless between periods: everything it needs is
+/// measured or tracked anew).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Dwa {
+    pub config: DwaConfig,
+}
+
+/// One rollout's verdict.
+#[derive(Clone, Copy, Debug)]
+struct Rollout {
+    v: f64,
+    w: f64,
+    /// Time the rollout stays clear (the horizon when it stays clear).
+    clear_for: f64,
+    /// Smallest clearance along it, m.
+    min_clearance: f64,
+    score: f64,
+}
+
+impl Dwa {
+    pub fn new(config: DwaConfig) -> Self {
+        Dwa { config }
+    }
+
+    /// The body velocity (v, ω) for the next control period of length
+    /// `period`, from the measured state `s`, following `path` (world
+    /// waypoints, the robot's position first or near), with
+    /// `static_clearance(p)` the distance from `p` to the nearest static
+    /// obstacle and `tracks` the moving ones.
+    pub fn choose(
+        &self,
+        s: &RobotState,
+        robot: &DiffDrive,
+        period: f64,
+        path: &[[f64; 2]],
+        static_clearance: &dyn Fn([f64; 2]) -> f64,
+        tracks: &[Track],
+    ) -> (f64, f64) {
+        let c = &self.config;
+        let lim = robot.limits;
+        let (v_lo, v_hi) = window(
+            s.v,
+            lim.max_linear_acceleration * period,
+            -c.reverse * lim.max_linear_speed,
+            lim.max_linear_speed,
+        );
+        let (w_lo, w_hi) = window(
+            s.omega,
+            lim.max_angular_acceleration * period,
+            -lim.max_angular_speed,
+            lim.max_angular_speed,
+        );
+        let guide = PathGuide::new(path);
+        let radius = robot.footprint_radius;
+        let mut best_safe: Option<Rollout> = None;
+        let mut best_escape: Option<Rollout> = None;
+        for i in 0..c.v_samples {
+            let v = lerp(v_lo, v_hi, i, c.v_samples);
+            for j in 0..c.w_samples {
+                let w = lerp(w_lo, w_hi, j, c.w_samples);
+                let r = self.roll_out(s, (v, w), radius, &guide, static_clearance, tracks);
+                if r.clear_for >= c.horizon - 1e-9 {
+                    if best_safe.is_none_or(|b| r.score > b.score) {
+                        best_safe = Some(r);
+                    }
+                } else if best_escape.is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance)) {
+                    best_escape = Some(r);
+                }
+            }
+        }
+        best_safe.or(best_escape).map_or((0.0, 0.0), |r| (r.v, r.w))
+    }
+
+    /// Rolls (v, ω) out from `s` and scores it.
+    fn roll_out(
+        &self,
+        s: &RobotState,
+        (v, w): (f64, f64),
+        radius: f64,
+        guide: &PathGuide,
+        static_clearance: &dyn Fn([f64; 2]) -> f64,
+        tracks: &[Track],
+    ) -> Rollout {
+        let c = &self.config;
+        let steps = (c.horizon / c.step).round().max(1.0) as usize;
+        let (mut x, mut y, mut th) = (s.x, s.y, s.theta);
+        let mut min_clearance = f64::INFINITY;
+        let mut clear_for = c.horizon;
+        for k in 1..=steps {
+            let t = k as f64 * c.step;
+            (x, y, th) = arc(x, y, th, v, w, c.step);
+            let mut clearance = static_clearance([x, y]) - radius;
+            for o in tracks {
+                let (dx, dy) = (
+                    x - o.position[0] - o.velocity[0] * t,
+                    y - o.position[1] - o.velocity[1] * t,
+                );
+                // Past the clearance cap an obstacle changes nothing: skip the root.
+                let reach = o.radius + radius + c.clearance_cap;
+                if dx * dx + dy * dy < reach * reach {
+                    clearance = clearance.min(dx.hypot(dy) - o.radius - radius);
+                }
+            }
+            min_clearance = min_clearance.min(clearance);
+            if clearance < c.margin {
+                clear_for = t - c.step;
+                break;
+            }
+        }
+        let (to_go, off_path, ahead) = guide.cost_to_go([x, y], c.lookahead);
+        let heading_error = wrap((ahead[1] - y).atan2(ahead[0] - x) - th).abs();
+        let score = -c.cost_to_go * to_go - c.path_distance * off_path - c.heading * heading_error
+            + c.clearance * min_clearance.min(c.clearance_cap)
+            + c.speed * v;
+        Rollout {
+            v,
+            w,
+            clear_for,
+            min_clearance,
+            score,
+        }
+    }
+}
+
+/// `[now − reach, now + reach] ∩ [lo, hi]`, never empty.
+fn window(now: f64, reach: f64, lo: f64, hi: f64) -> (f64, f64) {
+    let a = (now - reach).clamp(lo, hi);
+    let b = (now + reach).clamp(lo, hi);
+    (a.min(b), a.max(b))
+}
+
+fn lerp(lo: f64, hi: f64, i: usize, n: usize) -> f64 {
+    if n <= 1 {
+        return 0.5 * (lo + hi);
+    }
+    lo + (hi - lo) * i as f64 / (n - 1) as f64
+}
+
+/// The pose after driving (v, ω) for `dt` along the exact arc.
+fn arc(x: f64, y: f64, th: f64, v: f64, w: f64, dt: f64) -> (f64, f64, f64) {
+    if w.abs() < 1e-9 {
+        return (x + v * dt * th.cos(), y + v * dt * th.sin(), th);
+    }
+    let th1 = th + w * dt;
+    (
+        x + v / w * (th1.sin() - th.sin()),
+        y - v / w * (th1.cos() - th.cos()),
+        th1,
+    )
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+}
+
+/// A global path with the length left after each vertex, for the cost to
+/// go from any point: its distance to the nearest point of the path plus
+/// the path's length from there to the end.
+struct PathGuide<'a> {
+    path: &'a [[f64; 2]],
+    /// `left[i]`: length from vertex i to the end.
+    left: Vec<f64>,
+}
+
+impl<'a> PathGuide<'a> {
+    fn new(path: &'a [[f64; 2]]) -> Self {
+        let mut left = vec![0.0; path.len()];
+        for i in (0..path.len().saturating_sub(1)).rev() {
+            left[i] = left[i + 1] + dist(path[i], path[i + 1]);
+        }
+        PathGuide { path, left }
+    }
+
+    /// (cost to go, distance off the path, the point `lookahead` metres
+    /// further along the path) for `p`.
+    fn cost_to_go(&self, p: [f64; 2], lookahead: f64) -> (f64, f64, [f64; 2]) {
+        let n = self.path.len();
+        match n {
+            0 => return (0.0, 0.0, p),
+            1 => return (dist(p, self.path[0]), dist(p, self.path[0]), self.path[0]),
+            _ => {}
+        }
+        // The nearest segment (the later one on ties), not the one with the
+        // least cost to go: that would pull the robot across corners.
+        let mut best = (f64::INFINITY, 0usize, [0.0; 2]);
+        for i in 0..n - 1 {
+            let q = project(p, self.path[i], self.path[i + 1]);
+            let d = dist(p, q);
+            if d <= best.0 + 1e-12 {
+                best = (d, i, q);
+            }
+        }
+        let (off, i, q) = best;
+        let to_go = off + dist(q, self.path[i + 1]) + self.left[i + 1];
+        (to_go, off, self.along(i, q, lookahead))
+    }
+
+    /// The point `ahead` metres along the path from `q` on segment `i`.
+    fn along(&self, mut i: usize, mut q: [f64; 2], mut ahead: f64) -> [f64; 2] {
+        while i + 1 < self.path.len() {
+            let to = self.path[i + 1];
+            let len = dist(q, to);
+            if len >= ahead {
+                let t = ahead / len.max(1e-12);
+                return [q[0] + t * (to[0] - q[0]), q[1] + t * (to[1] - q[1])];
+            }
+            ahead -= len;
+            q = to;
+            i += 1;
+        }
+        q
+    }
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// The nearest point of segment a–b to p.
+fn project(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    if len2 == 0.0 {
+        return a;
+    }
+    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
+    [a[0] + t * dx, a[1] + t * dy]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn robot() -> DiffDrive {
+        crate::robot::shipped::load("kobuki.urdf".as_ref(), &Default::default()).unwrap()
+    }
+
+    #[test]
+    fn the_arc_of_constant_v_and_w_has_radius_v_over_w() {
+        // A quarter circle of radius 2 from the origin heading +x.
+        let (v, w) = (1.0, 0.5);
+        let (mut x, mut y, mut th) = (0.0, 0.0, 0.0);
+        let steps = 100;
+        let dt = std::f64::consts::FRAC_PI_2 / w / steps as f64;
+        for _ in 0..steps {
+            (x, y, th) = arc(x, y, th, v, w, dt);
+        }
+        assert!((x - 2.0).abs() < 1e-9 && (y - 2.0).abs() < 1e-9, "({x}, {y})");
+        assert!((th - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_window_is_what_one_period_of_acceleration_reaches() {
+        let r = robot();
+        let s = RobotState {
+            v: 0.2,
+            ..Default::default()
+        };
+        let dwa = Dwa::default();
+        let path = [[0.0, 0.0], [10.0, 0.0]];
+        let (v, w) = dwa.choose(&s, &r, 0.1, &path, &|_| 10.0, &[]);
+        let dv = r.limits.max_linear_acceleration * 0.1;
+        let dw = r.limits.max_angular_acceleration * 0.1;
+        assert!((v - 0.2).abs() <= dv + 1e-12 && w.abs() <= dw + 1e-12, "({v}, {w})");
+        // Open road: it speeds up as far as the window allows.
+        assert!((v - (0.2 + dv).min(r.limits.max_linear_speed)).abs() < 1e-9, "{v}");
+    }
+
+    #[test]
+    fn a_wall_ahead_is_never_driven_into() {
+        let r = robot();
+        let s = RobotState {
+            v: r.limits.max_linear_speed,
+            ..Default::default()
+        };
+        // A wall across x = 0.6: the static distance field of a half plane.
+        let wall = |p: [f64; 2]| 0.6 - p[0];
+        let path = [[0.0, 0.0], [5.0, 0.0]];
+        let (v, _) = Dwa::default().choose(&s, &r, 0.1, &path, &wall, &[]);
+        assert!(v < s.v, "it must brake, got v = {v}");
+    }
+
+    #[test]
+    fn with_no_safe_arc_the_robot_backs_away_from_what_comes() {
+        let r = robot();
+        let s = RobotState::default();
+        // A cart coming head-on fast in a corridor 1 m wide.
+        let corridor = |p: [f64; 2]| 0.5 - p[1].abs();
+        let cart = Track {
+            position: [0.9, 0.0],
+            velocity: [-0.6, 0.0],
+            radius: 0.25,
+        };
+        let path = [[0.0, 0.0], [5.0, 0.0]];
+        let (v, _) = Dwa::default().choose(&s, &r, 0.1, &path, &corridor, &[cart]);
+        assert!(v < 0.0, "it should back off, got v = {v}");
+    }
+
+    #[test]
+    fn the_cost_to_go_follows_the_path_not_the_crow() {
+        // An L-shaped path: from (0, 1) the way is back to (0, 0) then on.
+        let path = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]];
+        let g = PathGuide::new(&path);
+        let (to_go, off, ahead) = g.cost_to_go([1.0, 0.5], 0.5);
+        assert!(
+            (off - 0.5).abs() < 1e-12 && (to_go - 3.5).abs() < 1e-12,
+            "{to_go} {off}"
+        );
+        assert_eq!(ahead, [1.5, 0.0]);
+    }
+}

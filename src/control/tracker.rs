@@ -1,0 +1,45 @@
+//! What the navigation stack may know of moving obstacles: where each is
+//! now (shape, pose) and a velocity **estimated from its observed
+//! positions** (the finite difference over the last control period), never
+//! its script. A script that turns is therefore seen one period late, as a
+//! real tracker would see it.
+
+use super::dwa::Track;
+use crate::sim::PhysicsWorld;
+
+/// Finite-difference velocity estimates of the world's moving obstacles.
+#[derive(Clone, Debug, Default)]
+pub struct Tracker {
+    /// Each obstacle's last observed position and time, by index.
+    last: Vec<Option<([f64; 2], f64)>>,
+}
+
+impl Tracker {
+    /// Observes the world now; returns the active obstacles as tracks (a
+    /// disc bounding each shape, the velocity estimated from the previous
+    /// observation: zero on the first).
+    pub fn observe(&mut self, world: &PhysicsWorld) -> Vec<Track> {
+        let t = world.time();
+        let mut tracks = Vec::new();
+        for (i, o) in world.obstacles().enumerate() {
+            if self.last.len() <= i {
+                self.last.resize(i + 1, None);
+            }
+            let velocity = match self.last[i] {
+                Some((p, t0)) if t > t0 && o.active => {
+                    [(o.position[0] - p[0]) / (t - t0), (o.position[1] - p[1]) / (t - t0)]
+                }
+                _ => [0.0, 0.0],
+            };
+            self.last[i] = o.active.then_some((o.position, t));
+            if o.active {
+                tracks.push(Track {
+                    position: o.position,
+                    velocity,
+                    radius: o.shape.bounding_radius(),
+                });
+            }
+        }
+        tracks
+    }
+}
