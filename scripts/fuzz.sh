@@ -9,7 +9,11 @@
 # stable toolchain build them. The sanitizer is off (`-s none`): the readers
 # are safe Rust, and without ASan libFuzzer runs several times faster.
 # Crashing inputs land in fuzz/artifacts/TARGET/; the script goes on with
-# the next target and exits 1 at the end if any target crashed.
+# the next target and exits 1 at the end if any target crashed. Once a
+# crash is fixed, copy its input into fuzz/regressions/TARGET/ (never
+# minimized away; tests/fuzz_corpus.rs replays it with the corpus).
+# Minimizing keeps one input per covered edge (-use_counters=0), so the
+# corpus stays a few hundred KB.
 # Install the tool once: `cargo install cargo-fuzz`.
 set -euo pipefail
 secs=${1:-60}
@@ -33,7 +37,8 @@ for t in "${targets[@]}"; do
         failed=1
     fi
     grep -E "^stat::number_of_executed_units|^Done|^==|SUMMARY" "logs/$t.log" >&2 || true
-    cargo fuzz cmin "${flags[@]}" "$t" "corpus/$t" >"logs/$t.cmin.log" 2>&1 || true
-    echo "   corpus: $(ls "corpus/$t" | wc -l) files, $(du -sh "corpus/$t" | cut -f1)" >&2
+    cargo fuzz cmin "${flags[@]}" "$t" "corpus/$t" -- -use_counters=0 -max_len=4096 \
+        >"logs/$t.cmin.log" 2>&1 || echo "!! minimizing $t failed: see fuzz/logs/$t.cmin.log" >&2
+    echo "   corpus: $(ls "corpus/$t" | wc -l) files, $(du -sh --apparent-size "corpus/$t" | cut -f1)" >&2
 done
 exit $failed

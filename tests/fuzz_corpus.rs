@@ -1,7 +1,8 @@
 //! Replays the fuzzing corpus (`fuzz/corpus/TARGET/`, grown by
-//! `scripts/fuzz.sh` and minimized) through the same entry points the
-//! cargo-fuzz targets call: every kept input must load or be refused with
-//! an error naming the file, without a panic.
+//! `scripts/fuzz.sh` and minimized) and the inputs of crashes found and
+//! fixed (`fuzz/regressions/TARGET/`, never minimized away) through the
+//! same entry points the cargo-fuzz targets call: every kept input must
+//! load or be refused with an error naming the file, without a panic.
 
 #[path = "../fuzz/harness.rs"]
 mod harness;
@@ -9,13 +10,17 @@ mod harness;
 use std::path::Path;
 
 fn replay(target: &str, entry: fn(&[u8])) {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus").join(target);
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz");
+    let dir = root.join("corpus").join(target);
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
         .map(|e| e.unwrap().path())
         .collect();
-    files.sort();
     assert!(!files.is_empty(), "{} holds no corpus", dir.display());
+    if let Ok(found) = std::fs::read_dir(root.join("regressions").join(target)) {
+        files.extend(found.map(|e| e.unwrap().path()));
+    }
+    files.sort();
     for file in &files {
         // A running fuzzer replaces inputs it reduces: skip one gone since the listing.
         let Ok(bytes) = std::fs::read(file) else { continue };
