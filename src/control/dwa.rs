@@ -82,9 +82,9 @@ impl Default for DwaConfig {
     fn default() -> Self {
         DwaConfig {
             horizon: 2.0,
-            step: 0.1,
-            v_samples: 9,
-            w_samples: 15,
+            step: 0.15,
+            v_samples: 7,
+            w_samples: 11,
             reverse: 0.3,
             margin: 0.05,
             cost_to_go: 1.0,
