@@ -24,6 +24,17 @@ use proptest::test_runner::{Config, TestRunner};
 use std::cell::Cell as Counter;
 use std::path::Path;
 
+/// `cases` cases from a fixed seed: every run tests the same inputs (a
+/// failure names its minimal case; no persistence files are written).
+fn seeded(cases: u32) -> Config {
+    Config {
+        cases,
+        failure_persistence: None,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261216),
+        ..Config::default()
+    }
+}
+
 const ROBOTS: [&str; 3] = ["turtlebot3_burger.urdf", "kobuki.urdf", "platform_600.urdf"];
 
 /// One obstacle as TOML, at a fraction (fx, fy) of a `w` × `h` world.
@@ -118,11 +129,7 @@ fn finite_state(world: &PhysicsWorld) -> bool {
 #[test]
 fn every_scenario_that_loads_steps_100_control_periods() {
     let loaded = Counter::new(0);
-    let mut runner = TestRunner::new(Config {
-        cases: 64,
-        failure_persistence: None,
-        ..Config::default()
-    });
+    let mut runner = TestRunner::new(seeded(64));
     runner
         .run(&(scenario_text(), any::<u64>()), |(text, seed)| {
             let Ok(s) = Scenario::from_toml(&text, Path::new("generated.toml")) else {
@@ -183,7 +190,7 @@ fn every_scenario_that_loads_steps_100_control_periods() {
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 48, failure_persistence: None, ..Config::default() })]
+    #![proptest_config(seeded(48))]
 
     #[test]
     fn rasterizing_and_inflating_never_free_an_occupied_cell(text in scenario_text(), radius in 0.0..1.0f64) {
@@ -249,7 +256,7 @@ fn legal_move(grid: &OccupancyGrid, a: Cell, b: Cell) -> bool {
 }
 
 proptest! {
-    #![proptest_config(Config { cases: 256, failure_persistence: None, ..Config::default() })]
+    #![proptest_config(seeded(256))]
 
     /// `walk` against the segment's supercover: it starts and ends at the
     /// waypoints, moves by legal 8-connected steps and stays inside the
