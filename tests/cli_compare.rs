@@ -9,8 +9,9 @@ fn gundamq(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
-const ROW_KEYS: [&str; 11] = [
+const ROW_KEYS: [&str; 13] = [
     "algo",
+    "collisions",
     "episodes",
     "mean_jerk",
     "mean_length",
@@ -20,6 +21,7 @@ const ROW_KEYS: [&str; 11] = [
     "paper_sr",
     "smoothness",
     "std",
+    "struck_while_stopped",
     "success_rate",
 ];
 

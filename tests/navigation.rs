@@ -158,3 +158,35 @@ fn the_tracker_estimates_from_observations_and_does_not_foresee_a_turn() {
     assert!(at(2.0) > 0.4, "no foresight of the turn: {}", at(2.0));
     assert!((at(2.5) + 0.5).abs() < 0.05, "heading back: {}", at(2.5));
 }
+
+/// A contact that begins while the robot stands still is counted as
+/// struck; one it drives into is not.
+#[test]
+fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
+    use gundamq::robot::WheelSpeeds;
+    // A cart rolling into the robot, which holds still.
+    let mut hit = common::worlds::world(
+        "kobuki.urdf",
+        [5.0, 5.0, 0.0],
+        "[[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
+         script = { kind = \"waypoints\", points = [[8.0, 5.0], [2.0, 5.0]], speed = 0.6, mode = \"once\" }\n",
+    );
+    for _ in 0..80 {
+        hit.set_wheel_speeds(WheelSpeeds::default());
+        hit.control_step();
+    }
+    assert!(hit.collision_events() >= 1);
+    assert_eq!(hit.collision_events_while_stopped(), hit.collision_events());
+    // The robot driving into a wall.
+    let mut drove = common::worlds::world(
+        "kobuki.urdf",
+        [5.0, 5.0, 0.0],
+        "[[obstacles]]\nkind = \"box\"\ncenter = [7.0, 5.0]\nsize = [0.4, 4.0]\n",
+    );
+    for _ in 0..80 {
+        drove.set_wheel_speeds(WheelSpeeds { left: 8.0, right: 8.0 });
+        drove.control_step();
+    }
+    assert!(drove.collision_events() >= 1);
+    assert_eq!(drove.collision_events_while_stopped(), 0);
+}

@@ -40,6 +40,11 @@ pub fn run_learned(
             Outcome {
                 reached: info.reached,
                 collisions: info.collision as usize,
+                // The collision ends the episode: it struck a robot that
+                // had not moved in its last step.
+                struck_while_stopped: (info.collision
+                    && cells.len() >= 2
+                    && cells[cells.len() - 1] == cells[cells.len() - 2]) as usize,
                 plans: decisions.0,
                 planning: decisions.1,
                 ..Outcome::of_cells(&cells, scenario.resolution, info.time)
@@ -57,6 +62,7 @@ pub fn run_learned(
             Outcome {
                 reached: info.reached,
                 collisions: env.world().collision_events(),
+                struck_while_stopped: env.world().collision_events_while_stopped(),
                 plans: decisions.0,
                 planning: decisions.1,
                 sim_time: info.time,

@@ -310,6 +310,7 @@ fn continuous(
     let outcome = Outcome {
         reached,
         collisions: world.collision_events(),
+        struck_while_stopped: world.collision_events_while_stopped(),
         plans,
         planning,
         ..Outcome::of_states(&states)
@@ -359,6 +360,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     let (mut plans, mut planning) = (0usize, 0.0f64);
     let mut next_plan = 0.0;
     let (mut collisions, mut touching) = (0usize, false);
+    let mut struck_while_stopped = 0usize;
     while here != goal && gw.time() < scenario.timing.time_limit - 1e-9 {
         let mut occupancy = gw.occupancy();
         let next = path.get(step + 1).copied();
@@ -383,6 +385,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             step = 0;
         }
         let mut dt = tick;
+        let was = here;
         if let Some(n) = path.get(step + 1).copied() {
             if !occupancy.is_blocked(n) || !cfg.replanning {
                 dt = tick
@@ -400,12 +403,16 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let now = gw.moving_at(here);
         if now && !touching {
             collisions += 1;
+            if here == was {
+                struck_while_stopped += 1;
+            }
         }
         touching = now;
     }
     let outcome = Outcome {
         reached: here == goal,
         collisions,
+        struck_while_stopped,
         plans,
         planning,
         ..Outcome::of_cells(&cells, res, gw.time())

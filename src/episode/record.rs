@@ -26,6 +26,10 @@ pub struct EpisodeRecord {
     pub success: bool,
     pub reached: bool,
     pub collisions: usize,
+    /// Of the collisions, those that began while the robot stood still
+    /// (struck by a moving obstacle, not driven into it).
+    #[serde(default)]
+    pub struck_while_stopped: usize,
     /// The paper's SR read as valid progress: min(1, (L_opt − L_opt,remaining) / L_opt).
     pub paper_sr: f64,
     /// Distance travelled, m.
@@ -185,6 +189,8 @@ pub(crate) struct Episode<'a> {
 pub(crate) struct Outcome {
     pub reached: bool,
     pub collisions: usize,
+    /// Of the collisions, those that began while the robot stood still.
+    pub struck_while_stopped: usize,
     /// Plans made (decisions, for a learned policy) and their total time, ms.
     pub plans: usize,
     pub planning: f64,
@@ -233,6 +239,7 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         success,
         reached: o.reached,
         collisions: o.collisions,
+        struck_while_stopped: o.struck_while_stopped,
         paper_sr: e.reference.paper_sr(success, end),
         length,
         optimal: e.reference.optimal,

@@ -45,6 +45,10 @@ pub struct SummaryRow {
     pub mean_jerk: Option<f64>,
     /// Standard deviation of the length over successful episodes, m.
     pub std: Option<f64>,
+    /// Contact starts over all episodes, and those that began while the
+    /// robot stood still.
+    pub collisions: usize,
+    pub struck_while_stopped: usize,
 }
 
 /// Seeds `first..first + count`, written `A..B` (B exclusive) or `N`
@@ -246,6 +250,8 @@ pub fn summarize(records: &[EpisodeRecord], cfg: &CompareConfig) -> Vec<SummaryR
                 smoothness: of_successes(|e| Some(e.smoothness)),
                 mean_jerk: of_successes(|e| Some(e.mean_jerk)),
                 std: std_dev(&lengths),
+                collisions: r.total(method, mode, |e| e.collisions),
+                struck_while_stopped: r.total(method, mode, |e| e.struck_while_stopped),
             });
         }
     }

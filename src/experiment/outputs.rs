@@ -30,8 +30,9 @@ pub fn deterministic_table(rows: &[SummaryRow]) -> String {
 fn table_of(rows: &[SummaryRow], time: bool) -> String {
     let (head, rule) = if time { ("| time (ms) ", "---:|") } else { ("", "") };
     let mut out = format!(
-        "| algorithm | mode | episodes | success | paper SR | length (m) | ratio {head}| smoothness (rad) | jerk | std (m) |\n\
-         |---|---|---:|---:|---:|---:|---:|{rule}---:|---:|---:|\n"
+        "| algorithm | mode | episodes | success | paper SR | length (m) | ratio {head}| smoothness (rad) | jerk | std (m) | \
+         collisions (struck still) |\n\
+         |---|---|---:|---:|---:|---:|---:|{rule}---:|---:|---:|---:|\n"
     );
     for r in rows {
         let time = if time {
@@ -41,7 +42,7 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
         };
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.1} % | {:.3} | {} | {} |{time} {} | {} | {} |",
+            "| {} | {} | {} | {:.1} % | {:.3} | {} | {} |{time} {} | {} | {} | {} ({}) |",
             r.method,
             r.mode.name(),
             r.episodes,
@@ -51,7 +52,9 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
             opt(r.mean_ratio, 3),
             opt(r.smoothness, 2),
             opt(r.mean_jerk, 4),
-            opt(r.std, 2)
+            opt(r.std, 2),
+            r.collisions,
+            r.struck_while_stopped
         );
     }
     out
@@ -60,13 +63,13 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
 /// Per-episode results (deterministic columns only).
 pub fn results_csv(records: &[EpisodeRecord]) -> String {
     let mut out = String::from(
-        "scenario,algo,mode,seed,success,reached,collisions,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance\n",
+        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance\n",
     );
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
     for r in records {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6}",
+            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6}",
             r.scenario,
             r.method,
             r.mode.name(),
@@ -74,6 +77,7 @@ pub fn results_csv(records: &[EpisodeRecord]) -> String {
             r.success,
             r.reached,
             r.collisions,
+            r.struck_while_stopped,
             r.paper_sr,
             r.length,
             o(r.optimal),

@@ -43,6 +43,11 @@ impl<'a> Records<'a> {
         self.of(method, mode).map(f).sum::<f64>() / n.max(1) as f64
     }
 
+    /// The sum of `f` over the episodes.
+    pub fn total(&self, method: Method, mode: Mode, f: impl Fn(&EpisodeRecord) -> usize) -> usize {
+        self.of(method, mode).map(f).sum()
+    }
+
     /// The mean paper SR (valid-progress reading; 1 on success).
     pub fn paper_sr(&self, method: Method, mode: Mode) -> f64 {
         self.mean(method, mode, |r| r.paper_sr)
@@ -84,6 +89,7 @@ mod tests {
             success,
             reached: success,
             collisions: 0,
+            struck_while_stopped: 0,
             paper_sr: if success { 1.0 } else { 0.25 },
             length,
             optimal: Some(10.0),

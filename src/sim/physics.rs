@@ -69,6 +69,9 @@ pub struct RobotState {
     pub collision: bool,
 }
 
+/// Below this forward speed the robot counts as standing still, m/s.
+pub const STILL_SPEED: f64 = 0.01;
+
 /// Counts contact starts involving the robot.
 struct RobotContacts {
     robot: ColliderHandle,
@@ -134,6 +137,8 @@ pub struct PhysicsWorld {
     command: WheelSpeeds,
     /// The drive's current forward speed and turn rate.
     drive: (f64, f64),
+    /// Contact starts while the robot stood still.
+    struck_while_stopped: usize,
     last: RobotState,
 }
 
@@ -238,6 +243,7 @@ impl PhysicsWorld {
             steps: 0,
             command: WheelSpeeds::default(),
             drive: (0.0, 0.0),
+            struck_while_stopped: 0,
             last: RobotState::default(),
         };
         world.last = world.measure(None);
@@ -259,6 +265,12 @@ impl PhysicsWorld {
         self.contacts.started.load(Ordering::Relaxed)
     }
 
+    /// Contact starts that began while the robot stood still (its drive
+    /// below [`STILL_SPEED`]): something struck it, it did not drive in.
+    pub fn collision_events_while_stopped(&self) -> usize {
+        self.struck_while_stopped
+    }
+
     /// The state measured at the end of the last control step.
     pub fn state(&self) -> RobotState {
         self.last
@@ -272,9 +284,14 @@ impl PhysicsWorld {
     /// One physics step. Returns whether the robot touches anything.
     pub fn step(&mut self) -> bool {
         let dt = self.scenario.timing.dt;
+        let still = self.drive.0.abs() < STILL_SPEED;
+        let before = self.collision_events();
         self.drive_robot(dt);
         self.move_obstacles(dt);
         self.rapier.step_with_events(&(), &self.contacts);
+        if still {
+            self.struck_while_stopped += self.collision_events() - before;
+        }
         self.steps += 1;
         self.time = self.steps as f64 * dt;
         self.rapier
