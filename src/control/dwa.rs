@@ -37,6 +37,7 @@
 //! assert!(v2 < v || w2.abs() > 0.1);
 //! ```
 
+use super::pure_pursuit::{dist, project};
 use crate::robot::DiffDrive;
 use crate::sim::RobotState;
 
@@ -310,21 +311,6 @@ impl<'a> PathGuide<'a> {
         }
         q
     }
-}
-
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
-}
-
-/// The nearest point of segment a–b to p.
-fn project(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dy * dy;
-    if len2 == 0.0 {
-        return a;
-    }
-    let t = (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0);
-    [a[0] + t * dx, a[1] + t * dy]
 }
 
 #[cfg(test)]

@@ -205,11 +205,13 @@ impl PurePursuit {
     }
 }
 
-fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+/// Distance between two points.
+pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
-fn project(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+/// The nearest point of segment a–b to p.
+pub(crate) fn project(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let len2 = dx * dx + dy * dy;
     if len2 == 0.0 {
