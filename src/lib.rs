@@ -11,7 +11,7 @@
 //!    scenario builder) and [`plan`] (grid and sampling planners);
 //! 4. [`sim`] (the Rapier world, the grid world, the rasterizer);
 //! 5. [`control`] (controllers and the continuous stack's safety geometry),
-//!    then [`env`] (the RL environment in both modes, [`env::Mode`]);
+//!    then [`env`](mod@env) (the RL environment in both modes, [`env::Mode`]);
 //! 6. [`agent`] (the GundamQ network, replay, exploration, the learner and
 //!    its checkpoints, models and the policy with its loop escape);
 //! 7. [`episode`] (one episode of a planner or a policy in either mode,

@@ -44,7 +44,7 @@ pub struct ModelCard {
     pub wall_s: f64,
     pub machine: String,
     /// Whether the policy acts only over the moves its observation shows
-    /// free ([`free_moves`](crate::env::observation::free_moves)), as it
+    /// free ([`free_moves`]), as it
     /// was trained; models from before the mask existed act unmasked.
     #[serde(default)]
     pub action_mask: bool,

@@ -1,6 +1,6 @@
 //! What an episode measured, the same way in both modes and for every
 //! method: one [`EpisodeRecord`] per episode (a row of `results.csv`),
-//! computed from an [`Outcome`] against the C-space [`Reference`].
+//! computed from an `Outcome` against the C-space `Reference`.
 
 use super::method::Method;
 use crate::env::Mode;
