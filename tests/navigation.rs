@@ -83,6 +83,12 @@ fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
                 brief(&once)
             );
             assert_eq!(once.plans, 1);
+            // Where it hit is kept for the pictures, beside the block's path.
+            let near_block = once
+                .contacts
+                .iter()
+                .any(|c| (c[0] - 8.0).abs() < 1.5 && (c[1] - 3.0).abs() < 1.5);
+            assert!(near_block, "{algo} {mode:?} contacts {:?}", once.contacts);
             if mode == Mode::Continuous {
                 // The DWA sees the block coming even on a stale plan.
                 let local = NavConfig {

@@ -120,12 +120,14 @@ fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: 
         colour: "#d62728",
         dashed: false,
         label: controller.to_string(),
+        contacts: &[],
     }];
     draw_world_svg(&WorldPicture {
         scenario,
         trails: &trails,
         moving: &moving,
         appeared: &[],
+        tracks: &[],
         title: &title,
     })
 }

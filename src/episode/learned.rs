@@ -14,7 +14,7 @@
 //! draws) only among the moves its newest frame shows free.
 
 use super::method::Method;
-use super::record::{record, Episode, EpisodeRecord, Outcome, Reference};
+use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::agent::model::Policy;
 use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, Mode, RewardConfig, StepInfo};
 use crate::robot::DiffDrive;
@@ -47,6 +47,14 @@ pub fn run_learned(
                     && cells[cells.len() - 1] == cells[cells.len() - 2]) as usize,
                 plans: decisions.0,
                 planning: decisions.1,
+                contacts: if info.collision {
+                    cells
+                        .last()
+                        .map(|&c| cells_to_points(&[c], scenario.resolution))
+                        .unwrap_or_default()
+                } else {
+                    Vec::new()
+                },
                 ..Outcome::of_cells(&cells, scenario.resolution, info.time)
             }
         }

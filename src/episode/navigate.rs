@@ -361,6 +361,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     let mut next_plan = 0.0;
     let (mut collisions, mut touching) = (0usize, false);
     let mut struck_while_stopped = 0usize;
+    let mut contacts = Vec::new();
     while here != goal && gw.time() < scenario.timing.time_limit - 1e-9 {
         let mut occupancy = gw.occupancy();
         let next = path.get(step + 1).copied();
@@ -403,6 +404,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let now = gw.moving_at(here);
         if now && !touching {
             collisions += 1;
+            contacts.push(cells_to_points(&[here], res)[0]);
             if here == was {
                 struck_while_stopped += 1;
             }
@@ -413,6 +415,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         reached: here == goal,
         collisions,
         struck_while_stopped,
+        contacts,
         plans,
         planning,
         ..Outcome::of_cells(&cells, res, gw.time())

@@ -54,6 +54,9 @@ pub struct EpisodeRecord {
     /// Robot positions, m (for pictures; not in `results.csv` or
     /// `results.json`, kept in a shard's `episodes.json`).
     pub trajectory: Vec<[f64; 2]>,
+    /// Where the robot was when each contact began, m (the pictures mark them).
+    #[serde(default)]
+    pub contacts: Vec<[f64; 2]>,
 }
 
 /// The C-space references both modes share.
@@ -197,6 +200,8 @@ pub(crate) struct Outcome {
     pub motion: Motion,
     pub sim_time: f64,
     pub trajectory: Vec<[f64; 2]>,
+    /// Where contacts began.
+    pub contacts: Vec<[f64; 2]>,
 }
 
 impl Outcome {
@@ -215,8 +220,15 @@ impl Outcome {
     /// one), ending at the last state's time; the caller sets the rest.
     pub(crate) fn of_states(states: &[RobotState]) -> Outcome {
         let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
+        // A period that touches after one that did not: a contact began.
+        let contacts = states
+            .windows(2)
+            .filter(|w| w[1].collision && !w[0].collision)
+            .map(|w| [w[1].x, w[1].y])
+            .collect();
         Outcome {
             motion: Motion::of_states(states, &trajectory),
+            contacts,
             sim_time: states.last().map_or(0.0, |s| s.t),
             trajectory,
             ..Default::default()
@@ -258,5 +270,6 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         wall_ms: e.wall.elapsed().as_secs_f64() * 1e3,
         final_distance: (end[0] - goal[0]).hypot(end[1] - goal[1]),
         trajectory: o.trajectory,
+        contacts: o.contacts,
     }
 }

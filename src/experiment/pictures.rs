@@ -8,6 +8,7 @@ use crate::env::Mode;
 use crate::episode::EpisodeRecord;
 use crate::render::world_svg::{draw_world_svg, Trail, WorldPicture, PALETTE};
 use crate::scenario::{PlacedShape, Scenario};
+use crate::sim::GridWorld;
 use crate::Result;
 
 /// The obstacles of `s` that appear after the start, where they stand.
@@ -44,6 +45,7 @@ pub fn scenario_svg(
                     colour: PALETTE[i % PALETTE.len()],
                     dashed: mode == Mode::Grid,
                     label: format!("{} {}{}", method.name(), mode.name(), if r.success { "" } else { " ✗" }),
+                    contacts: &r.contacts,
                 });
             }
         }
@@ -58,11 +60,40 @@ pub fn scenario_svg(
             " · red: appeared during the run"
         }
     );
+    let until = records
+        .iter()
+        .filter(|r| r.seed == seed)
+        .map(|r| r.sim_time)
+        .fold(0.0, f64::max);
+    let tracks = obstacle_tracks(&scenario, seed, until)?;
     Ok(draw_world_svg(&WorldPicture {
         scenario: &scenario,
         trails: &trails,
         moving: &[],
         appeared: &appeared,
+        tracks: &tracks,
         title: &title,
     }))
+}
+
+/// Where the scripts move each obstacle over the first `until` seconds of
+/// `seed`'s episode (every 0.25 s), as the grid world runs them: in
+/// continuous mode a robot that pushes an obstacle bends its path, so the
+/// tracks show the scripts' intent.
+fn obstacle_tracks(scenario: &Scenario, seed: u64, until: f64) -> Result<Vec<Vec<[f64; 2]>>> {
+    if scenario.moving.is_empty() || until <= 0.0 {
+        return Ok(Vec::new());
+    }
+    let mut world = GridWorld::new(scenario, 0.0, seed)?;
+    let mut tracks = vec![Vec::new(); scenario.moving.len()];
+    loop {
+        for (track, p) in tracks.iter_mut().zip(world.obstacle_positions()) {
+            track.extend(p);
+        }
+        if world.time() >= until {
+            break;
+        }
+        world.advance(0.25);
+    }
+    Ok(tracks)
 }

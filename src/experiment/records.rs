@@ -104,6 +104,7 @@ mod tests {
             wall_ms: 0.0,
             final_distance: 0.0,
             trajectory: vec![],
+            contacts: vec![],
         }
     }
 

@@ -12,6 +12,8 @@ pub struct Trail<'a> {
     pub colour: &'a str,
     pub dashed: bool,
     pub label: String,
+    /// Where contacts began: drawn as crosses in the trail's colour.
+    pub contacts: &'a [[f64; 2]],
 }
 
 /// Colours for many trails (matplotlib's tab10).
@@ -28,6 +30,8 @@ pub struct WorldPicture<'a> {
     pub moving: &'a [PlacedShape],
     /// Obstacles that appeared during the run, drawn in red (the paper's Fig. 5).
     pub appeared: &'a [PlacedShape],
+    /// Paths the moving obstacles' scripts took, drawn as faint tracks.
+    pub tracks: &'a [Vec<[f64; 2]>],
     pub title: &'a str,
 }
 
@@ -92,6 +96,17 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
     for s in p.scenario.statics.iter().chain(border_walls(p.scenario.size).iter()) {
         shape_svg(&mut out, s, k, h, r##"fill="#444""##);
     }
+    for track in p.tracks.iter().filter(|t| t.len() > 1) {
+        let pts: Vec<String> = track
+            .iter()
+            .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
+            .collect();
+        let _ = writeln!(
+            out,
+            r##"<polyline points="{}" fill="none" stroke="#ff7f0e" stroke-width="1.5" stroke-opacity="0.3"/>"##,
+            pts.join(" ")
+        );
+    }
     for s in p.moving {
         shape_svg(&mut out, s, k, h, r##"fill="#ff7f0e" fill-opacity="0.7""##);
     }
@@ -110,6 +125,22 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
                 out,
                 r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="0.85" stroke-linejoin="round"{dash}/>"#,
                 pts.join(" "),
+                t.colour
+            );
+        }
+        for c in t.contacts {
+            let (x, y, d) = (c[0] * k, (h - c[1]) * k, 6.0);
+            let _ = writeln!(
+                out,
+                r#"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{}" stroke-width="3"/>"#,
+                x - d,
+                y - d,
+                x + d,
+                y + d,
+                x - d,
+                y + d,
+                x + d,
+                y - d,
                 t.colour
             );
         }
@@ -150,4 +181,38 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
     );
     out.push_str("</svg>\n");
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn contacts_are_crosses_and_obstacle_tracks_faint_lines() {
+        let text =
+            "[world]\nsize = [10.0, 5.0]\nresolution = 0.5\n[robot]\nurdf = \"r.urdf\"\nstart = [1.0, 1.0, 0.0]\n\
+                    [goal]\nposition = [9.0, 4.0]\n";
+        let scenario = crate::scenario::Scenario::from_toml(text, std::path::Path::new("w.toml")).unwrap();
+        let contacts = [[4.0, 2.0], [6.0, 3.0]];
+        let trails = [Trail {
+            points: &[[1.0, 1.0], [9.0, 4.0]],
+            colour: "#123456",
+            dashed: false,
+            label: "a".into(),
+            contacts: &contacts,
+        }];
+        let tracks = [vec![[5.0, 0.5], [5.0, 4.5]]];
+        let svg = draw_world_svg(&WorldPicture {
+            scenario: &scenario,
+            trails: &trails,
+            moving: &[],
+            appeared: &[],
+            tracks: &tracks,
+            title: "t",
+        });
+        // k = 90 px/m (900 px over 10 m): the first cross centres on (360, 270).
+        assert!(svg.contains(r##"<path d="M354.00,264.00L366.00,276.00"##), "{svg}");
+        assert_eq!(svg.matches(r##"stroke="#123456" stroke-width="3"/>"##).count(), 2);
+        assert!(svg.contains(r##"points="450.00,405.00 450.00,45.00" fill="none" stroke="#ff7f0e""##));
+    }
 }

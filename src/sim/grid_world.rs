@@ -204,6 +204,15 @@ impl GridWorld {
     }
 
     /// Obstacle positions now, as placed shapes (for pictures).
+    /// Each moving obstacle's position now, `None` while it is inactive.
+    pub fn obstacle_positions(&self) -> Vec<Option<[f64; 2]>> {
+        self.obstacles
+            .iter()
+            .zip(&self.scenario.moving)
+            .map(|(o, m)| m.active(self.time).then_some(o.state.position))
+            .collect()
+    }
+
     pub fn obstacle_shapes(&self) -> Vec<crate::scenario::PlacedShape> {
         self.obstacles
             .iter()
