@@ -136,17 +136,18 @@ pub fn run_compare(
         .filter(|(i, _)| cfg.shard.is_none_or(|s| s.owns(*i)))
         .map(|(_, job)| job)
         .collect();
-    // The robot does not depend on the seed: read each scenario's once.
-    let robots = specs
-        .iter()
-        .map(|spec| spec.scenario(cfg.first_seed)?.robot.load())
-        .collect::<Result<Vec<_>>>()?;
+    // The robot and the grid size do not depend on the seed: read each
+    // scenario's once, for the robots and the memory estimate.
+    let mut robots = Vec::with_capacity(specs.len());
+    let mut largest = 0;
+    for spec in specs {
+        let scenario = spec.scenario(cfg.first_seed)?;
+        let robot = scenario.robot.load()?;
+        largest = largest.max(super::memory::episode_bytes(&scenario, &robot));
+        robots.push(robot);
+    }
     if cfg.algos.contains(&Method::GundamQ) && cfg.policy.is_none() {
         return Err(Error::invalid("policy", "the gundamq method needs a policy to run"));
-    }
-    let mut largest = 0;
-    for (spec, robot) in specs.iter().zip(&robots) {
-        largest = largest.max(super::memory::episode_bytes(&spec.scenario(cfg.first_seed)?, robot));
     }
     let workers = rayon::current_num_threads().min(jobs.len().max(1));
     super::memory::check_budget(largest, workers, jobs.len() as u64, cfg.memory_budget_gib)?;
