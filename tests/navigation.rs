@@ -183,6 +183,12 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     }
     assert!(hit.collision_events() >= 1);
     assert_eq!(hit.collision_events_while_stopped(), hit.collision_events());
+    // One position per contact start, at the robot that held still.
+    assert_eq!(hit.contact_positions().len(), hit.collision_events());
+    assert!(hit
+        .contact_positions()
+        .iter()
+        .all(|p| (p[0] - 5.0).abs() < 0.05 && (p[1] - 5.0).abs() < 0.05));
     // The robot driving into a wall.
     let mut drove = common::worlds::world(
         "kobuki.urdf",

@@ -71,6 +71,7 @@ pub fn run_learned(
                 reached: info.reached,
                 collisions: env.world().collision_events(),
                 struck_while_stopped: env.world().collision_events_while_stopped(),
+                contacts: env.world().contact_positions().to_vec(),
                 plans: decisions.0,
                 planning: decisions.1,
                 sim_time: info.time,

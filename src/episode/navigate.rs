@@ -311,6 +311,7 @@ fn continuous(
         reached,
         collisions: world.collision_events(),
         struck_while_stopped: world.collision_events_while_stopped(),
+        contacts: world.contact_positions().to_vec(),
         plans,
         planning,
         ..Outcome::of_states(&states)

@@ -220,15 +220,8 @@ impl Outcome {
     /// one), ending at the last state's time; the caller sets the rest.
     pub(crate) fn of_states(states: &[RobotState]) -> Outcome {
         let trajectory: Vec<[f64; 2]> = states.iter().map(|s| [s.x, s.y]).collect();
-        // A period that touches after one that did not: a contact began.
-        let contacts = states
-            .windows(2)
-            .filter(|w| w[1].collision && !w[0].collision)
-            .map(|w| [w[1].x, w[1].y])
-            .collect();
         Outcome {
             motion: Motion::of_states(states, &trajectory),
-            contacts,
             sim_time: states.last().map_or(0.0, |s| s.t),
             trajectory,
             ..Default::default()

@@ -139,6 +139,8 @@ pub struct PhysicsWorld {
     drive: (f64, f64),
     /// Contact starts while the robot stood still.
     struck_while_stopped: usize,
+    /// The robot's position at each contact start.
+    contact_positions: Vec<[f64; 2]>,
     last: RobotState,
 }
 
@@ -244,6 +246,7 @@ impl PhysicsWorld {
             command: WheelSpeeds::default(),
             drive: (0.0, 0.0),
             struck_while_stopped: 0,
+            contact_positions: Vec::new(),
             last: RobotState::default(),
         };
         world.last = world.measure(None);
@@ -271,6 +274,12 @@ impl PhysicsWorld {
         self.struck_while_stopped
     }
 
+    /// Where the robot was when each contact started, m: one per
+    /// [`collision_events`](Self::collision_events).
+    pub fn contact_positions(&self) -> &[[f64; 2]] {
+        &self.contact_positions
+    }
+
     /// The state measured at the end of the last control step.
     pub fn state(&self) -> RobotState {
         self.last
@@ -289,8 +298,14 @@ impl PhysicsWorld {
         self.drive_robot(dt);
         self.move_obstacles(dt);
         self.rapier.step_with_events(&(), &self.contacts);
-        if still {
-            self.struck_while_stopped += self.collision_events() - before;
+        let started = self.collision_events() - before;
+        if started > 0 {
+            let p = self.rapier.bodies[self.robot_body].translation();
+            self.contact_positions
+                .extend(std::iter::repeat_n([p.x as f64, p.y as f64], started));
+            if still {
+                self.struck_while_stopped += started;
+            }
         }
         self.steps += 1;
         self.time = self.steps as f64 * dt;
