@@ -18,7 +18,10 @@
 //!    recorded the same way: [`episode::EpisodeRecord`], [`episode::Method`]);
 //! 8. [`render`] (ASCII, SVG, PNG, charts);
 //! 9. [`experiment`] (comparison runs, the MovingAI harness, the training
-//!    run and its model selection, the paper's report);
+//!    run and its model selection, the paper's report, one planning query);
+//! 10. [`gym`] (the environment as the Python package sees it: scenario
+//!     arguments, named observation fields, velocity actions, frames, the
+//!     vector environment);
 //!
 //! and the `gundamq` binary, a thin CLI over this library.
 //!
@@ -42,6 +45,7 @@ pub mod episode;
 pub mod error;
 pub mod experiment;
 pub mod grid;
+pub mod gym;
 pub mod io;
 pub mod metrics;
 pub mod plan;

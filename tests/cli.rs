@@ -403,3 +403,25 @@ fn an_interrupted_training_checkpoints_and_resumes() {
     assert_eq!(numbers, (1..=numbers.len() as u64).collect::<Vec<_>>());
     assert!(numbers.len() as u64 > episodes);
 }
+
+#[test]
+fn observe_prints_one_json_line_per_step_until_the_episode_ends() {
+    // Maze, grid mode: east twice, then north into the wall.
+    let o = gundamq(&["observe", "maze", "--actions", "0,0,2,2,2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let lines: Vec<serde_json::Value> = stdout(&o)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("JSON"))
+        .collect();
+    assert_eq!(lines.len(), 4, "reset, two moves, then the collision ends it");
+    for (k, l) in lines.iter().enumerate() {
+        assert_eq!(l["steps"], k);
+        assert_eq!(l["shape"], serde_json::json!([10, 5, 16, 16]));
+        assert_eq!(l["frames"].as_array().unwrap().len(), 10 * 5 * 16 * 16);
+        assert_eq!(l["vector"].as_array().unwrap().len(), 10 * 6);
+    }
+    assert_eq!(lines[3]["collision"], true);
+    assert_eq!(lines[3]["terminated"], true);
+    fails_with(&["observe", "maze", "--actions", "0,8"], "8 is not a compass action");
+    fails_with(&["observe", "atlantis"], "neither a file nor a shipped world");
+}

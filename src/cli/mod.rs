@@ -30,6 +30,7 @@ macro_rules! out {
 mod compare;
 mod eval;
 mod merge;
+mod observe;
 mod plan;
 mod reproduce;
 mod robot;
@@ -70,6 +71,8 @@ pub enum Command {
     Train(train::TrainArgs),
     /// Merge the shard folders of a sharded `compare` or `eval` into what one run would have written.
     Merge(merge::MergeArgs),
+    /// Print the RL environment's observation after each of a list of actions (JSON lines).
+    Observe(observe::ObserveArgs),
 }
 
 /// A library error about a setting, with the flag that sets it named
@@ -117,6 +120,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Eval(args) => eval::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Merge(args) => merge::run(args),
+        Command::Observe(args) => observe::run(args),
     }
 }
 

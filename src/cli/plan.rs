@@ -1,14 +1,11 @@
 //! `gundamq plan`: one query on one map.
 
-use anyhow::{bail, Context};
 use clap::Args;
-use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
+use gundamq::experiment::query::{run_query, PlanReport, QueryMap};
+use gundamq::grid::{Cell, Connectivity};
 use gundamq::io::write_file_atomic;
-use gundamq::metrics::PathMetrics;
-use gundamq::plan::{Algorithm, GridPlanner};
+use gundamq::plan::Algorithm;
 use gundamq::render::{draw_ascii, draw_svg};
-use gundamq::scenario::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
-use serde::Serialize;
 use std::path::PathBuf;
 
 /// Maps wider than this are not drawn in the terminal.
@@ -82,116 +79,40 @@ fn parse_cell(s: &str) -> Result<Cell, String> {
     }
 }
 
-struct LoadedMap {
-    name: String,
-    grid: OccupancyGrid,
-    start: Option<Cell>,
-    goal: Option<Cell>,
-}
-
-fn load(args: &PlanArgs) -> anyhow::Result<LoadedMap> {
-    if args.map == "random" {
-        let m = random_map(&RandomMapConfig {
-            density: args.density,
-            seed: args.seed,
-            start: args.start,
-            goal: args.goal,
-            ..Default::default()
-        })?;
-        return Ok(LoadedMap {
-            name: m.name,
-            grid: m.grid,
-            start: Some(m.start),
-            goal: Some(m.goal),
-        });
-    }
-    if let Ok(kind) = args.map.parse::<StaticMap>() {
-        let m = static_map(kind, args.seed);
-        return Ok(LoadedMap {
-            name: m.name,
-            grid: m.grid,
-            start: Some(m.start),
-            goal: Some(m.goal),
-        });
-    }
-    let path = PathBuf::from(&args.map);
-    let m = load_map(&path)?;
-    Ok(LoadedMap {
-        name: path.display().to_string(),
-        grid: m.grid,
-        start: m.start,
-        goal: m.goal,
-    })
-}
-
-#[derive(Serialize)]
-struct PlanReport<'a> {
-    map: &'a str,
-    width: usize,
-    height: usize,
-    algorithm: &'static str,
-    connectivity: u8,
-    seed: u64,
-    start: Cell,
-    goal: Cell,
-    metrics: PathMetrics,
-    path: &'a [Cell],
-}
-
 pub fn run(args: PlanArgs) -> anyhow::Result<()> {
-    let map = load(&args)?;
+    let map = QueryMap::resolve(&args.map, args.density, args.seed, args.start, args.goal)?;
     let Some(start) = args.start.or(map.start) else {
-        bail!("{}: the map marks no start; pass --start X,Y", map.name);
+        anyhow::bail!("{}: the map marks no start; pass --start X,Y", map.name);
     };
     let Some(goal) = args.goal.or(map.goal) else {
-        bail!("{}: the map marks no goal; pass --goal X,Y", map.name);
+        anyhow::bail!("{}: the map marks no goal; pass --goal X,Y", map.name);
     };
-    let conn = args.connectivity.connectivity();
-    let mut planner = args.algo.planner(conn, args.seed);
-    let plan = planner
-        .plan(&map.grid, start, goal)
-        .with_context(|| format!("{} on {}", args.algo, map.name))?;
-    // The optimum the ratio is against: 8-connected octile A* (DESIGN.md).
-    let optimal = gundamq::plan::astar::AStar::new(Connectivity::Eight)
-        .plan(&map.grid, start, goal)
-        .ok()
-        .map(|p| p.cost);
-    let metrics = PathMetrics::from_cells(&plan.cells, plan.time, plan.expansions, optimal);
+    let report = run_query(
+        &map,
+        args.algo,
+        args.connectivity.connectivity(),
+        args.seed,
+        Some(start),
+        Some(goal),
+    )?;
     if let Some(svg_path) = &args.svg {
-        let title = format!("{} on {}: length {:.2}", args.algo, map.name, metrics.length);
+        let title = format!("{} on {}: length {:.2}", args.algo, map.name, report.metrics.length);
         write_file_atomic(
             svg_path,
-            draw_svg(&map.grid, &plan.cells, start, goal, &title).as_bytes(),
+            draw_svg(&map.grid, &report.path, report.start, report.goal, &title).as_bytes(),
         )?;
     }
     if args.json {
-        let report = PlanReport {
-            map: &map.name,
-            width: map.grid.width(),
-            height: map.grid.height(),
-            algorithm: args.algo.name(),
-            connectivity: args.connectivity.count(),
-            seed: args.seed,
-            start,
-            goal,
-            metrics,
-            path: &plan.cells,
-        };
         outln!("{}", serde_json::to_string(&report)?)?;
         return Ok(());
     }
-    print_text(&args, &map, &plan.cells, (start, goal), &metrics)
+    print_text(&args, &map, &report)
 }
 
 /// The query's metrics in words and the ASCII drawing.
-fn print_text(
-    args: &PlanArgs,
-    map: &LoadedMap,
-    path: &[Cell],
-    (start, goal): (Cell, Cell),
-    metrics: &PathMetrics,
-) -> anyhow::Result<()> {
-    let g = &map.grid;
+fn print_text(args: &PlanArgs, map: &QueryMap, report: &PlanReport) -> anyhow::Result<()> {
+    let (g, path, metrics) = (&map.grid, &report.path, &report.metrics);
+    let (start, goal) = (report.start, report.goal);
     outln!(
         "map        {} ({}×{}, {} blocked = {:.1} %)",
         map.name,

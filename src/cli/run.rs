@@ -128,6 +128,7 @@ fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: 
         moving: &moving,
         appeared: &[],
         tracks: &[],
+        robot: None,
         title: &title,
     })
 }

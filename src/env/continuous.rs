@@ -98,6 +98,30 @@ impl ContinuousEnv {
         &self.world
     }
 
+    /// The observation of the last reset or step.
+    pub fn observation(&self) -> &Observation {
+        &self.obs
+    }
+
+    /// The rasterizer of this world (static C-space grid, moving layers).
+    pub fn rasterizer(&self) -> &Rasterizer {
+        &self.raster
+    }
+
+    /// Holds the body command `(v, ω)` (m/s, rad/s; clamped to the
+    /// robot's speed limits, the physics ramps it within the acceleration
+    /// limits) for one control period: continuous control without the
+    /// heading controller.
+    pub fn step_velocity(&mut self, v: f64, omega: f64) -> (&Observation, StepInfo) {
+        self.periods.clear();
+        let (v, omega) = self.robot.clamp_body(v, omega);
+        let info = self.period(self.robot.wheel_speeds(v, omega));
+        self.previous = None;
+        self.committed = None;
+        self.observe();
+        (&self.obs, info)
+    }
+
     /// The robot's state after each control period of the last step (one
     /// for [`ActionMeaning::Heading`], several for a cell move).
     pub fn periods(&self) -> &[RobotState] {

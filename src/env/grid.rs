@@ -75,6 +75,11 @@ impl GridEnv {
         &self.world
     }
 
+    /// The observation of the last reset or step.
+    pub fn observation(&self) -> &Observation {
+        &self.obs
+    }
+
     fn observe(&mut self, velocity: [f32; 3]) {
         let w = self.obs.window;
         let half = (w / 2) as i64;

@@ -10,6 +10,7 @@ pub mod compare;
 pub mod memory;
 pub mod outputs;
 pub mod pictures;
+pub mod query;
 pub mod records;
 pub mod reproduce;
 pub mod scen;

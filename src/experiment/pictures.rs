@@ -72,6 +72,7 @@ pub fn scenario_svg(
         moving: &[],
         appeared: &appeared,
         tracks: &tracks,
+        robot: None,
         title: &title,
     }))
 }

@@ -38,6 +38,21 @@ pub fn fonts_found() -> bool {
 
 /// Rasterizes `svg` at `scale` pixels per SVG unit into PNG bytes.
 pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>> {
+    rasterize(svg, scale)?
+        .encode_png()
+        .map_err(|e| Error::invalid("SVG picture", format!("PNG encoding failed: {e}")))
+}
+
+/// Rasterizes `svg` at `scale` pixels per SVG unit on white: width,
+/// height and the RGB bytes, row by row from the top.
+pub fn svg_to_rgb(svg: &str, scale: f32) -> Result<(u32, u32, Vec<u8>)> {
+    let pixmap = rasterize(svg, scale)?;
+    // Opaque (drawn on white), so the premultiplied RGBA is plain RGB.
+    let rgb = pixmap.data().chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect();
+    Ok((pixmap.width(), pixmap.height(), rgb))
+}
+
+fn rasterize(svg: &str, scale: f32) -> Result<tiny_skia::Pixmap> {
     let opt = usvg::Options {
         fontdb: fonts(),
         ..Default::default()
@@ -56,9 +71,7 @@ pub fn svg_to_png(svg: &str, scale: f32) -> Result<Vec<u8>> {
         tiny_skia::Transform::from_scale(scale, scale),
         &mut pixmap.as_mut(),
     );
-    pixmap
-        .encode_png()
-        .map_err(|e| bad(format!("PNG encoding failed: {e}")))
+    Ok(pixmap)
 }
 
 #[cfg(test)]

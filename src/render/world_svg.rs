@@ -32,7 +32,16 @@ pub struct WorldPicture<'a> {
     pub appeared: &'a [PlacedShape],
     /// Paths the moving obstacles' scripts took, drawn as faint tracks.
     pub tracks: &'a [Vec<[f64; 2]>],
+    /// The robot now: its footprint and a heading line.
+    pub robot: Option<RobotMark>,
     pub title: &'a str,
+}
+
+/// The robot's pose (x, y in m, heading in rad) and footprint radius.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotMark {
+    pub pose: [f64; 3],
+    pub radius: f64,
 }
 
 fn shape_svg(out: &mut String, s: &PlacedShape, k: f64, h: f64, style: &str) {
@@ -173,6 +182,16 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
         (h - g.position[1]) * k,
         (g.tolerance * k).max(4.0)
     );
+    if let Some(r) = p.robot {
+        let (x, y, rad) = (r.pose[0] * k, (h - r.pose[1]) * k, (r.radius * k).max(3.0));
+        let (sn, cs) = r.pose[2].sin_cos();
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{x:.2}" cy="{y:.2}" r="{rad:.2}" fill="#1f77b4" fill-opacity="0.6" stroke="#0b3c5d" stroke-width="1.5"/><line x1="{x:.2}" y1="{y:.2}" x2="{:.2}" y2="{:.2}" stroke="#0b3c5d" stroke-width="2"/>"##,
+            x + cs * rad,
+            y - sn * rad
+        );
+    }
     let title = p.title.replace('&', "&amp;").replace('<', "&lt;");
     let _ = writeln!(
         out,
@@ -208,6 +227,7 @@ mod tests {
             moving: &[],
             appeared: &[],
             tracks: &tracks,
+            robot: None,
             title: "t",
         });
         // k = 90 px/m (900 px over 10 m): the first cross centres on (360, 270).

@@ -1,0 +1,106 @@
+//! Pictures of a [`GymEnv`]'s current state: an RGB frame (Gymnasium's
+//! `rgb_array`) drawn by the same SVG renderer as `compare`'s pictures,
+//! and a text map (`ansi`) of the C-space grid the planners see.
+
+use super::GymEnv;
+use crate::env::AnyEnv;
+use crate::grid::Cell;
+use crate::render::png::svg_to_rgb;
+use crate::render::world_svg::{draw_world_svg, RobotMark, Trail, WorldPicture};
+use crate::Result;
+
+/// An RGB image, row by row from the top.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct RgbFrame {
+    pub width: u32,
+    pub height: u32,
+    /// `height × width × 3` bytes.
+    pub rgb: Vec<u8>,
+}
+
+/// The world now, about `width` pixels wide: static obstacles, the moving
+/// obstacles where they are, the robot's footprint and heading, its trail
+/// this episode, the start and the goal.
+pub fn render_rgb(env: &GymEnv, width: u32) -> Result<RgbFrame> {
+    let scenario = env.scenario();
+    let moving = env.moving_obstacles();
+    let trails = [Trail {
+        points: env.path(),
+        colour: "#d62728",
+        dashed: false,
+        label: String::new(),
+        contacts: &[],
+    }];
+    let info_time = match env.inner() {
+        AnyEnv::Grid(e) => e.world().time(),
+        AnyEnv::Continuous(e) => e.world().time(),
+    };
+    let title = format!("{} · {} · t = {info_time:.1} s", scenario.name, env.mode());
+    let svg = draw_world_svg(&WorldPicture {
+        scenario,
+        trails: &trails,
+        moving: &moving,
+        appeared: &[],
+        tracks: &[],
+        robot: Some(RobotMark {
+            pose: env.pose(),
+            radius: env.robot().footprint_radius,
+        }),
+        title: &title,
+    });
+    // The SVG is 900 units across the world's longer side.
+    let [w, h] = scenario.size;
+    let k = (900.0 / w.max(h)).clamp(1.0, 200.0);
+    let scale = width as f64 / (w * k);
+    let (width, height, rgb) = svg_to_rgb(&svg, scale as f32)?;
+    Ok(RgbFrame { width, height, rgb })
+}
+
+/// The C-space grid as text, top row first: `#` blocked, `o` a moving
+/// obstacle, `R` the robot, `G` the goal, `.` cells the robot has been in,
+/// space free.
+pub fn render_ansi(env: &GymEnv) -> String {
+    let (grid, moving) = match env.inner() {
+        AnyEnv::Grid(e) => {
+            let w = e.world();
+            let g = &w.static_grid;
+            let moving: Vec<bool> = (0..g.len()).map(|i| w.moving_at(g.cell(i))).collect();
+            (g.clone(), moving)
+        }
+        AnyEnv::Continuous(e) => {
+            let r = e.rasterizer();
+            let full = r.full_grid(e.world());
+            let g = r.static_grid().clone();
+            let moving = (0..g.len())
+                .map(|i| full.is_blocked_index(i) && !g.is_blocked_index(i))
+                .collect();
+            (g, moving)
+        }
+    };
+    let (width, height) = (grid.width(), grid.height());
+    let mut chars = vec![b' '; width * height];
+    for i in 0..grid.len() {
+        if grid.is_blocked_index(i) {
+            chars[i] = b'#';
+        } else if moving[i] {
+            chars[i] = b'o';
+        }
+    }
+    let cell = |p: [f64; 2]| grid.clamped_cell(p);
+    for &p in env.path() {
+        let i = grid.index(cell(p));
+        if chars[i] == b' ' {
+            chars[i] = b'.';
+        }
+    }
+    let goal: Cell = cell(env.scenario().goal.position);
+    chars[grid.index(goal)] = b'G';
+    let pose = env.pose();
+    chars[grid.index(cell([pose[0], pose[1]]))] = b'R';
+    let mut out = String::with_capacity((width + 1) * height);
+    for y in (0..height).rev() {
+        out.push_str(std::str::from_utf8(&chars[y * width..(y + 1) * width]).expect("ASCII"));
+        out.push('\n');
+    }
+    out
+}
