@@ -1,0 +1,474 @@
+//! `gundamq._native`: the Python binding. It converts arguments and
+//! results between Python and the gundamq crate and releases the GIL while
+//! Rust works; the environments, planners and runs are the crate's
+//! ([`gundamq::gym`], [`gundamq::experiment`]). The Python package
+//! (`gundamq/`) builds the Gymnasium classes on top.
+
+use gundamq::env::{Mode, StepInfo};
+use gundamq::experiment::compare::{run_compare, CompareConfig, Method};
+use gundamq::experiment::outputs::results_json;
+use gundamq::experiment::query::{run_query, QueryMap};
+use gundamq::experiment::suite::ScenarioSpec;
+use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
+use gundamq::gym::fields::{split, velocity_bound, FieldSizes, FieldsMut};
+use gundamq::gym::frame::{render_ansi, render_rgb};
+use gundamq::gym::vector::{Command, VectorEnv};
+use gundamq::gym::{Action, ActionKind, GymConfig, GymEnv, GymInfo};
+use gundamq::plan::Algorithm;
+use pyo3::exceptions::{PyOSError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyByteArray, PyDict, PyList};
+
+/// A library error as the Python exception a user expects.
+fn py_err(e: gundamq::Error) -> PyErr {
+    match e {
+        gundamq::Error::Io { .. } => PyOSError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    }
+}
+
+fn parse_mode(mode: &str) -> PyResult<Mode> {
+    mode.parse().map_err(py_err)
+}
+
+fn config(
+    scenario: &str,
+    mode: &str,
+    robot: Option<String>,
+    velocity_actions: bool,
+    max_episode_steps: Option<usize>,
+) -> PyResult<GymConfig> {
+    Ok(GymConfig {
+        max_episode_steps,
+        scenario: scenario.to_string(),
+        mode: parse_mode(mode)?,
+        robot,
+        actions: if velocity_actions {
+            ActionKind::Velocity
+        } else {
+            ActionKind::Compass
+        },
+    })
+}
+
+/// The info keys, in the order the vector environment lists them.
+const INFO_KEYS: [&str; 13] = [
+    "reward_progress",
+    "reward_collision",
+    "reward_smoothness",
+    "reward_terminal",
+    "reached",
+    "collision",
+    "distance",
+    "time",
+    "steps",
+    "x",
+    "y",
+    "theta",
+    "seed",
+];
+
+/// One info value as a Python object.
+fn info_value<'py>(py: Python<'py>, i: &GymInfo, key: usize) -> PyResult<Bound<'py, PyAny>> {
+    let s: &StepInfo = &i.step;
+    Ok(match key {
+        0 => s.terms.progress.into_pyobject(py)?.into_any(),
+        1 => s.terms.collision.into_pyobject(py)?.into_any(),
+        2 => s.terms.smoothness.into_pyobject(py)?.into_any(),
+        3 => s.terms.terminal.into_pyobject(py)?.into_any(),
+        4 => s.reached.into_pyobject(py)?.to_owned().into_any(),
+        5 => s.collision.into_pyobject(py)?.to_owned().into_any(),
+        6 => s.distance.into_pyobject(py)?.into_any(),
+        7 => s.time.into_pyobject(py)?.into_any(),
+        8 => s.steps.into_pyobject(py)?.into_any(),
+        9 => i.pose[0].into_pyobject(py)?.into_any(),
+        10 => i.pose[1].into_pyobject(py)?.into_any(),
+        11 => i.pose[2].into_pyobject(py)?.into_any(),
+        _ => i.seed.into_pyobject(py)?.into_any(),
+    })
+}
+
+fn info_dict<'py>(py: Python<'py>, i: &GymInfo) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, name) in INFO_KEYS.iter().enumerate() {
+        d.set_item(name, info_value(py, i, k)?)?;
+    }
+    Ok(d)
+}
+
+type Arrays<'py> = (
+    Bound<'py, PyByteArray>,
+    Bound<'py, PyByteArray>,
+    Bound<'py, PyByteArray>,
+    Bound<'py, PyByteArray>,
+);
+
+/// Four fresh bytearrays of `lens` floats, filled by `fill` through f32
+/// views of their buffers (without the GIL): each observation is written
+/// once, straight into the memory NumPy then wraps. `fill` returns what it
+/// computed; the buffers are new, so no Python code can see them meanwhile.
+fn filled<'py, T: Send>(
+    py: Python<'py>,
+    lens: [usize; 4],
+    fill: impl FnOnce(FieldsMut) -> gundamq::Result<T> + Send,
+) -> PyResult<(Arrays<'py>, T)> {
+    let new = |n: usize| PyByteArray::new_with(py, n * 4, |_| Ok(()));
+    let (w, c, v, g) = (new(lens[0])?, new(lens[1])?, new(lens[2])?, new(lens[3])?);
+    // SAFETY: the four bytearrays were just made and are not shared or
+    // resized while the views live (they end with this function's call of
+    // `fill`); CPython allocates their buffers 16-byte aligned, which
+    // `as_f32` checks.
+    let views = unsafe { [w.as_bytes_mut(), c.as_bytes_mut(), v.as_bytes_mut(), g.as_bytes_mut()] };
+    let [w_, c_, v_, g_] = views.map(as_f32);
+    let result = match (w_, c_, v_, g_) {
+        (Some(window), Some(coarse), Some(velocity), Some(goal)) => py.detach(|| {
+            fill(FieldsMut {
+                window,
+                coarse,
+                velocity,
+                goal,
+            })
+        }),
+        _ => {
+            return Err(pyo3::exceptions::PyRuntimeError::new_err(
+                "bytearray buffer is not 4-byte aligned",
+            ))
+        }
+    }
+    .map_err(py_err)?;
+    Ok(((w, c, v, g), result))
+}
+
+/// A byte buffer as floats, when it is aligned for them.
+fn as_f32(bytes: &mut [u8]) -> Option<&mut [f32]> {
+    // SAFETY: every bit pattern is a valid f32.
+    let (head, floats, tail) = unsafe { bytes.align_to_mut::<f32>() };
+    (head.is_empty() && tail.is_empty()).then_some(floats)
+}
+
+/// One environment: reset and step return the observation's fields as
+/// float32 bytes, then the reward, flags and info.
+#[pyclass(module = "gundamq._native")]
+struct NativeEnv {
+    env: GymEnv,
+    sizes: FieldSizes,
+    bound: [f32; 3],
+}
+
+type StepResult<'py> = (Arrays<'py>, f64, bool, bool, Bound<'py, PyDict>);
+
+impl NativeEnv {
+    /// Runs `act` on the environment without the GIL and returns its
+    /// observation, reward, flags and info.
+    fn run<'py>(
+        &mut self,
+        py: Python<'py>,
+        act: impl FnOnce(&mut GymEnv) -> gundamq::Result<GymInfo> + Send,
+    ) -> PyResult<StepResult<'py>> {
+        let s = self.sizes;
+        let lens = [s.window_len(), s.coarse_len(), s.vector_len(), s.vector_len()];
+        let (env, bound) = (&mut self.env, self.bound);
+        let (raw, info) = filled(py, lens, |out| {
+            let info = act(env)?;
+            split(env.observation(), bound, out);
+            Ok(info)
+        })?;
+        Ok((
+            raw,
+            info.step.reward,
+            info.step.terminated,
+            info.step.truncated,
+            info_dict(py, &info)?,
+        ))
+    }
+}
+
+#[pymethods]
+impl NativeEnv {
+    #[new]
+    #[pyo3(signature = (scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None))]
+    fn new(
+        py: Python<'_>,
+        scenario: &str,
+        mode: &str,
+        robot: Option<String>,
+        velocity_actions: bool,
+        max_episode_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let cfg = config(scenario, mode, robot, velocity_actions, max_episode_steps)?;
+        let env = py.detach(|| GymEnv::new(cfg)).map_err(py_err)?;
+        let sizes = FieldSizes::of(env.observation());
+        let bound = velocity_bound(env.robot());
+        Ok(NativeEnv { env, sizes, bound })
+    }
+
+    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<StepResult<'py>> {
+        self.run(py, |env| env.reset(seed))
+    }
+
+    fn step<'py>(&mut self, py: Python<'py>, action: usize) -> PyResult<StepResult<'py>> {
+        self.run(py, |env| env.step(Action::Compass(action)))
+    }
+
+    fn step_velocity<'py>(&mut self, py: Python<'py>, v: f64, omega: f64) -> PyResult<StepResult<'py>> {
+        self.run(py, |env| env.step(Action::Velocity([v, omega])))
+    }
+
+    /// `(width, height, rgb bytes)` of the world now, about `width` px wide.
+    fn render_rgb<'py>(&self, py: Python<'py>, width: u32) -> PyResult<(u32, u32, Bound<'py, PyByteArray>)> {
+        let frame = render_rgb(&self.env, width).map_err(py_err)?;
+        Ok((frame.width, frame.height, PyByteArray::new(py, &frame.rgb)))
+    }
+
+    fn render_ansi(&self) -> String {
+        render_ansi(&self.env)
+    }
+
+    /// Sizes, bounds and the robot and scenario in one dict.
+    fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        describe(py, &self.env, self.bound)
+    }
+}
+
+fn describe<'py>(py: Python<'py>, env: &GymEnv, bound: [f32; 3]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let obs = env.observation();
+    let s = env.scenario();
+    let lim = env.robot().limits;
+    d.set_item("history", obs.history)?;
+    d.set_item("window", obs.window)?;
+    d.set_item("coarse", obs.coarse)?;
+    d.set_item("velocity_bound", (bound[0], bound[1], bound[2]))?;
+    d.set_item("max_linear_speed", lim.max_linear_speed)?;
+    d.set_item("max_angular_speed", lim.max_angular_speed)?;
+    d.set_item("max_linear_acceleration", lim.max_linear_acceleration)?;
+    d.set_item("max_angular_acceleration", lim.max_angular_acceleration)?;
+    d.set_item("footprint_radius", env.robot().footprint_radius)?;
+    d.set_item("scenario", &s.name)?;
+    d.set_item("size", (s.size[0], s.size[1]))?;
+    d.set_item("resolution", s.resolution)?;
+    d.set_item("time_limit", s.timing.time_limit)?;
+    d.set_item("control_period", s.timing.control_period)?;
+    d.set_item("mode", env.mode().name())?;
+    Ok(d)
+}
+
+/// N environments stepped on worker threads; see `gundamq.vector`.
+#[pyclass(module = "gundamq._native")]
+struct NativeVectorEnv {
+    venv: VectorEnv,
+}
+
+type VectorResult<'py> = (Arrays<'py>, Vec<f64>, Vec<bool>, Vec<bool>, Bound<'py, PyDict>);
+
+impl NativeVectorEnv {
+    fn run<'py>(&mut self, py: Python<'py>, commands: Vec<Command>) -> PyResult<VectorResult<'py>> {
+        let (n, s) = (self.venv.envs.len(), self.venv.sizes());
+        let lens = [s.window_len(), s.coarse_len(), s.vector_len(), s.vector_len()].map(|l| l * n);
+        let venv = &mut self.venv;
+        let (raw, infos) = filled(py, lens, |out| venv.run(&commands, out))?;
+        let d = PyDict::new(py);
+        for (k, name) in INFO_KEYS.iter().enumerate() {
+            let values = infos
+                .iter()
+                .map(|i| info_value(py, i, k))
+                .collect::<PyResult<Vec<_>>>()?;
+            d.set_item(name, PyList::new(py, values)?)?;
+        }
+        Ok((
+            raw,
+            infos.iter().map(|i| i.step.reward).collect(),
+            infos.iter().map(|i| i.step.terminated).collect(),
+            infos.iter().map(|i| i.step.truncated).collect(),
+            d,
+        ))
+    }
+}
+
+/// Each environment's command: a reset with its seed where one is given,
+/// else a step with its action.
+fn commands<T>(actions: Vec<T>, resets: Vec<Option<u64>>, action: impl Fn(T) -> Action) -> PyResult<Vec<Command>> {
+    if actions.len() != resets.len() {
+        return Err(PyValueError::new_err(format!(
+            "{} actions for {} reset seeds",
+            actions.len(),
+            resets.len()
+        )));
+    }
+    Ok(actions
+        .into_iter()
+        .zip(resets)
+        .map(|(a, r)| match r {
+            Some(seed) => Command::Reset(seed),
+            None => Command::Step(action(a)),
+        })
+        .collect())
+}
+
+#[pymethods]
+impl NativeVectorEnv {
+    #[new]
+    #[pyo3(signature = (num_envs, scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None))]
+    fn new(
+        py: Python<'_>,
+        num_envs: usize,
+        scenario: &str,
+        mode: &str,
+        robot: Option<String>,
+        velocity_actions: bool,
+        max_episode_steps: Option<usize>,
+    ) -> PyResult<Self> {
+        let cfg = config(scenario, mode, robot, velocity_actions, max_episode_steps)?;
+        let venv = py.detach(|| VectorEnv::new(&cfg, num_envs)).map_err(py_err)?;
+        Ok(NativeVectorEnv { venv })
+    }
+
+    /// Resets every environment `i` with `seeds[i]`.
+    fn reset<'py>(&mut self, py: Python<'py>, seeds: Vec<u64>) -> PyResult<VectorResult<'py>> {
+        let cmds = seeds.into_iter().map(Command::Reset).collect();
+        self.run(py, cmds)
+    }
+
+    /// Steps environment `i` with `actions[i]`, or resets it where `resets[i]` is a seed.
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: Vec<usize>,
+        resets: Vec<Option<u64>>,
+    ) -> PyResult<VectorResult<'py>> {
+        let cmds = commands(actions, resets, Action::Compass)?;
+        self.run(py, cmds)
+    }
+
+    fn step_velocity<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: Vec<[f64; 2]>,
+        resets: Vec<Option<u64>>,
+    ) -> PyResult<VectorResult<'py>> {
+        let cmds = commands(actions, resets, Action::Velocity)?;
+        self.run(py, cmds)
+    }
+
+    /// Whether the environments step on worker threads (else one after another).
+    #[getter]
+    fn get_parallel(&self) -> bool {
+        self.venv.parallel
+    }
+
+    #[setter]
+    fn set_parallel(&mut self, parallel: bool) {
+        self.venv.parallel = parallel;
+    }
+
+    fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let env = &self.venv.envs[0];
+        describe(py, env, velocity_bound(env.robot()))
+    }
+}
+
+/// `plan --json`'s object as a JSON string. `blocked` (width, height,
+/// one byte per cell, row 0 at the bottom) replaces `map` when given.
+#[pyfunction]
+#[pyo3(signature = (map, blocked, start, goal, algo, connectivity, seed, density))]
+#[allow(clippy::too_many_arguments)]
+fn plan(
+    py: Python<'_>,
+    map: &str,
+    blocked: Option<(usize, usize, Vec<u8>)>,
+    start: Option<(usize, usize)>,
+    goal: Option<(usize, usize)>,
+    algo: &str,
+    connectivity: u8,
+    seed: u64,
+    density: f64,
+) -> PyResult<String> {
+    let algo: Algorithm = algo.parse().map_err(py_err)?;
+    let connectivity = match connectivity {
+        4 => Connectivity::Four,
+        8 => Connectivity::Eight,
+        n => return Err(PyValueError::new_err(format!("connectivity must be 4 or 8, got {n}"))),
+    };
+    let cell = |c: Option<(usize, usize)>| c.map(|(x, y)| Cell::new(x, y));
+    let (start, goal) = (cell(start), cell(goal));
+    py.detach(|| {
+        let query = match blocked {
+            Some((w, h, flags)) => QueryMap {
+                name: format!("array {w}×{h}"),
+                grid: OccupancyGrid::from_blocked(w, h, 1.0, flags.iter().map(|&b| b != 0).collect())?,
+                start: None,
+                goal: None,
+            },
+            None => QueryMap::resolve(map, density, seed, start, goal)?,
+        };
+        let report = run_query(&query, algo, connectivity, seed, start, goal)?;
+        Ok(serde_json::to_string(&report).expect("reports serialize"))
+    })
+    .map_err(py_err)
+}
+
+/// `compare`'s `results.json` records as a JSON string.
+#[pyfunction]
+#[pyo3(signature = (scenarios, algos, modes, seeds, first_seed, follower, jobs))]
+#[allow(clippy::too_many_arguments)]
+fn compare(
+    py: Python<'_>,
+    scenarios: Vec<String>,
+    algos: Option<Vec<String>>,
+    modes: Vec<String>,
+    seeds: u64,
+    first_seed: u64,
+    follower: &str,
+    jobs: Option<usize>,
+) -> PyResult<String> {
+    if seeds == 0 {
+        return Err(PyValueError::new_err("seeds must be at least 1"));
+    }
+    let specs = scenarios
+        .iter()
+        .map(|s| ScenarioSpec::parse(s))
+        .collect::<gundamq::Result<Vec<_>>>()
+        .map_err(py_err)?;
+    if specs.is_empty() {
+        return Err(PyValueError::new_err("scenarios: give at least one"));
+    }
+    let algos: Vec<Method> = match algos {
+        Some(a) => a
+            .iter()
+            .map(|s| s.parse())
+            .collect::<gundamq::Result<_>>()
+            .map_err(py_err)?,
+        None => Method::all(),
+    };
+    let mut cfg = CompareConfig {
+        algos,
+        modes: modes.iter().map(|m| parse_mode(m)).collect::<PyResult<_>>()?,
+        seeds,
+        first_seed,
+        ..Default::default()
+    };
+    cfg.nav.local = follower.parse().map_err(py_err)?;
+    if cfg.algos.contains(&Method::GundamQ) {
+        let policy = gundamq::agent::model::Policy::shipped().map_err(py_err)?;
+        cfg.policy = Some(std::sync::Arc::new(policy));
+    }
+    py.detach(|| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs.unwrap_or(0))
+            .build()
+            .map_err(|e| gundamq::Error::invalid("jobs", e.to_string()))?;
+        let records = pool.install(|| run_compare(&specs, &cfg, &|| {}))?;
+        Ok(serde_json::to_string(&results_json(&records)).expect("records serialize"))
+    })
+    .map_err(py_err)
+}
+
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativeEnv>()?;
+    m.add_class::<NativeVectorEnv>()?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(compare, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
