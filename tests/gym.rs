@@ -239,3 +239,15 @@ fn the_vector_env_reports_errors_in_environment_order() {
     assert!(e.contains("9 is not one of the 8 compass actions"), "{e}");
     assert!(VectorEnv::new(&config("maze", Mode::Grid), 0).is_err());
 }
+
+#[test]
+fn random_maps_take_a_side() {
+    let env = GymEnv::new(config("random:0.1:8", Mode::Grid)).unwrap();
+    // 8 m of 1 m map cells at the generated worlds' 0.25 m resolution.
+    assert_eq!(env.inner().grid_size(), (32, 32));
+    assert_eq!(env.scenario().size, [8.0, 8.0]);
+    for bad in ["random:0.1:3", "random:0.1:x", "random:0.1:500"] {
+        let e = GymEnv::new(config(bad, Mode::Grid)).err().unwrap().to_string();
+        assert!(e.contains("SIDE must be a whole number of metres in 4..=200"), "{e}");
+    }
+}

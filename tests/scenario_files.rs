@@ -188,7 +188,7 @@ fn the_scenario_builder_makes_what_a_scenario_file_makes() {
         assert!(!built.statics.is_empty());
     }
     // Start or goal inside an obstacle is refused, naming the field.
-    let grid = MapFamily::Layout(StaticMap::Maze).grid(0.0, 3).unwrap();
+    let grid = MapFamily::Layout(StaticMap::Maze).grid(15, 0.0, 3).unwrap();
     let blocked = (0..grid.len())
         .map(|i| grid.cell(i))
         .find(|&c| grid.is_blocked(c))

@@ -3,10 +3,12 @@ top to bottom, every hyperparameter a flag with its default shown.
 
 A small convolutional Q-network reads the newest frame of the observation
 (the 16×16 window and coarse layers, 5 channels) and the goal vector, and
-learns to reach the goal on 20 m random maps in grid mode, on a curriculum
-of obstacle densities (0 → 0.05 → 0.10 → 0.15). Every `--eval-every`
-steps the greedy policy drives 20 held-out maps (seeds 100 000+, never
-trained on) at the final density; the learning curve goes to `--curve`.
+learns to reach the goal on random maps in grid mode (0.25 m cells, start
+and goal in opposite corners), on a curriculum of (density, side) stages:
+an empty 6 m room, then 8 m at 5 %, then 10 m at 10 % and 15 %. Every
+`--eval-every` steps the greedy policy drives 20 held-out maps (seeds
+100 000+, never trained on) of the last stage; the learning curve goes to
+`--curve`.
 
     pip install ./python
     pip install torch            # CPU is enough; see examples/README.md
@@ -37,8 +39,9 @@ def parse_args():
     p.add_argument("--seed", type=int, default=1, help="seeds torch, numpy, random and the maps")
     p.add_argument("--total-steps", type=int, default=60_000, help="environment steps, all environments together")
     p.add_argument("--num-envs", type=int, default=4, help="environments stepped together (NavVectorEnv)")
-    p.add_argument("--densities", default="0,0.05,0.10,0.15", help="curriculum: one stage each, equal shares of the steps")
-    p.add_argument("--max-episode-steps", type=int, default=100, help="truncate episodes (cells are 1 m)")
+    p.add_argument("--stages", default="0:6,0.05:8,0.10:10,0.15:10",
+                   help="curriculum DENSITY:SIDE (m) stages, equal shares of the steps; the last is evaluated")
+    p.add_argument("--max-episode-steps", type=int, default=150, help="truncate episodes (0.25 m cells)")
     p.add_argument("--learning-rate", type=float, default=5e-4)
     p.add_argument("--buffer-size", type=int, default=50_000)
     p.add_argument("--gamma", type=float, default=0.97)
@@ -109,9 +112,9 @@ def linear_schedule(start: float, end: float, duration: float, t: int) -> float:
     return max(end, start + (end - start) * t / duration)
 
 
-def evaluate(q: QNetwork, density: float, episodes: int, max_steps: int) -> float:
+def evaluate(q: QNetwork, scenario: str, episodes: int, max_steps: int) -> float:
     """Greedy success on held-out maps (seeds 100 000 + k)."""
-    env = NavVectorEnv(episodes, scenario=f"random:{density}", max_episode_steps=max_steps)
+    env = NavVectorEnv(episodes, scenario=scenario, max_episode_steps=max_steps)
     obs, _ = env.reset(seed=100_000)
     done = np.zeros(episodes, bool)
     reached = np.zeros(episodes, bool)
@@ -132,8 +135,8 @@ def main():
     torch.manual_seed(args.seed)
     torch.set_num_threads(args.threads)
     rng = np.random.default_rng(args.seed)
-    densities = [float(d) for d in args.densities.split(",")]
-    stage_steps = args.total_steps // len(densities)
+    stages = [f"random:{s.strip()}" for s in args.stages.split(",")]
+    stage_steps = args.total_steps // len(stages)
 
     q, target = QNetwork(), QNetwork()
     target.load_state_dict(q.state_dict())
@@ -141,16 +144,15 @@ def main():
     buffer = ReplayBuffer(args.buffer_size)
     curve = open(args.curve, "w", newline="")
     log = csv.writer(curve)
-    log.writerow(["step", "density", "train_success_last100", "eval_success_final_density", "wall_s"])
+    log.writerow(["step", "stage", "train_success_last100", "eval_success_last_stage", "wall_s"])
     recent: deque = deque(maxlen=100)
     start = time.time()
     step, stage = 0, -1
     env = None
     while step < args.total_steps:
-        if step // stage_steps != stage and step // stage_steps < len(densities):
+        if step // stage_steps != stage and step // stage_steps < len(stages):
             stage = step // stage_steps
-            env = NavVectorEnv(args.num_envs, scenario=f"random:{densities[stage]}",
-                               max_episode_steps=args.max_episode_steps)
+            env = NavVectorEnv(args.num_envs, scenario=stages[stage], max_episode_steps=args.max_episode_steps)
             obs, _ = env.reset(seed=args.seed * 1_000_000 + stage * 10_000)
             ended = np.zeros(args.num_envs, bool)
         epsilon = linear_schedule(args.start_e, args.end_e, args.exploration_fraction * args.total_steps, step)
@@ -185,11 +187,11 @@ def main():
             for tp, qp in zip(target.parameters(), q.parameters()):
                 tp.data.copy_(args.tau * qp.data + (1.0 - args.tau) * tp.data)
         if step % args.eval_every < args.num_envs or step >= args.total_steps:
-            score = evaluate(q, densities[-1], args.eval_episodes, args.max_episode_steps)
+            score = evaluate(q, stages[-1], args.eval_episodes, args.max_episode_steps)
             train = float(np.mean(recent)) if recent else float("nan")
-            log.writerow([step, densities[stage], f"{train:.3f}", f"{score:.3f}", f"{time.time() - start:.0f}"])
+            log.writerow([step, stages[stage], f"{train:.3f}", f"{score:.3f}", f"{time.time() - start:.0f}"])
             curve.flush()
-            print(f"step {step:>7}  density {densities[stage]:.2f}  ε {epsilon:.2f}  "
+            print(f"step {step:>7}  {stages[stage]:<16}  ε {epsilon:.2f}  "
                   f"train success {train:.2f}  held-out success {score:.2f}  {time.time() - start:.0f} s", flush=True)
     curve.close()
 

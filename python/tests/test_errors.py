@@ -14,6 +14,11 @@ def test_unknown_scenario():
         gymnasium.make("gundamq/Nav-v0", scenario="atlantis")
 
 
+def test_bad_random_map_side():
+    with pytest.raises(ValueError, match="SIDE must be a whole number"):
+        gymnasium.make("gundamq/Nav-v0", scenario="random:0.1:2")
+
+
 def test_bad_density():
     with pytest.raises(ValueError, match=r"density must be in \[0, 0.5\)"):
         gymnasium.make("gundamq/Nav-v0", scenario="random:0.9")

@@ -3,7 +3,8 @@
 //! ([`replay`]) over frames stored once ([`frames`]), adaptive exploration
 //! ([`explore`]), the learner ([`dqn`]) and its [`checkpoint`]s, the
 //! training maps ([`curriculum`]), trained models and the policy that runs
-//! them ([`model`]) with its loop escape at decision time ([`escape`]).
+//! them ([`model`]) with its loop escape at decision time ([`escape`]), and
+//! the greedy baseline on the same observations ([`greedy`]).
 //! Episodes of training and validation are run one layer up, in
 //! `experiment::training`.
 
@@ -14,6 +15,7 @@ pub mod escape;
 pub mod explore;
 pub mod fast;
 pub mod frames;
+pub mod greedy;
 pub mod model;
 pub mod network;
 pub mod replay;

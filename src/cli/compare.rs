@@ -16,7 +16,8 @@ pub struct CompareArgs {
     /// Shipped world names, scenario files, dynamic:DENSITY or dynamic:WORLD (obstacles appearing during
     /// the run); default: every shipped world.
     pub scenarios: Vec<String>,
-    /// Comma-separated algorithms (as `plan --algo`, and gundamq); default: all seven planners and gundamq.
+    /// Comma-separated algorithms (as `plan --algo`, gundamq, and the baselines greedy and greedy-escape);
+    /// default: all seven planners and gundamq.
     #[arg(long, value_delimiter = ',')]
     pub algos: Option<Vec<Method>>,
     /// The GundamQ model (FILE.bpk beside FILE.json); default: the shipped models/gundamq-default.

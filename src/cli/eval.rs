@@ -54,6 +54,10 @@ pub struct EvalArgs {
           value_parser = super::positive_f64)]
     pub memory_budget: f64,
     /// Print exactly one JSON object.
+    /// Also run the greedy baselines (greedy, greedy-escape: the free move nearest the goal, without and
+    /// with the same loop escape) on the same episodes, as rows beside the model's.
+    #[arg(long)]
+    pub baselines: bool,
     #[arg(long)]
     pub json: bool,
 }
@@ -111,7 +115,11 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     }
     let specs = scenarios(&args)?;
     let cfg = CompareConfig {
-        algos: vec![Method::GundamQ],
+        algos: if args.baselines {
+            vec![Method::GundamQ, Method::Greedy, Method::GreedyEscape]
+        } else {
+            vec![Method::GundamQ]
+        },
         modes: args.mode.clone(),
         seeds: args.seeds.count,
         first_seed: args.seeds.first,
@@ -153,8 +161,8 @@ fn print_results(
         outln!("\n{name}\n{}", table(&summarize(&mine, cfg)))?;
     }
     errln!(
-        "{} episodes: success {:.1} %, mean decision {:.3} ms",
-        records.len(),
+        "{} episodes of the model: success {:.1} %, mean decision {:.3} ms",
+        summary["episodes"],
         100.0 * summary["success_rate"].as_f64().unwrap_or(0.0),
         summary["mean_decision_ms"].as_f64().unwrap_or(0.0)
     );

@@ -1,4 +1,5 @@
-//! A trained GundamQ policy as one more navigation method: it acts in the
+//! A trained GundamQ policy, or its greedy baseline
+//! ([`crate::agent::greedy`]), as one more navigation method: it acts in the
 //! RL environment of either mode ([`Policy::act_epsilon_greedy`]), and its
 //! episode is recorded exactly like a planner's (same success, paper SR,
 //! length, ratio, smoothness and jerk), with the decision time in place of
@@ -15,12 +16,64 @@
 
 use super::method::Method;
 use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
+use crate::agent::greedy::Greedy;
 use crate::agent::model::Policy;
-use crate::env::{ActionMeaning, ContinuousEnv, Env, GridEnv, Mode, RewardConfig, StepInfo};
+use crate::env::{
+    ActionMeaning, ContinuousEnv, Env, GridEnv, Mode, Observation, ObservationConfig, RewardConfig, StepInfo,
+};
+use crate::grid::Cell;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::Result;
 use std::time::Instant;
+
+/// What decides an episode's moves: a policy, or the greedy baseline.
+enum Decider<'a> {
+    Policy(&'a Policy),
+    Greedy { escape: bool },
+}
+
+impl Decider<'_> {
+    fn method(&self) -> Method {
+        match self {
+            Decider::Policy(_) => Method::GundamQ,
+            Decider::Greedy { escape: false } => Method::Greedy,
+            Decider::Greedy { escape: true } => Method::GreedyEscape,
+        }
+    }
+
+    /// The observation it reads (the baseline reads the default one).
+    fn observation(&self) -> ObservationConfig {
+        match self {
+            Decider::Policy(p) => p.card.observation,
+            Decider::Greedy { .. } => ObservationConfig::default(),
+        }
+    }
+
+    /// Whether continuous mode drives the grid's cell moves (a policy
+    /// trained in continuous mode keeps its headings).
+    fn cell_moves(&self) -> bool {
+        match self {
+            Decider::Policy(p) => p.card.trained_mode == Mode::Grid,
+            Decider::Greedy { .. } => true,
+        }
+    }
+}
+
+/// One episode's decisions, with their memory.
+enum Deciding<'a> {
+    Policy(&'a Policy, Box<crate::agent::model::Memory>),
+    Greedy(Greedy),
+}
+
+impl Deciding<'_> {
+    fn act(&mut self, obs: &Observation, here: Cell) -> Result<usize> {
+        match self {
+            Deciding::Policy(p, memory) => p.act_epsilon_greedy(memory, obs, here),
+            Deciding::Greedy(g) => Ok(g.act(obs, here)),
+        }
+    }
+}
 
 /// Runs one episode of `policy` (with its ε and loop escape).
 pub fn run_learned(
@@ -30,13 +83,34 @@ pub fn run_learned(
     mode: Mode,
     seed: u64,
 ) -> Result<EpisodeRecord> {
+    run_decided(scenario, robot, Decider::Policy(policy), mode, seed)
+}
+
+/// Runs one episode of the greedy baseline, with or without the loop escape.
+pub fn run_greedy(
+    scenario: &Scenario,
+    robot: &DiffDrive,
+    escape: bool,
+    mode: Mode,
+    seed: u64,
+) -> Result<EpisodeRecord> {
+    run_decided(scenario, robot, Decider::Greedy { escape }, mode, seed)
+}
+
+fn run_decided(
+    scenario: &Scenario,
+    robot: &DiffDrive,
+    decider: Decider,
+    mode: Mode,
+    seed: u64,
+) -> Result<EpisodeRecord> {
     let wall = Instant::now();
     let reference = Reference::new(scenario, robot.footprint_radius)?;
-    let obs_cfg = policy.card.observation;
+    let obs_cfg = decider.observation();
     let outcome = match mode {
         Mode::Grid => {
             let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            let (cells, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| out.push(e.cell()))?;
+            let (cells, info, decisions) = episode(&mut env, &decider, seed, |e, out| out.push(e.cell()))?;
             Outcome {
                 reached: info.reached,
                 collisions: info.collision as usize,
@@ -60,10 +134,10 @@ pub fn run_learned(
         }
         Mode::Continuous => {
             let mut env = ContinuousEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
-            if policy.card.trained_mode == Mode::Grid {
+            if decider.cell_moves() {
                 env.actions = ActionMeaning::CellMove;
             }
-            let (states, info, decisions) = policy_episode(&mut env, policy, seed, |e, out| match e.periods() {
+            let (states, info, decisions) = episode(&mut env, &decider, seed, |e, out| match e.periods() {
                 [] => out.push(e.world().state()),
                 periods => out.extend_from_slice(periods),
             })?;
@@ -81,7 +155,7 @@ pub fn run_learned(
     };
     let episode = Episode {
         scenario,
-        method: Method::GundamQ,
+        method: decider.method(),
         mode,
         seed,
         reference: &reference,
@@ -90,16 +164,19 @@ pub fn run_learned(
     Ok(record(episode, outcome))
 }
 
-/// Runs `policy` from `reset(seed)` to the episode's end; returns what
+/// Runs `decider` from `reset(seed)` to the episode's end; returns what
 /// `at(env, trace)` pushed after the reset and after every step, the last
 /// step's info, and the number of decisions with their total time, ms.
-fn policy_episode<E: Env, T>(
+fn episode<E: Env, T>(
     env: &mut E,
-    policy: &Policy,
+    decider: &Decider,
     seed: u64,
     at: impl Fn(&E, &mut Vec<T>),
 ) -> Result<(Vec<T>, StepInfo, (usize, f64))> {
-    let mut memory = policy.episode_memory(env, seed);
+    let mut deciding = match decider {
+        Decider::Policy(p) => Deciding::Policy(p, Box::new(p.episode_memory(env, seed))),
+        Decider::Greedy { escape } => Deciding::Greedy(Greedy::for_env(env, *escape)),
+    };
     let (obs, mut info) = env.reset(seed);
     let mut obs = obs.clone();
     let mut trace = Vec::new();
@@ -107,7 +184,7 @@ fn policy_episode<E: Env, T>(
     let (mut decisions, mut ms) = (0, 0.0);
     while !(info.terminated || info.truncated || info.reached) {
         let t0 = Instant::now();
-        let a = policy.act_epsilon_greedy(&mut memory, &obs, env.decision_cell())?;
+        let a = deciding.act(&obs, env.decision_cell())?;
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;
         let (next, i) = env.step(a);

@@ -11,14 +11,33 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 pub enum Method {
     Planner(Algorithm),
     GundamQ,
+    /// The greedy baseline on GundamQ's observations and mask
+    /// ([`crate::agent::greedy`]), without and with the loop escape.
+    Greedy,
+    GreedyEscape,
 }
 
 impl Method {
-    /// Every planner, then GundamQ.
+    /// Every planner, then GundamQ: the default comparison (`compare`
+    /// with no `--algos`; its 60 s budget on 2 cores leaves out the
+    /// baselines, which `--algos …,greedy,greedy-escape` adds).
     pub fn all() -> Vec<Method> {
         let mut v: Vec<Method> = Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect();
         v.push(Method::GundamQ);
         v
+    }
+
+    /// [`Method::all`] and the greedy baselines: every name that parses.
+    pub fn every() -> Vec<Method> {
+        let mut v = Method::all();
+        v.extend([Method::Greedy, Method::GreedyEscape]);
+        v
+    }
+
+    /// Whether the method decides cell moves from the RL observation
+    /// (GundamQ and its baselines) rather than plan and follow a path.
+    pub fn is_learned_kind(self) -> bool {
+        !matches!(self, Method::Planner(_))
     }
 
     /// The name in results and on the command line (`astar`, `gundamq`, …).
@@ -26,6 +45,8 @@ impl Method {
         match self {
             Method::Planner(a) => a.name(),
             Method::GundamQ => "gundamq",
+            Method::Greedy => "greedy",
+            Method::GreedyEscape => "greedy-escape",
         }
     }
 }
@@ -39,8 +60,8 @@ impl std::fmt::Display for Method {
 impl std::str::FromStr for Method {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self> {
-        Method::all().into_iter().find(|m| m.name() == s).ok_or_else(|| {
-            let names: Vec<_> = Method::all().iter().map(|m| m.name()).collect();
+        Method::every().into_iter().find(|m| m.name() == s).ok_or_else(|| {
+            let names: Vec<_> = Method::every().iter().map(|m| m.name()).collect();
             Error::invalid(
                 "algorithm",
                 format!("unknown algorithm `{s}`; expected one of {}", names.join(", ")),

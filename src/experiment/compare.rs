@@ -12,7 +12,7 @@ use super::shard::Shard;
 use super::suite::ScenarioSpec;
 use crate::agent::model::Policy;
 use crate::env::Mode;
-use crate::episode::learned::run_learned;
+use crate::episode::learned::{run_greedy, run_learned};
 use crate::episode::navigate::{run_navigation, NavConfig};
 use crate::episode::EpisodeRecord;
 pub use crate::episode::Method;
@@ -161,6 +161,8 @@ pub fn run_compare(
                     let policy = cfg.policy.as_ref().expect("checked above");
                     run_learned(&scenario, &robots[si], policy, mode, seed)?
                 }
+                Method::Greedy => run_greedy(&scenario, &robots[si], false, mode, seed)?,
+                Method::GreedyEscape => run_greedy(&scenario, &robots[si], true, mode, seed)?,
             };
             record.scenario = spec.name();
             if seed != cfg.first_seed && !cfg.all_trajectories {

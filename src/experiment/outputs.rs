@@ -210,14 +210,19 @@ pub fn write_outputs(
 /// `eval --json`'s object: the overall success rate, paper SR, mean ratio
 /// over successes, mean decision time and collisions, then the summary
 /// rows overall and per scenario.
-pub fn eval_summary(specs: &[ScenarioSpec], records: &[EpisodeRecord], cfg: &CompareConfig) -> serde_json::Value {
+pub fn eval_summary(specs: &[ScenarioSpec], all: &[EpisodeRecord], cfg: &CompareConfig) -> serde_json::Value {
+    // The overall figures are the model's; `rows` also hold the baselines'.
+    let records: Vec<&EpisodeRecord> = all
+        .iter()
+        .filter(|r| r.method == crate::episode::Method::GundamQ)
+        .collect();
     let n = records.len().max(1) as f64;
     let ratios: Vec<f64> = records.iter().filter(|r| r.success).filter_map(|r| r.ratio).collect();
     let scenarios: Vec<serde_json::Value> = specs
         .iter()
         .flat_map(|spec| {
             let name = spec.name();
-            let mine: Vec<_> = records.iter().filter(|r| r.scenario == name).cloned().collect();
+            let mine: Vec<_> = all.iter().filter(|r| r.scenario == name).cloned().collect();
             summarize(&mine, cfg)
                 .into_iter()
                 .map(move |row| serde_json::json!({ "scenario": name.clone(), "summary": row }))
@@ -230,7 +235,7 @@ pub fn eval_summary(specs: &[ScenarioSpec], records: &[EpisodeRecord], cfg: &Com
         "mean_ratio": (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
         "mean_decision_ms": records.iter().map(|r| r.planning_ms).sum::<f64>() / n,
         "collisions": records.iter().filter(|r| r.collisions > 0).count(),
-        "rows": summarize(records, cfg),
+        "rows": summarize(all, cfg),
         "scenarios": scenarios,
     })
 }

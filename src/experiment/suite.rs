@@ -45,11 +45,16 @@ impl ScenarioSpec {
     /// `NAME` (a shipped world), `PATH.toml`, `dynamic:DENSITY` (e.g.
     /// `dynamic:0.25`), `dynamic:NAME` / `dynamic:PATH.toml` (that world
     /// with obstacles appearing during the run) or `random:DENSITY` (a
-    /// static 20 m random map per seed, GundamQ's held-out test maps).
+    /// static 20 m random map per seed, GundamQ's held-out test maps;
+    /// `random:DENSITY:SIDE` for a SIDE m one).
     pub fn parse(arg: &str) -> Result<Self> {
-        if let Some(d) = arg.strip_prefix("random:") {
+        if let Some(rest) = arg.strip_prefix("random:") {
+            let (d, size) = match rest.split_once(':') {
+                Some((d, side)) => (d, side_of(arg, side)?),
+                None => (rest, 20),
+            };
             let density = density_of(arg, d, "random")?;
-            return Ok(ScenarioSpec::RandomMap { density, size: 20 });
+            return Ok(ScenarioSpec::RandomMap { density, size });
         }
         if let Some(d) = arg.strip_prefix("dynamic:") {
             if d.parse::<f64>().is_err() {
@@ -106,6 +111,17 @@ impl ScenarioSpec {
                 generated(MapFamily::Random, *size, *density, seed, SHIPPED_ROBOT)
             }
         }
+    }
+}
+
+/// The side `s` of `random:DENSITY:SIDE`, metres of 1 m map cells.
+fn side_of(arg: &str, s: &str) -> Result<usize> {
+    match s.parse::<usize>() {
+        Ok(side) if (4..=200).contains(&side) => Ok(side),
+        _ => Err(Error::invalid(
+            "scenario",
+            format!("`{arg}`: SIDE must be a whole number of metres in 4..=200, e.g. random:0.15:10"),
+        )),
     }
 }
 

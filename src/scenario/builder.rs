@@ -5,7 +5,7 @@
 //! ```
 //! use gundamq::scenario::{MapFamily, ScenarioBuilder};
 //!
-//! let grid = MapFamily::Random.grid(0.15, 7).unwrap();
+//! let grid = MapFamily::Random.grid(20, 0.15, 7).unwrap();
 //! let s = ScenarioBuilder::new("random-7", [20.0, 20.0])
 //!     .seed(7)
 //!     .grid_map(&grid, 1.0)
@@ -41,10 +41,12 @@ impl MapFamily {
         }
     }
 
-    /// The map of `seed` (`density` applies to random maps only).
-    pub fn grid(self, density: f64, seed: u64) -> Result<OccupancyGrid> {
+    /// The map of `seed` (`side` and `density` apply to random maps only).
+    pub fn grid(self, side: usize, density: f64, seed: u64) -> Result<OccupancyGrid> {
         match self {
             MapFamily::Random => Ok(random_map(&RandomMapConfig {
+                width: side,
+                height: side,
                 density,
                 seed,
                 ..Default::default()
@@ -203,7 +205,7 @@ impl ScenarioBuilder {
 /// Kobuki (like the shipped paper worlds), the map of `family` at `seed`,
 /// start and goal at the generator's own corners, 200 s to get there.
 pub fn generated(family: MapFamily, side: usize, density: f64, seed: u64, urdf: &str) -> Result<Scenario> {
-    let grid = family.grid(density, seed)?;
+    let grid = family.grid(side, density, seed)?;
     let centre = |c: Cell| [c.x as f64 + 0.5, c.y as f64 + 0.5];
     let (start, goal) = family.corners(side, seed);
     let (start, goal) = (centre(start), centre(goal));

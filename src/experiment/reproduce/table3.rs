@@ -154,6 +154,8 @@ impl Table3 {
 pub fn display_name(m: Method) -> &'static str {
     match m {
         Method::GundamQ => "GundamQ",
+        Method::Greedy => "greedy",
+        Method::GreedyEscape => "greedy + escape",
         Method::Planner(a) => match a {
             Algorithm::Astar => "A*",
             Algorithm::AdaptiveAstar => "Adaptive A*",

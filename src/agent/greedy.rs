@@ -1,0 +1,79 @@
+//! The memoryless greedy baseline: at every decision, of the free moves
+//! (GundamQ's action mask: what the newest frame shows), the one that ends
+//! nearest the goal in straight-line distance; optionally lowered by the
+//! same loop escape GundamQ's policy uses ([`LoopEscape`], at
+//! [`REVISIT_PENALTY`] per earlier entry), in distance units (cells).
+//!
+//! Why it is here: an RL navigation result means little without the
+//! one-line rule beside it; this is that rule, on the same observations,
+//! the same mask, the same escape and the same cell moves.
+//!
+//! Invariants: deterministic (no ε); never picks a masked move while a
+//! free one exists; with every move blocked it stays with the first
+//! nearest move as the network's argmax would.
+
+use super::escape::{LoopEscape, REVISIT_PENALTY};
+use super::explore::{argmax, masked};
+use crate::env::observation::free_moves;
+use crate::env::{Env, Observation, ACTIONS};
+use crate::grid::{Cell, MOVES_8};
+
+/// The greedy rule for one episode.
+#[derive(Clone, Debug)]
+pub struct Greedy {
+    pub goal: Cell,
+    /// The loop escape, when the baseline uses it.
+    pub escape: Option<LoopEscape>,
+}
+
+impl Greedy {
+    /// For an episode of `env`, with or without the loop escape.
+    pub fn for_env(env: &impl Env, escape: bool) -> Self {
+        Greedy {
+            goal: env.goal_cell(),
+            escape: escape.then(|| LoopEscape::for_env(env, REVISIT_PENALTY)),
+        }
+    }
+
+    /// Minus the straight-line distance (cells) from each move's target
+    /// cell to the goal.
+    pub fn scores(&self, here: Cell) -> [f32; ACTIONS] {
+        let mut q = [0.0; ACTIONS];
+        for (a, m) in MOVES_8.iter().enumerate() {
+            let dx = here.x as f64 + m.dx as f64 - self.goal.x as f64;
+            let dy = here.y as f64 + m.dy as f64 - self.goal.y as f64;
+            q[a] = -(dx.hypot(dy) as f32);
+        }
+        q
+    }
+
+    /// The move from `here` seeing `obs`.
+    pub fn act(&mut self, obs: &Observation, here: Cell) -> usize {
+        let mut q = masked(&self.scores(here), &free_moves(obs));
+        if let Some(e) = &mut self.escape {
+            e.lower(&mut q, here);
+        }
+        argmax(&q)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scores_rank_moves_by_the_distance_they_leave() {
+        let g = Greedy {
+            goal: Cell::new(10, 4),
+            escape: None,
+        };
+        let q = g.scores(Cell::new(4, 4));
+        // East (action 0) ends 5 cells away; west (4) 7.
+        assert_eq!(q[0], -5.0);
+        assert_eq!(q[4], -7.0);
+        assert_eq!(argmax(&q), 0);
+        // From below-left the diagonal NE is best.
+        let q = g.scores(Cell::new(6, 0));
+        assert_eq!(argmax(&q), 1);
+    }
+}
