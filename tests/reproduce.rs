@@ -39,7 +39,16 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 
     let t1 = csv(&out.join("table1.csv"));
-    let algos = ["gundamq", "astar", "dijkstra", "bfs", "rrt", "rrt-star"];
+    let algos = [
+        "gundamq",
+        "astar",
+        "dijkstra",
+        "bfs",
+        "rrt",
+        "rrt-star",
+        "greedy",
+        "greedy-escape",
+    ];
     for mode in ["grid", "continuous"] {
         for a in algos {
             assert!(t1.iter().any(|r| r[0] == a && r[1] == mode), "table1 lacks {a} {mode}");
@@ -51,7 +60,7 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
             );
         }
     }
-    assert_eq!(t1.len(), 1 + 2 * 6 + 2 * 2);
+    assert_eq!(t1.len(), 1 + 2 * 8 + 2 * 2);
     numeric(&t1, 2..11, "table1");
 
     let t2 = csv(&out.join("table2.csv"));
@@ -64,7 +73,15 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
     numeric(&t2, 2..8, "table2");
 
     let t3 = csv(&out.join("table3.csv"));
-    for a in ["gundamq", "astar", "rrt", "adaptive-astar", "dstar-lite"] {
+    for a in [
+        "gundamq",
+        "astar",
+        "rrt",
+        "adaptive-astar",
+        "dstar-lite",
+        "greedy",
+        "greedy-escape",
+    ] {
         assert_eq!(t3.iter().filter(|r| r[0] == a).count(), 2, "table3 rows of {a}");
     }
     numeric(&t3, 2..9, "table3");
@@ -74,9 +91,10 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
     for d in ["0.05", "0.15", "0.25", "0.35"] {
         assert_eq!(t4.iter().filter(|r| r[0] == d).count(), 2, "table4 density {d}");
     }
-    numeric(&t4, 2..5, "table4");
+    assert_eq!(t4[0].len(), 2 + 5, "gundamq, astar, rrt and the two baselines");
+    numeric(&t4, 2..7, "table4");
     for r in &t4[1..] {
-        for f in &r[2..5] {
+        for f in &r[2..7] {
             assert!((0.0..=1.0).contains(&f.parse::<f64>().unwrap()));
         }
     }
@@ -89,6 +107,8 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
         "## Table III",
         "## Table IV",
         "claims against our measurements",
+        "what the network adds over the greedy rule",
+        "greedy (baseline)",
     ] {
         assert!(readme.contains(t), "README lacks {t}");
     }

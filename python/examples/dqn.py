@@ -5,14 +5,14 @@ A small convolutional Q-network reads the newest frame of the observation
 (the 16×16 window and coarse layers, 5 channels) and the goal vector, and
 learns to reach the goal on random maps in grid mode (0.25 m cells, start
 and goal in opposite corners), on a curriculum of (density, side) stages:
-an empty 6 m room, then 8 m at 5 %, then 10 m at 10 % and 15 %. Every
-`--eval-every` steps the greedy policy drives 20 held-out maps (seeds
-100 000+, never trained on) of the last stage; the learning curve goes to
-`--curve`.
+an empty 4 m room, then 5 m at 5 %, 6 m at 10 % and 8 m at 15 %. Every
+`--eval-every` steps the policy (ε = 0.05, DQN's evaluation protocol)
+drives 20 held-out maps (seeds 100 000+, never trained on) of the current
+stage and of the last one; the learning curve goes to `--curve`.
 
     pip install ./python
     pip install torch            # CPU is enough; see examples/README.md
-    python python/examples/dqn.py --total-steps 60000
+    python python/examples/dqn.py
 
 Not part of the test suite (the tests do not need PyTorch).
 """
@@ -37,12 +37,12 @@ from gundamq.vector import NavVectorEnv
 def parse_args():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seed", type=int, default=1, help="seeds torch, numpy, random and the maps")
-    p.add_argument("--total-steps", type=int, default=60_000, help="environment steps, all environments together")
+    p.add_argument("--total-steps", type=int, default=80_000, help="environment steps, all environments together")
     p.add_argument("--num-envs", type=int, default=4, help="environments stepped together (NavVectorEnv)")
-    p.add_argument("--stages", default="0:6,0.05:8,0.10:10,0.15:10",
+    p.add_argument("--stages", default="0:4,0.05:5,0.10:6,0.15:8",
                    help="curriculum DENSITY:SIDE (m) stages, equal shares of the steps; the last is evaluated")
     p.add_argument("--max-episode-steps", type=int, default=150, help="truncate episodes (0.25 m cells)")
-    p.add_argument("--learning-rate", type=float, default=5e-4)
+    p.add_argument("--learning-rate", type=float, default=1e-3)
     p.add_argument("--buffer-size", type=int, default=50_000)
     p.add_argument("--gamma", type=float, default=0.97)
     p.add_argument("--tau", type=float, default=1.0, help="target network update rate (1 = hard copy)")
@@ -50,12 +50,13 @@ def parse_args():
     p.add_argument("--batch-size", type=int, default=128)
     p.add_argument("--start-e", type=float, default=1.0)
     p.add_argument("--end-e", type=float, default=0.05)
-    p.add_argument("--exploration-fraction", type=float, default=0.4, help="share of the steps ε decays over")
+    p.add_argument("--exploration-fraction", type=float, default=0.2, help="share of the steps ε decays over")
     p.add_argument("--learning-starts", type=int, default=2_000)
     p.add_argument("--train-every", type=int, default=4, help="environment steps per gradient step")
-    p.add_argument("--reward-scale", type=float, default=0.05, help="the env's rewards (goal +200) times this")
-    p.add_argument("--eval-every", type=int, default=10_000)
+    p.add_argument("--reward-scale", type=float, default=0.2, help="the env's rewards (goal +200) times this")
+    p.add_argument("--eval-every", type=int, default=5_000)
     p.add_argument("--eval-episodes", type=int, default=20)
+    p.add_argument("--eval-epsilon", type=float, default=0.05, help="DQN's evaluation ε (gundamq eval's too)")
     p.add_argument("--curve", default="dqn-curve.csv", help="learning curve CSV")
     p.add_argument("--threads", type=int, default=2, help="torch CPU threads")
     return p.parse_args()
@@ -112,16 +113,20 @@ def linear_schedule(start: float, end: float, duration: float, t: int) -> float:
     return max(end, start + (end - start) * t / duration)
 
 
-def evaluate(q: QNetwork, scenario: str, episodes: int, max_steps: int) -> float:
-    """Greedy success on held-out maps (seeds 100 000 + k)."""
+def evaluate(q: QNetwork, scenario: str, episodes: int, max_steps: int, epsilon: float) -> float:
+    """Success on held-out maps (seeds 100 000 + k), ε-greedy at DQN's
+    evaluation ε (its draws seeded, so the score is reproducible)."""
     env = NavVectorEnv(episodes, scenario=scenario, max_episode_steps=max_steps)
     obs, _ = env.reset(seed=100_000)
+    rng = np.random.default_rng(100_000)
     done = np.zeros(episodes, bool)
     reached = np.zeros(episodes, bool)
     while not done.all():
         with torch.no_grad():
             g, v = features(obs)
             actions = q(torch.from_numpy(g), torch.from_numpy(v)).argmax(1).numpy()
+        explore = rng.random(episodes) < epsilon
+        actions = np.where(explore, rng.integers(0, 8, episodes), actions)
         obs, _, terminated, truncated, info = env.step(actions)
         reached |= ~done & info["reached"]
         done |= terminated | truncated
@@ -144,7 +149,7 @@ def main():
     buffer = ReplayBuffer(args.buffer_size)
     curve = open(args.curve, "w", newline="")
     log = csv.writer(curve)
-    log.writerow(["step", "stage", "train_success_last100", "eval_success_last_stage", "wall_s"])
+    log.writerow(["step", "stage", "train_success_last100", "eval_success_this_stage", "eval_success_last_stage", "wall_s"])
     recent: deque = deque(maxlen=100)
     start = time.time()
     step, stage = 0, -1
@@ -187,12 +192,13 @@ def main():
             for tp, qp in zip(target.parameters(), q.parameters()):
                 tp.data.copy_(args.tau * qp.data + (1.0 - args.tau) * tp.data)
         if step % args.eval_every < args.num_envs or step >= args.total_steps:
-            score = evaluate(q, stages[-1], args.eval_episodes, args.max_episode_steps)
+            here = evaluate(q, stages[stage], args.eval_episodes, args.max_episode_steps, args.eval_epsilon)
+            score = evaluate(q, stages[-1], args.eval_episodes, args.max_episode_steps, args.eval_epsilon)
             train = float(np.mean(recent)) if recent else float("nan")
-            log.writerow([step, stages[stage], f"{train:.3f}", f"{score:.3f}", f"{time.time() - start:.0f}"])
+            log.writerow([step, stages[stage], f"{train:.3f}", f"{here:.3f}", f"{score:.3f}", f"{time.time() - start:.0f}"])
             curve.flush()
-            print(f"step {step:>7}  {stages[stage]:<16}  ε {epsilon:.2f}  "
-                  f"train success {train:.2f}  held-out success {score:.2f}  {time.time() - start:.0f} s", flush=True)
+            print(f"step {step:>7}  {stages[stage]:<16}  ε {epsilon:.2f}  train success {train:.2f}  "
+                  f"held-out: this stage {here:.2f}, last stage {score:.2f}  {time.time() - start:.0f} s", flush=True)
     curve.close()
 
 

@@ -213,6 +213,24 @@ pub(crate) fn paper_cell<const N: usize>(p: Option<[f64; N]>, i: usize) -> Strin
 }
 
 /// `**holds**` or `**does not hold**`.
+/// The greedy baselines every table runs beside GundamQ
+/// ([`crate::agent::greedy`]).
+pub(crate) const BASELINES: [Method; 2] = [Method::Greedy, Method::GreedyEscape];
+
+/// What the network adds over the greedy rule, in words: GundamQ's
+/// success (with its loop escape) against greedy-escape's (the same
+/// escape on the rule) and greedy's (the rule alone), in `mode`.
+pub(crate) fn over_greedy(table: &str, mode: Mode, gundamq: f64, greedy: f64, escape: f64) -> String {
+    let d = 100.0 * (gundamq - escape);
+    format!(
+        "{table}, {mode} mode: what the network adds over the greedy rule — GundamQ {} %, greedy + escape {} %, greedy          {} %: {}{d:.1} points over the same loop escape on the greedy rule.",
+        pct(gundamq),
+        pct(escape),
+        pct(greedy),
+        if d >= 0.0 { "+" } else { "" }
+    )
+}
+
 pub(crate) fn holds(b: bool) -> &'static str {
     if b {
         "**holds**"

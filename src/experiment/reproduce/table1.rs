@@ -16,14 +16,16 @@ use std::sync::Arc;
 const ASTAR: Method = Method::Planner(Algorithm::Astar);
 const COMPLETE: [Algorithm; 3] = [Algorithm::Astar, Algorithm::Dijkstra, Algorithm::Bfs];
 
-/// Table I's methods, in its row order.
-pub const METHODS: [Method; 6] = [
+/// Table I's methods, in its row order, then the greedy baselines.
+pub const METHODS: [Method; 8] = [
     Method::GundamQ,
     ASTAR,
     Method::Planner(Algorithm::Dijkstra),
     Method::Planner(Algorithm::Bfs),
     Method::Planner(Algorithm::Rrt),
     Method::Planner(Algorithm::RrtStar),
+    Method::Greedy,
+    Method::GreedyEscape,
 ];
 
 /// The sampling planners, also run over more seeds.
@@ -158,6 +160,7 @@ impl Table1 {
             let g = self.success(Method::GundamQ, mode);
             let best = METHODS[1..]
                 .iter()
+                .filter(|m| matches!(m, Method::Planner(_)))
                 .map(|&m| (m, self.success(m, mode)))
                 .fold((None, 0.0), |acc, (m, v)| if v > acc.1 { (Some(m), v) } else { acc });
             out.push(format!(
@@ -169,6 +172,13 @@ impl Table1 {
                 pct(g),
                 best.0.map_or(String::new(), |m| m.to_string()),
                 pct(best.1)
+            ));
+            out.push(super::over_greedy(
+                "Table I",
+                mode,
+                g,
+                self.success(Method::Greedy, mode),
+                self.success(Method::GreedyEscape, mode),
             ));
         }
         let time = |m: Method| row_of(&self.rows, m, Mode::Grid).map_or(0.0, |r| r.mean_time_ms);

@@ -125,6 +125,8 @@ pub struct Table2 {
     /// Training steps of the full variant's model.
     pub budget: usize,
     pub seeds: Seeds,
+    /// The greedy baselines on the same maps and seeds.
+    pub baselines: Vec<EpisodeRecord>,
 }
 
 impl Table2 {
@@ -169,6 +171,12 @@ impl Table2 {
             .iter()
             .find(|(v, _)| *v == Variant::Full)
             .and_then(|(_, p)| p.first());
+        // The baselines need no model; the stage takes one to hand on.
+        let baselines = match variants.iter().flat_map(|(_, p)| p.first()).next() {
+            Some(p) => episodes_of(run, maps, "baselines", &super::BASELINES, p)?,
+            None => Vec::new(),
+        };
+        episodes += baselines.len();
         Ok(Table2 {
             rows,
             episodes,
@@ -182,6 +190,7 @@ impl Table2 {
             },
             budget: full.map_or(0, |p| p.card.steps),
             seeds: run.seeds,
+            baselines,
         })
     }
 
@@ -212,6 +221,21 @@ impl Table2 {
                 pct(r.paper_sr),
                 pv(2)
             );
+        }
+        let b = Records::new(&self.baselines);
+        for m in super::BASELINES {
+            for mode in Mode::ALL {
+                let _ = writeln!(
+                    md,
+                    "| {} (baseline) | {mode} | {} | {} | | {:.3} | | {} | {} | |",
+                    m.name(),
+                    b.episodes(m, mode),
+                    fmt(b.mean_of_successes(m, mode, |e| Some(e.plans as f64)), 1),
+                    b.mean(m, mode, |e| e.planning_ms),
+                    pct(b.success(m, mode)),
+                    pct(b.paper_sr(m, mode))
+                );
+            }
         }
         let lottery = self.lottery.as_ref().map_or(String::new(), |l| {
             format!(
@@ -270,9 +294,17 @@ impl Table2 {
         let ablations = [Variant::A1, Variant::A2, Variant::A3];
         Mode::ALL
             .into_iter()
-            .map(|mode| {
+            .flat_map(|mode| {
                 let full = self.success(Variant::Full, mode);
-                format!(
+                let b = Records::new(&self.baselines);
+                let greedy = super::over_greedy(
+                    "Table II",
+                    mode,
+                    full,
+                    b.success(Method::Greedy, mode),
+                    b.success(Method::GreedyEscape, mode),
+                );
+                let claim = format!(
                     "Table II, {mode} mode: \"each ablation lowers the success rate\" — {}: full {} %, A1 {} %, A2 {} %, \
                      A3 {} % (same training budget for all four).",
                     holds(ablations.iter().all(|&v| self.success(v, mode) < full)),
@@ -280,7 +312,8 @@ impl Table2 {
                     pct(self.success(Variant::A1, mode)),
                     pct(self.success(Variant::A2, mode)),
                     pct(self.success(Variant::A3, mode))
-                )
+                );
+                [claim, greedy]
             })
             .collect()
     }
@@ -288,16 +321,21 @@ impl Table2 {
 
 /// One model's episodes: the four maps at seed 0 and the held-out random maps.
 fn variant_episodes(run: &mut Run, maps: &[ScenarioSpec], name: &str, p: &Arc<Policy>) -> Result<Vec<EpisodeRecord>> {
-    let fixed = run.stage(&format!("Table II {name} maps"), maps, &[Method::GundamQ], 1, p)?;
+    episodes_of(run, maps, name, &[Method::GundamQ], p)
+}
+
+/// `methods`' episodes on the four maps at seed 0 and the held-out random maps.
+fn episodes_of(
+    run: &mut Run,
+    maps: &[ScenarioSpec],
+    name: &str,
+    methods: &[Method],
+    p: &Arc<Policy>,
+) -> Result<Vec<EpisodeRecord>> {
+    let fixed = run.stage(&format!("Table II {name} maps"), maps, methods, 1, p)?;
     let random_seeds = run.seeds.random;
     let random = std::slice::from_ref(&RANDOM);
-    let rand = run.stage(
-        &format!("Table II {name} random"),
-        random,
-        &[Method::GundamQ],
-        random_seeds,
-        p,
-    )?;
+    let rand = run.stage(&format!("Table II {name} random"), random, methods, random_seeds, p)?;
     Ok(fixed.into_iter().chain(rand).collect())
 }
 

@@ -16,13 +16,15 @@ use crate::{Error, Result};
 use std::fmt::Write;
 
 /// Table III's methods, in its row order (D* Lite is ours, beside the
-/// paper's Adaptive A*).
-pub const METHODS: [Method; 5] = [
+/// paper's Adaptive A*), then the greedy baselines.
+pub const METHODS: [Method; 7] = [
     Method::GundamQ,
     Method::Planner(Algorithm::Astar),
     Method::Planner(Algorithm::Rrt),
     Method::Planner(Algorithm::AdaptiveAstar),
     Method::Planner(Algorithm::DstarLite),
+    Method::Greedy,
+    Method::GreedyEscape,
 ];
 
 /// The measured Table III.
@@ -128,13 +130,14 @@ impl Table3 {
                 });
         Mode::ALL
             .into_iter()
-            .map(|mode| {
+            .flat_map(|mode| {
                 let g = sr(Method::GundamQ, mode);
                 let best = METHODS[1..]
                     .iter()
+                    .filter(|m| matches!(m, Method::Planner(_)))
                     .map(|&m| (m, sr(m, mode)))
                     .fold((None, 0.0), |acc, (m, v)| if v > acc.1 { (Some(m), v) } else { acc });
-                format!(
+                let claim = format!(
                     "Table III, {mode} mode: \"GundamQ succeeds most often with obstacles appearing ({} % vs {} {} %)\" \
                      — {}: GundamQ {} %, best planner {} {} %.",
                     paper_sr(Method::GundamQ),
@@ -144,7 +147,15 @@ impl Table3 {
                     pct(g),
                     best.0.map_or(String::new(), |m| m.to_string()),
                     pct(best.1)
-                )
+                );
+                let greedy = super::over_greedy(
+                    "Table III",
+                    mode,
+                    g,
+                    sr(Method::Greedy, mode),
+                    sr(Method::GreedyEscape, mode),
+                );
+                [claim, greedy]
             })
             .collect()
     }

@@ -3,7 +3,7 @@
 //! carry Table III's other methods, so that table reads its episodes here.
 
 use super::paper::{self, TABLE3_DENSITY, TABLE4_METHODS};
-use super::{holds, pct, Run, Seeds};
+use super::{holds, pct, Run, Seeds, BASELINES};
 use crate::agent::model::Policy;
 use crate::env::Mode;
 use crate::episode::{EpisodeRecord, Method};
@@ -26,14 +26,14 @@ impl Table4 {
     pub fn run(run: &mut Run, policy: &Arc<Policy>) -> Result<Table4> {
         let mut runs = Vec::new();
         for (density, _) in paper::TABLE4 {
-            let methods: &[Method] = if density == TABLE3_DENSITY {
-                &super::table3::METHODS
+            let methods: Vec<Method> = if density == TABLE3_DENSITY {
+                super::table3::METHODS.to_vec()
             } else {
-                &TABLE4_METHODS
+                TABLE4_METHODS.iter().chain(&BASELINES).copied().collect()
             };
             let spec = ScenarioSpec::Dynamic { density };
             let name = format!("dynamic {:.0} %", density * 100.0);
-            let records = run.stage(&name, &[spec], methods, run.seeds.dynamic, policy)?;
+            let records = run.stage(&name, &[spec], &methods, run.seeds.dynamic, policy)?;
             runs.push((density, records));
         }
         let time_limit = crate::experiment::suite::dynamic_protocol(0.0, 0)?.timing.time_limit;
@@ -60,19 +60,24 @@ impl Table4 {
     pub fn markdown(&self) -> String {
         let mut md = String::from(
             "## Table IV — success vs obstacle density (dynamic protocol)\n\n\
-             | density % | mode | GundamQ % | (paper) | A* % | (paper) | RRT % | (paper) |\n|---:|---|---:|---:|---:|---:|---:|---:|\n",
+             | density % | mode | GundamQ % | (paper) | A* % | (paper) | RRT % | (paper) | greedy % | greedy + escape % |\n\
+             |---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         );
         let mut episodes = 0;
         for ((d, recs), (_, p)) in self.runs.iter().zip(paper::TABLE4) {
             let r = Records::new(recs);
             episodes += TABLE4_METHODS
                 .iter()
+                .chain(&BASELINES)
                 .flat_map(|&m| Mode::ALL.map(|mode| r.episodes(m, mode)))
                 .sum::<usize>();
             for mode in Mode::ALL {
                 let _ = write!(md, "| {:.0} | {mode} |", d * 100.0);
                 for (m, published) in TABLE4_METHODS.iter().zip(p) {
                     let _ = write!(md, " {} | {published} |", pct(r.success(*m, mode)));
+                }
+                for m in BASELINES {
+                    let _ = write!(md, " {} |", pct(r.success(m, mode)));
                 }
                 md.push('\n');
             }
@@ -81,7 +86,7 @@ impl Table4 {
             md,
             "\n{episodes} episodes: each density × {} methods × 2 modes × seeds 0–{} (honest success: goal reached \
              without collision within {} s). The paper's \"Ours\" column is GundamQ.\n",
-            TABLE4_METHODS.len(),
+            TABLE4_METHODS.len() + BASELINES.len(),
             self.seeds.dynamic - 1,
             self.time_limit
         );
@@ -89,13 +94,13 @@ impl Table4 {
     }
 
     pub fn csv(&self) -> String {
-        let names: Vec<&str> = TABLE4_METHODS.iter().map(|m| m.name()).collect();
+        let names: Vec<&str> = TABLE4_METHODS.iter().chain(&BASELINES).map(|m| m.name()).collect();
         let mut csv = format!("density,mode,{}\n", names.join(","));
         for (d, recs) in &self.runs {
             let r = Records::new(recs);
             for mode in Mode::ALL {
                 let _ = write!(csv, "{d},{mode}");
-                for &m in &TABLE4_METHODS {
+                for &m in TABLE4_METHODS.iter().chain(&BASELINES) {
                     let _ = write!(csv, ",{:.4}", r.success(m, mode));
                 }
                 csv.push('\n');
@@ -111,11 +116,12 @@ impl Table4 {
         let densities: Vec<String> = self.runs.iter().map(|(d, _)| format!("{:.0}", d * 100.0)).collect();
         Mode::ALL
             .into_iter()
-            .map(|mode| {
+            .flat_map(|mode| {
                 let [g, a, r] = TABLE4_METHODS.map(|m| self.series(m, mode));
+                let [greedy, escape] = BASELINES.map(|m| self.series(m, mode));
                 let falls = |v: &[f64]| v.first() > v.last();
                 let beats = g.iter().zip(&a).zip(&r).all(|((g, a), r)| g >= a && g >= r);
-                format!(
+                let claim = format!(
                     "Table IV, {mode} mode: \"success falls with density for every method\" — {}; \"GundamQ beats A* and \
                      RRT at every density\" — {} (GundamQ {:?} %, A* {:?} %, RRT {:?} % at {} %).",
                     holds(falls(&g) && falls(&a) && falls(&r)),
@@ -124,7 +130,16 @@ impl Table4 {
                     percents(&a),
                     percents(&r),
                     densities.join("/")
-                )
+                );
+                let over = format!(
+                    "Table IV, {mode} mode: what the network adds over the greedy rule — GundamQ {:?} %, greedy + escape \
+                     {:?} %, greedy {:?} % at {} %.",
+                    percents(&g),
+                    percents(&escape),
+                    percents(&greedy),
+                    densities.join("/")
+                );
+                [claim, over]
             })
             .collect()
     }
