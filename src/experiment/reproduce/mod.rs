@@ -223,11 +223,11 @@ pub(crate) const BASELINES: [Method; 2] = [Method::Greedy, Method::GreedyEscape]
 pub(crate) fn over_greedy(table: &str, mode: Mode, gundamq: f64, greedy: f64, escape: f64) -> String {
     let d = 100.0 * (gundamq - escape);
     format!(
-        "{table}, {mode} mode: what the network adds over the greedy rule — GundamQ {} %, greedy + escape {} %, greedy          {} %: {}{d:.1} points over the same loop escape on the greedy rule.",
+        "{table}, {mode} mode: what the network adds over the greedy rule — GundamQ {} %, greedy + escape {} %, \
+         greedy {} %: {d:+.1} points against the greedy rule with the same loop escape.",
         pct(gundamq),
         pct(escape),
         pct(greedy),
-        if d >= 0.0 { "+" } else { "" }
     )
 }
 
