@@ -202,3 +202,31 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     assert!(drove.collision_events() >= 1);
     assert_eq!(drove.collision_events_while_stopped(), 0);
 }
+
+/// SIPP plans in time around what the tracker predicts: in a 2 m corridor
+/// crossed back and forth by a cart, it waits for the gap and passes
+/// without contact in both modes, never faster than the robot.
+#[test]
+fn sipp_waits_for_a_cart_crossing_a_corridor_in_both_modes() {
+    let s = common::worlds::scenario(
+        "kobuki.urdf",
+        [1.0, 10.0, 0.0],
+        "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n\
+         [[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
+         script = { kind = \"waypoints\", points = [[6.0, 9.3], [6.0, 10.7]], speed = 0.35, mode = \"yoyo\" }\n\
+         [goal]\nposition = [12.0, 10.0]\n",
+    );
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let v_max = r.limits.max_linear_speed;
+    for mode in [Mode::Grid, Mode::Continuous] {
+        let e = run_navigation(&s, &r, Algorithm::Sipp, mode, 0, &NavConfig::default()).unwrap();
+        let brief = format!(
+            "success {} collisions {} plans {} t {:.1} length {:.2} end {:.2} m from goal",
+            e.success, e.collisions, e.plans, e.sim_time, e.length, e.final_distance
+        );
+        assert!(e.success && e.collisions == 0, "sipp {mode:?}: {brief}");
+        assert!(e.plans > 1, "sipp {mode:?} replans on fresh estimates: {brief}");
+        assert!(e.length / e.sim_time <= v_max * (1.0 + 1e-9), "sipp {mode:?}: {brief}");
+    }
+}

@@ -7,11 +7,13 @@ use common::{assert_valid_path, brute_force_distances, random_problem};
 use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
 use gundamq::plan::{Algorithm, GridPlanner, PlanError};
 
-const OPTIMAL: [Algorithm; 4] = [
+const OPTIMAL: [Algorithm; 5] = [
     Algorithm::Dijkstra,
     Algorithm::Astar,
     Algorithm::AdaptiveAstar,
     Algorithm::DstarLite,
+    // On a static grid SIPP's earliest arrival is the shortest path.
+    Algorithm::Sipp,
 ];
 
 fn check_against_brute_force(
@@ -116,7 +118,7 @@ fn astar_matches_the_pathfinding_crate_on_larger_maps() {
 fn blocked_or_outside_endpoints_are_reported_not_planned() {
     let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
     grid.set_blocked(Cell::new(2, 2), true);
-    for algo in Algorithm::ALL {
+    for algo in Algorithm::EVERY {
         let mut p = algo.planner(Connectivity::Eight, 0);
         let err = p.plan(&grid, Cell::new(2, 2), Cell::new(4, 4)).unwrap_err();
         assert!(

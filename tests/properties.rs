@@ -221,7 +221,7 @@ proptest! {
         };
         let grid = &map.grid;
         let (start, goal) = (Cell::new(0, 0), Cell::new(w - 1, h - 1));
-        for algo in Algorithm::ALL {
+        for algo in Algorithm::EVERY {
             let Ok(plan) = algo.planner(Connectivity::Eight, seed).plan(grid, start, goal) else {
                 continue;
             };

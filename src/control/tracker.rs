@@ -19,24 +19,31 @@ impl Tracker {
     /// disc bounding each shape, the velocity estimated from the previous
     /// observation: zero on the first).
     pub fn observe(&mut self, world: &PhysicsWorld) -> Vec<Track> {
-        let t = world.time();
+        let seen = world
+            .obstacles()
+            .map(|o| o.active.then(|| (o.position, o.shape.bounding_radius())));
+        self.observe_positions(world.time(), seen)
+    }
+
+    /// The same from bare observations at time `t`: by obstacle index, its
+    /// position and bounding radius, `None` while it is absent (grid mode's
+    /// [`crate::sim::GridWorld::observed`]).
+    pub fn observe_positions(&mut self, t: f64, seen: impl Iterator<Item = Option<([f64; 2], f64)>>) -> Vec<Track> {
         let mut tracks = Vec::new();
-        for (i, o) in world.obstacles().enumerate() {
+        for (i, o) in seen.enumerate() {
             if self.last.len() <= i {
                 self.last.resize(i + 1, None);
             }
-            let velocity = match self.last[i] {
-                Some((p, t0)) if t > t0 && o.active => {
-                    [(o.position[0] - p[0]) / (t - t0), (o.position[1] - p[1]) / (t - t0)]
-                }
+            let velocity = match (self.last[i], o) {
+                (Some((p, t0)), Some((q, _))) if t > t0 => [(q[0] - p[0]) / (t - t0), (q[1] - p[1]) / (t - t0)],
                 _ => [0.0, 0.0],
             };
-            self.last[i] = o.active.then_some((o.position, t));
-            if o.active {
+            self.last[i] = o.map(|(q, _)| (q, t));
+            if let Some((position, radius)) = o {
                 tracks.push(Track {
-                    position: o.position,
+                    position,
                     velocity,
-                    radius: o.shape.bounding_radius(),
+                    radius,
                 });
             }
         }

@@ -27,10 +27,10 @@ impl Method {
         v
     }
 
-    /// [`Method::all`] and the greedy baselines: every name that parses.
+    /// [`Method::all`], SIPP and the greedy baselines: every name that parses.
     pub fn every() -> Vec<Method> {
         let mut v = Method::all();
-        v.extend([Method::Greedy, Method::GreedyEscape]);
+        v.extend([Method::Planner(Algorithm::Sipp), Method::Greedy, Method::GreedyEscape]);
         v
     }
 

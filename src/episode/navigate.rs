@@ -19,19 +19,28 @@
 //! robot also steps through, and is checked in, every cell at top speed.
 //! It waits in place when no path exists.
 //!
+//! **SIPP** ([`crate::plan::sipp`]) plans in time in both modes around the
+//! tracked obstacles' predicted occupancy ([`Timeline::predict`] of the
+//! [`Tracker`]'s estimates, observed every tick or control period). Grid
+//! mode keeps its schedule, waiting until each departure; continuous mode
+//! follows its cells with the local planner, held at the next wait point
+//! until its departure. Without a safe schedule it falls back to A* on the
+//! look-ahead grid.
+//!
 //! Both record the metrics of DESIGN.md (see [`EpisodeRecord`]).
 
 use super::method::Method;
 use super::planner::{NavPlanner, SamplingConfig};
 use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
-use crate::control::dwa::{Dwa, DwaConfig};
+use crate::control::dwa::{Dwa, DwaConfig, Track};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
 use crate::control::tracker::Tracker;
 use crate::control::Follower;
 use crate::env::Mode;
-use crate::grid::{walk, Cell, DistanceField};
+use crate::grid::{walk, Cell, Connectivity, DistanceField};
 use crate::plan::continuous_space::ContinuousSpace;
+use crate::plan::sipp::{sipp, MovingDisc, SippConfig, TimedPlan, Timeline};
 use crate::plan::space::Space;
 use crate::plan::Algorithm;
 use crate::robot::{DiffDrive, WheelSpeeds};
@@ -77,6 +86,12 @@ pub struct NavConfig {
     pub local: Follower,
     pub dwa: DwaConfig,
     pub sampling: SamplingConfig,
+    /// How far SIPP predicts the tracked obstacles at their estimated
+    /// velocity, s; afterwards each is taken to stay where it got to.
+    pub sipp_horizon: f64,
+    /// The speed SIPP schedules continuous-mode moves at, as a share of
+    /// the top speed (turns and acceleration keep the body below it).
+    pub sipp_speed: f64,
 }
 
 impl Default for NavConfig {
@@ -96,6 +111,8 @@ impl Default for NavConfig {
             local: Follower::default(),
             dwa: DwaConfig::default(),
             sampling: SamplingConfig::default(),
+            sipp_horizon: 8.0,
+            sipp_speed: 0.8,
         }
     }
 }
@@ -127,6 +144,10 @@ struct PathMaker<'a> {
     /// Planning radius: the footprint plus the planner's clearance.
     radius: f64,
     free_area: f64,
+    /// SIPP's schedule for the current path (its step `k` is waypoint `k + 1`).
+    schedule: Option<TimedPlan>,
+    /// Seconds per straight cell move SIPP schedules.
+    sipp_tick: f64,
 }
 
 impl<'a> PathMaker<'a> {
@@ -155,17 +176,61 @@ impl<'a> PathMaker<'a> {
             statics: world.static_shapes(),
             radius,
             free_area: free_cells as f64 * scenario.resolution.powi(2),
+            schedule: None,
+            sipp_tick: scenario.resolution / (cfg.sipp_speed * robot.limits.max_linear_speed),
         })
     }
 
     /// A path from `here` to the goal through the world as it is now
-    /// (waypoints, m), or `None` when the planner finds none.
-    fn plan(&mut self, world: &PhysicsWorld, here: [f64; 2]) -> Option<Vec<[f64; 2]>> {
+    /// (waypoints, m), or `None` when the planner finds none. SIPP also
+    /// leaves its schedule in `self.schedule`.
+    fn plan(&mut self, world: &PhysicsWorld, here: [f64; 2], tracks: &[Track]) -> Option<Vec<[f64; 2]>> {
+        self.schedule = None;
         if self.planner.algo.is_sampling() {
             self.sampling_path(world, here)
+        } else if self.planner.algo == Algorithm::Sipp {
+            self.timed_path(world, here, tracks)
         } else {
             self.grid_path(world, here)
         }
+    }
+
+    /// SIPP on the static C-space grid around the tracked obstacles,
+    /// predicted at their estimated velocities.
+    fn timed_path(&mut self, world: &PhysicsWorld, here: [f64; 2], tracks: &[Track]) -> Option<Vec<[f64; 2]>> {
+        let now = world.time();
+        let grid = self.raster.static_grid();
+        let start = grid.nearest_free(self.reference.cell(here))?;
+        let mut timeline = Timeline::predict(grid, &moving_discs(tracks, self.radius), now, self.cfg.sipp_horizon);
+        let cfg = SippConfig {
+            connectivity: Connectivity::Eight,
+            straight: self.sipp_tick,
+            diagonal: self.sipp_tick * std::f64::consts::SQRT_2,
+        };
+        timeline.release(start, now, cfg.diagonal);
+        let Ok(plan) = sipp(grid, &timeline, start, self.reference.goal?, now, &cfg) else {
+            // No safe schedule: A* on the look-ahead layer, as the others.
+            return self.grid_path(world, here);
+        };
+        let cells: Vec<Cell> = plan.steps.iter().map(|s| s.cell).collect();
+        let mut pts = cells_to_points(&cells, self.scenario.resolution);
+        pts.insert(0, here);
+        pts.push(self.scenario.goal.position);
+        self.schedule = Some(plan);
+        Some(pts)
+    }
+
+    /// The waypoint the robot must wait at now, if the schedule has one:
+    /// the first step still ahead (`progress` is the follower's segment)
+    /// whose departure lies after both its arrival and `now`.
+    fn hold(&self, now: f64, progress: usize) -> Option<usize> {
+        let plan = self.schedule.as_ref()?;
+        (0..plan.steps.len())
+            .find(|&k| {
+                let depart = plan.departure(k);
+                k + 1 >= progress && depart > now + 1e-6 && depart > plan.steps[k].time + 1e-6
+            })
+            .map(|k| k + 1)
     }
 
     /// RRT / RRT* in the continuous space of the static shapes and the
@@ -245,11 +310,10 @@ fn continuous(
     let mut follower: Option<PurePursuit> = None;
     // The DWA's view: static clearance from the bare static grid, moving
     // obstacles as the tracker estimates them.
-    let mut local = match cfg.local {
+    let local = match cfg.local {
         Follower::Dwa => Some((
             Dwa::new(cfg.dwa),
             DistanceField::new(Rasterizer::new(scenario, 0.0)?.static_grid()),
-            Tracker::default(),
         )),
         Follower::PurePursuit => None,
     };
@@ -258,38 +322,46 @@ fn continuous(
     let mut next_plan = 0.0;
     let mut blocked_ahead = false;
     let mut states = vec![world.state()];
+    // Observed every control period, so velocity estimates span one period.
+    let mut tracker = Tracker::default();
     let dist = |x: f64, y: f64| (x - goal.position[0]).hypot(y - goal.position[1]);
     let mut reached = dist(states[0].x, states[0].y) <= goal.tolerance;
     while !reached && world.time() < scenario.timing.time_limit - 1e-9 {
         let s = *states.last().expect("non-empty");
+        let tracks = tracker.observe(&world);
         let due = follower.is_none() || blocked_ahead || (cfg.replanning && world.time() >= next_plan - 1e-9);
         if due && (cfg.replanning || plans == 0 || follower.is_none()) {
             let t0 = Instant::now();
-            let path = maker.plan(&world, [s.x, s.y]);
+            let path = maker.plan(&world, [s.x, s.y], &tracks);
             planning += t0.elapsed().as_secs_f64() * 1e3;
             plans += 1;
             next_plan = world.time() + period;
             follower = path.map(|p| PurePursuit::new(cfg.follower, p));
         }
-        let tracks = local.as_mut().map(|(_, _, tracker)| tracker.observe(&world));
-        let mut cmd = match (&mut follower, &local) {
-            (Some(f), Some((dwa, field, _))) => {
+        // A timed plan's wait: drive to the waypoint, then hold there.
+        // (Pure pursuit updates its own progress when there is no schedule.)
+        let hold = follower.as_mut().and_then(|f| {
+            if local.is_some() || maker.schedule.is_some() {
                 f.update_progress([s.x, s.y]);
-                let ahead = &f.path()[f.progress()..];
+            }
+            maker.hold(world.time(), f.progress())
+        });
+        let mut cmd = match (&mut follower, &local) {
+            (Some(f), Some((dwa, field))) => {
+                let end = hold.map_or(f.path().len(), |j| j + 1);
+                let ahead = &f.path()[f.progress().min(end - 1)..end];
                 // Exact within the clearance the DWA scores, plus two cells.
                 let limit = robot.footprint_radius + cfg.dwa.clearance_cap + 2.0 * scenario.resolution;
                 let clearance = |p: [f64; 2]| field.clearance_within(p, limit);
-                let (v, w) = dwa.choose(
-                    &s,
-                    robot,
-                    control_period,
-                    ahead,
-                    &clearance,
-                    tracks.as_deref().unwrap_or(&[]),
-                );
+                let (v, w) = dwa.choose(&s, robot, control_period, ahead, &clearance, &tracks);
                 robot.wheel_speeds(v, w)
             }
-            (Some(f), None) => f.command_checked(&s, robot, &drive_free),
+            (Some(f), None) => match hold {
+                Some(j) if (f.path()[j][0] - s.x).hypot(f.path()[j][1] - s.y) < 0.5 * scenario.resolution => {
+                    WheelSpeeds::default()
+                }
+                _ => f.command_checked(&s, robot, &drive_free),
+            },
             (None, _) => WheelSpeeds::default(),
         };
         // The last resort. Under the DWA only for a command that drives
@@ -354,6 +426,14 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         };
         return Ok(record(episode(&reference), outcome));
     };
+    let timed = algo == Algorithm::Sipp;
+    let sipp_cfg = SippConfig {
+        connectivity: Connectivity::Eight,
+        straight: tick,
+        diagonal: tick * std::f64::consts::SQRT_2,
+    };
+    let mut tracker = Tracker::default();
+    let mut schedule: Option<TimedPlan> = None;
     let mut here = start;
     let mut cells = vec![here];
     let mut path: Vec<Cell> = Vec::new();
@@ -364,9 +444,16 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     let mut struck_while_stopped = 0usize;
     let mut contacts = Vec::new();
     while here != goal && gw.time() < scenario.timing.time_limit - 1e-9 {
-        let mut occupancy = gw.occupancy();
+        // A timed plan predicts for itself: it checks its next move
+        // against the obstacles where they are, the others against the
+        // look-ahead layer.
+        let mut occupancy = if timed { gw.occupancy_now() } else { gw.occupancy() };
+        // Observed every tick, so the velocity estimates span one tick.
+        let tracks = tracker.observe_positions(gw.time(), gw.observed());
         let next = path.get(step + 1).copied();
-        let blocked = next.is_none_or(|n| occupancy.is_blocked(n));
+        let depart = schedule.as_ref().map_or(gw.time(), |p| p.departure(step));
+        let waiting = next.is_some() && depart > gw.time() + 1e-9;
+        let blocked = next.is_none_or(|n| !waiting && occupancy.is_blocked(n));
         let due = blocked || (cfg.replanning && gw.time() >= next_plan - 1e-9);
         // Without replanning only a missing plan is (re)made.
         if due && (cfg.replanning || plans == 0 || next.is_none()) {
@@ -374,11 +461,26 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             // stop the planner from finding the way out.
             occupancy.set_blocked(here, false);
             let t0 = Instant::now();
-            let found = planner.plan_grid(&occupancy, here, goal);
+            let found = if timed {
+                let discs = moving_discs(&tracks, radius);
+                let mut timeline = Timeline::predict(&gw.static_grid, &discs, gw.time(), cfg.sipp_horizon);
+                timeline.release(here, gw.time(), sipp_cfg.diagonal);
+                let plan = sipp(&gw.static_grid, &timeline, here, goal, gw.time(), &sipp_cfg).ok();
+                let cells = plan.as_ref().map(|p| p.plan().cells);
+                schedule = plan;
+                // No safe schedule: A* on the look-ahead layer, as the others.
+                cells.or_else(|| {
+                    let mut layer = gw.occupancy();
+                    layer.set_blocked(here, false);
+                    planner.plan_grid(&layer, here, goal).ok().map(|p| p.cells)
+                })
+            } else {
+                planner.plan_grid(&occupancy, here, goal).ok().map(|p| p.cells)
+            };
             planning += t0.elapsed().as_secs_f64() * 1e3;
             plans += 1;
             next_plan = gw.time() + cfg.replan_period;
-            path = found.map(|p| p.cells).unwrap_or_default();
+            path = found.unwrap_or_default();
             if algo.is_sampling() {
                 // Waypoints become the cells between them, one tick each,
                 // each checked against the moving layer like grid search's.
@@ -389,7 +491,11 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let mut dt = tick;
         let was = here;
         if let Some(n) = path.get(step + 1).copied() {
-            if !occupancy.is_blocked(n) || !cfg.replanning {
+            let depart = schedule.as_ref().map_or(gw.time(), |p| p.departure(step));
+            if depart > gw.time() + 1e-9 {
+                // The schedule says wait: until the departure, a tick at most.
+                dt = (depart - gw.time()).min(tick);
+            } else if !occupancy.is_blocked(n) || !cfg.replanning {
                 dt = tick
                     * if n.x != here.x && n.y != here.y {
                         std::f64::consts::SQRT_2
@@ -422,6 +528,18 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         ..Outcome::of_cells(&cells, res, gw.time())
     };
     Ok(record(episode(&reference), outcome))
+}
+
+/// Tracks as SIPP's discs: each bounding disc grown by the robot's radius.
+fn moving_discs(tracks: &[Track], radius: f64) -> Vec<MovingDisc> {
+    tracks
+        .iter()
+        .map(|t| MovingDisc {
+            position: t.position,
+            velocity: t.velocity,
+            radius: t.radius + radius,
+        })
+        .collect()
 }
 
 /// The 8-connected walk through `waypoints` ([`walk`] of each segment).

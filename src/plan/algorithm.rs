@@ -7,12 +7,14 @@ use super::dijkstra::Dijkstra;
 use super::dstar_lite::DStarLitePlanner;
 use super::rrt::{Rrt, RrtConfig};
 use super::rrt_star::{RrtStar, RrtStarConfig};
+use super::sipp::Sipp;
 use super::GridPlanner;
 use crate::grid::Connectivity;
 use crate::Error;
 use serde::{Deserialize, Serialize};
 
-/// Every grid planner.
+/// Every grid planner: the paper's seven ([`Algorithm::ALL`]) and SIPP
+/// ([`Algorithm::EVERY`]), which plans in time around predicted traffic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Algorithm {
@@ -23,9 +25,11 @@ pub enum Algorithm {
     DstarLite,
     Rrt,
     RrtStar,
+    Sipp,
 }
 
 impl Algorithm {
+    /// The paper's planners: the default comparison.
     pub const ALL: [Algorithm; 7] = [
         Algorithm::Bfs,
         Algorithm::Dijkstra,
@@ -34,6 +38,19 @@ impl Algorithm {
         Algorithm::DstarLite,
         Algorithm::Rrt,
         Algorithm::RrtStar,
+    ];
+
+    /// Every planner that parses: [`Algorithm::ALL`] and SIPP (opt-in,
+    /// `--algos sipp`, beyond the paper).
+    pub const EVERY: [Algorithm; 8] = [
+        Algorithm::Bfs,
+        Algorithm::Dijkstra,
+        Algorithm::Astar,
+        Algorithm::AdaptiveAstar,
+        Algorithm::DstarLite,
+        Algorithm::Rrt,
+        Algorithm::RrtStar,
+        Algorithm::Sipp,
     ];
 
     /// The command-line name.
@@ -46,6 +63,7 @@ impl Algorithm {
             Algorithm::DstarLite => "dstar-lite",
             Algorithm::Rrt => "rrt",
             Algorithm::RrtStar => "rrt-star",
+            Algorithm::Sipp => "sipp",
         }
     }
 
@@ -53,7 +71,7 @@ impl Algorithm {
     pub fn is_optimal(self) -> bool {
         matches!(
             self,
-            Algorithm::Dijkstra | Algorithm::Astar | Algorithm::AdaptiveAstar | Algorithm::DstarLite
+            Algorithm::Dijkstra | Algorithm::Astar | Algorithm::AdaptiveAstar | Algorithm::DstarLite | Algorithm::Sipp
         )
     }
 
@@ -78,6 +96,12 @@ impl Algorithm {
                 seed,
                 ..RrtStarConfig::default()
             })),
+            Algorithm::Sipp => Box::new(Sipp {
+                config: super::sipp::SippConfig {
+                    connectivity,
+                    ..Default::default()
+                },
+            }),
         }
     }
 }
@@ -92,8 +116,8 @@ impl std::str::FromStr for Algorithm {
     type Err = Error;
 
     fn from_str(s: &str) -> Result<Self, Error> {
-        Algorithm::ALL.into_iter().find(|a| a.name() == s).ok_or_else(|| {
-            let names: Vec<_> = Algorithm::ALL.iter().map(|a| a.name()).collect();
+        Algorithm::EVERY.into_iter().find(|a| a.name() == s).ok_or_else(|| {
+            let names: Vec<_> = Algorithm::EVERY.iter().map(|a| a.name()).collect();
             Error::invalid(
                 "algorithm",
                 format!("unknown algorithm `{s}`; expected one of {}", names.join(", ")),

@@ -3,7 +3,8 @@
 //! Grid search, one file each: [`bfs`], [`dijkstra`], [`astar`],
 //! [`adaptive_astar`], [`dstar_lite`]. Sampling: [`rrt`] and [`rrt_star`],
 //! written against the [`space::Space`] trait; [`grid_space::GridSpace`] is
-//! the discrete space (cells, supercover edge checks).
+//! the discrete space (cells, supercover edge checks). Beyond the paper,
+//! [`sipp`] plans in time around moving obstacles' predicted occupancy.
 //!
 //! Every planner implements [`GridPlanner`] and returns one result type,
 //! [`Plan`]: the cells from start to goal, the path cost in cells, the number
@@ -24,6 +25,7 @@ mod nearest;
 mod radix_heap;
 pub mod rrt;
 pub mod rrt_star;
+pub mod sipp;
 pub mod space;
 
 pub use algorithm::Algorithm;

@@ -198,6 +198,25 @@ impl GridWorld {
         .expect("same size as the static grid")
     }
 
+    /// Static and moving layers as they are now, without the look-ahead:
+    /// what a timed plan, which predicts for itself, checks its next move on.
+    pub fn occupancy_now(&self) -> OccupancyGrid {
+        let blocked: Vec<bool> = self
+            .static_grid
+            .blocked_flags()
+            .iter()
+            .zip(&self.moving)
+            .map(|(&s, &m)| s || m)
+            .collect();
+        OccupancyGrid::from_blocked(
+            self.static_grid.width(),
+            self.static_grid.height(),
+            self.scenario.resolution,
+            blocked,
+        )
+        .expect("same size as the static grid")
+    }
+
     /// The cell of a world point, clamped into the grid.
     pub fn cell_of(&self, p: [f64; 2]) -> Cell {
         self.static_grid.clamped_cell(p)
@@ -211,6 +230,15 @@ impl GridWorld {
             .zip(&self.scenario.moving)
             .map(|(o, m)| m.active(self.time).then_some(o.state.position))
             .collect()
+    }
+
+    /// What a tracker observes now: each moving obstacle's position and
+    /// bounding radius, `None` while it is inactive.
+    pub fn observed(&self) -> impl Iterator<Item = Option<([f64; 2], f64)>> + '_ {
+        self.obstacles
+            .iter()
+            .zip(&self.scenario.moving)
+            .map(|(o, m)| m.active(self.time).then_some((o.state.position, o.radius)))
     }
 
     pub fn obstacle_shapes(&self) -> Vec<crate::scenario::PlacedShape> {

@@ -175,6 +175,7 @@ pub fn display_name(m: Method) -> &'static str {
             Algorithm::DstarLite => "D* Lite",
             Algorithm::Rrt => "RRT",
             Algorithm::RrtStar => "RRT*",
+            Algorithm::Sipp => "SIPP",
         },
     }
 }
