@@ -36,11 +36,7 @@ fn queries(c: &mut Criterion) {
         })
         .collect();
     let tick = res / robot.limits.max_linear_speed;
-    let cfg = SippConfig {
-        connectivity: Connectivity::Eight,
-        straight: tick,
-        diagonal: tick * std::f64::consts::SQRT_2,
-    };
+    let cfg = SippConfig::at_tick(tick);
     let mut group = c.benchmark_group("sipp");
     group.bench_function("sipp query, 20 walkers, timeline included", |b| {
         b.iter(|| {

@@ -281,31 +281,18 @@ fn waits_for_a_walker_crossing_a_corridor_and_the_plan_never_touches_it() {
 
 #[test]
 fn a_start_taken_now_is_an_error_not_a_panic() {
+    let from_corner = |grid: &OccupancyGrid, timeline: &Timeline, goal: Cell, t0: f64| {
+        sipp(grid, timeline, Cell::new(0, 0), goal, t0, &SippConfig::default())
+    };
     let grid = OccupancyGrid::new(4, 4, 1.0).unwrap();
     let mut timeline = Timeline::new(&grid);
     timeline.block(Cell::new(0, 0), 0.0, 3.0);
-    let err = sipp(
-        &grid,
-        &timeline,
-        Cell::new(0, 0),
-        Cell::new(3, 3),
-        1.0,
-        &SippConfig::default(),
-    )
-    .unwrap_err();
+    let err = from_corner(&grid, &timeline, Cell::new(3, 3), 1.0).unwrap_err();
     assert!(matches!(err, PlanError::Blocked { which: "start", .. }), "{err}");
     // Released for a move and a half, the robot may leave, but not stay.
     timeline.release(Cell::new(0, 0), 1.0, 1.5);
     assert_eq!(timeline.collisions(Cell::new(0, 0)), &[(2.5, 3.0)]);
-    let plan = sipp(
-        &grid,
-        &timeline,
-        Cell::new(0, 0),
-        Cell::new(3, 3),
-        1.0,
-        &SippConfig::default(),
-    )
-    .unwrap();
+    let plan = from_corner(&grid, &timeline, Cell::new(3, 3), 1.0).unwrap();
     assert!(plan.departure(0) <= 1.0 + 1e-9);
     // A goal reachable only by waiting in the released cell past 1.5 s is out.
     let corridor = OccupancyGrid::new(3, 1, 1.0).unwrap();
@@ -313,14 +300,6 @@ fn a_start_taken_now_is_an_error_not_a_panic() {
     t.block(Cell::new(0, 0), 0.0, 5.0);
     t.block(Cell::new(1, 0), 0.0, 3.0);
     t.release(Cell::new(0, 0), 0.0, 1.0);
-    let err = sipp(
-        &corridor,
-        &t,
-        Cell::new(0, 0),
-        Cell::new(2, 0),
-        0.0,
-        &SippConfig::default(),
-    )
-    .unwrap_err();
+    let err = from_corner(&corridor, &t, Cell::new(2, 0), 0.0).unwrap_err();
     assert!(matches!(err, PlanError::NoPath { .. }), "{err}");
 }

@@ -38,7 +38,7 @@ use crate::control::safety::{imminent_collision, path_blocked, pose};
 use crate::control::tracker::Tracker;
 use crate::control::Follower;
 use crate::env::Mode;
-use crate::grid::{walk, Cell, Connectivity, DistanceField};
+use crate::grid::{walk, Cell, DistanceField};
 use crate::plan::continuous_space::ContinuousSpace;
 use crate::plan::sipp::{sipp, MovingDisc, SippConfig, TimedPlan, Timeline};
 use crate::plan::space::Space;
@@ -202,22 +202,23 @@ impl<'a> PathMaker<'a> {
         let grid = self.raster.static_grid();
         let start = grid.nearest_free(self.reference.cell(here))?;
         let mut timeline = Timeline::predict(grid, &moving_discs(tracks, self.radius), now, self.cfg.sipp_horizon);
-        let cfg = SippConfig {
-            connectivity: Connectivity::Eight,
-            straight: self.sipp_tick,
-            diagonal: self.sipp_tick * std::f64::consts::SQRT_2,
-        };
+        let cfg = SippConfig::at_tick(self.sipp_tick);
         timeline.release(start, now, cfg.diagonal);
         let Ok(plan) = sipp(grid, &timeline, start, self.reference.goal?, now, &cfg) else {
             // No safe schedule: A* on the look-ahead layer, as the others.
             return self.grid_path(world, here);
         };
-        let cells: Vec<Cell> = plan.steps.iter().map(|s| s.cell).collect();
-        let mut pts = cells_to_points(&cells, self.scenario.resolution);
-        pts.insert(0, here);
-        pts.push(self.scenario.goal.position);
+        let pts = self.waypoints(here, &plan.cells());
         self.schedule = Some(plan);
         Some(pts)
+    }
+
+    /// World waypoints of a cell path: `here`, the cell centres, the goal.
+    fn waypoints(&self, here: [f64; 2], cells: &[Cell]) -> Vec<[f64; 2]> {
+        let mut pts = cells_to_points(cells, self.scenario.resolution);
+        pts.insert(0, here);
+        pts.push(self.scenario.goal.position);
+        pts
     }
 
     /// The waypoint the robot must wait at now, if the schedule has one:
@@ -273,10 +274,7 @@ impl<'a> PathMaker<'a> {
         } else {
             p.cells
         };
-        let mut pts = cells_to_points(&cells, self.scenario.resolution);
-        pts.insert(0, here);
-        pts.push(self.scenario.goal.position);
-        Some(pts)
+        Some(self.waypoints(here, &cells))
     }
 }
 
@@ -328,7 +326,12 @@ fn continuous(
     let mut reached = dist(states[0].x, states[0].y) <= goal.tolerance;
     while !reached && world.time() < scenario.timing.time_limit - 1e-9 {
         let s = *states.last().expect("non-empty");
-        let tracks = tracker.observe(&world);
+        // Only the DWA and SIPP read the tracks.
+        let tracks = if local.is_some() || algo == Algorithm::Sipp {
+            tracker.observe(&world)
+        } else {
+            Vec::new()
+        };
         let due = follower.is_none() || blocked_ahead || (cfg.replanning && world.time() >= next_plan - 1e-9);
         if due && (cfg.replanning || plans == 0 || follower.is_none()) {
             let t0 = Instant::now();
@@ -427,11 +430,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         return Ok(record(episode(&reference), outcome));
     };
     let timed = algo == Algorithm::Sipp;
-    let sipp_cfg = SippConfig {
-        connectivity: Connectivity::Eight,
-        straight: tick,
-        diagonal: tick * std::f64::consts::SQRT_2,
-    };
+    let sipp_cfg = SippConfig::at_tick(tick);
     let mut tracker = Tracker::default();
     let mut schedule: Option<TimedPlan> = None;
     let mut here = start;
@@ -448,8 +447,13 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         // against the obstacles where they are, the others against the
         // look-ahead layer.
         let mut occupancy = if timed { gw.occupancy_now() } else { gw.occupancy() };
-        // Observed every tick, so the velocity estimates span one tick.
-        let tracks = tracker.observe_positions(gw.time(), gw.observed());
+        // Observed every tick, so the velocity estimates span one tick
+        // (only SIPP reads them).
+        let tracks = if timed {
+            tracker.observe_positions(gw.time(), gw.observed())
+        } else {
+            Vec::new()
+        };
         let next = path.get(step + 1).copied();
         let depart = schedule.as_ref().map_or(gw.time(), |p| p.departure(step));
         let waiting = next.is_some() && depart > gw.time() + 1e-9;
@@ -466,7 +470,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
                 let mut timeline = Timeline::predict(&gw.static_grid, &discs, gw.time(), cfg.sipp_horizon);
                 timeline.release(here, gw.time(), sipp_cfg.diagonal);
                 let plan = sipp(&gw.static_grid, &timeline, here, goal, gw.time(), &sipp_cfg).ok();
-                let cells = plan.as_ref().map(|p| p.plan().cells);
+                let cells = plan.as_ref().map(TimedPlan::cells);
                 schedule = plan;
                 // No safe schedule: A* on the look-ahead layer, as the others.
                 cells.or_else(|| {

@@ -283,6 +283,16 @@ impl Default for SippConfig {
 }
 
 impl SippConfig {
+    /// 8-connected moves of `tick` seconds straight, √2 `tick` diagonal:
+    /// a robot crossing a cell in `tick` at constant speed.
+    pub fn at_tick(tick: f64) -> Self {
+        SippConfig {
+            connectivity: Connectivity::Eight,
+            straight: tick,
+            diagonal: tick * std::f64::consts::SQRT_2,
+        }
+    }
+
     fn duration(&self, a: Cell, b: Cell) -> f64 {
         if a.x != b.x && a.y != b.y {
             self.diagonal
@@ -336,9 +346,14 @@ impl TimedPlan {
         }
     }
 
+    /// The cells of the path, waits left out.
+    pub fn cells(&self) -> Vec<Cell> {
+        self.steps.iter().map(|s| s.cell).collect()
+    }
+
     /// The path as a [`Plan`]: its cells and their length in cells.
     pub fn plan(&self) -> Plan {
-        let cells: Vec<Cell> = self.steps.iter().map(|s| s.cell).collect();
+        let cells = self.cells();
         Plan {
             cost: super::fixed_cost::path_cost(&cells),
             cells,

@@ -182,30 +182,22 @@ impl GridWorld {
 
     /// Static and (predicted) moving layers together: what a planner sees now.
     pub fn occupancy(&self) -> OccupancyGrid {
-        let blocked: Vec<bool> = self
-            .static_grid
-            .blocked_flags()
-            .iter()
-            .zip(&self.predicted)
-            .map(|(&s, &m)| s || m)
-            .collect();
-        OccupancyGrid::from_blocked(
-            self.static_grid.width(),
-            self.static_grid.height(),
-            self.scenario.resolution,
-            blocked,
-        )
-        .expect("same size as the static grid")
+        self.static_with(&self.predicted)
     }
 
     /// Static and moving layers as they are now, without the look-ahead:
     /// what a timed plan, which predicts for itself, checks its next move on.
     pub fn occupancy_now(&self) -> OccupancyGrid {
+        self.static_with(&self.moving)
+    }
+
+    /// The static layer with `layer`'s cells blocked too.
+    fn static_with(&self, layer: &[bool]) -> OccupancyGrid {
         let blocked: Vec<bool> = self
             .static_grid
             .blocked_flags()
             .iter()
-            .zip(&self.moving)
+            .zip(layer)
             .map(|(&s, &m)| s || m)
             .collect();
         OccupancyGrid::from_blocked(
