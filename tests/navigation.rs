@@ -230,3 +230,38 @@ fn sipp_waits_for_a_cart_crossing_a_corridor_in_both_modes() {
         assert!(e.length / e.sim_time <= v_max * (1.0 + 1e-9), "sipp {mode:?}: {brief}");
     }
 }
+
+/// Traffic that never yields: a walker comes head-on down a 2 m corridor,
+/// beside a parked cart. A* on its look-ahead layer meets the walker; SIPP,
+/// predicting it from the tracker, steps aside in time in both modes.
+#[test]
+fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
+    // A TurtleBot3 Burger (0.22 m/s) needs more than the helper's 60 s.
+    let text = format!(
+        "[world]\nsize = [20.0, 20.0]\nresolution = 0.1\n[timing]\ntime_limit = 90.0\n\
+         [robot]\nurdf = {:?}\nstart = [1.0, 10.0, 0.0]\n[goal]\nposition = [18.0, 10.0]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n\
+         [[moving]]\nshape = {{ kind = \"circle\", radius = 0.3 }}\n\
+         script = {{ kind = \"waypoints\", points = [[18.0, 10.0], [1.0, 10.0]], speed = 0.4, mode = \"yoyo\" }}\n\
+         [[moving]]\nshape = {{ kind = \"box\", size = [0.8, 0.5] }}\n\
+         script = {{ kind = \"still\", position = [12.0, 9.4] }}\n",
+        common::worlds::robot_path("turtlebot3_burger.urdf")
+            .display()
+            .to_string()
+    );
+    let s = Scenario::from_toml(&text, std::path::Path::new("head-on.toml")).unwrap();
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    for mode in [Mode::Grid, Mode::Continuous] {
+        let sipp = run_navigation(&s, &r, Algorithm::Sipp, mode, 0, &NavConfig::default()).unwrap();
+        assert!(
+            sipp.success && sipp.collisions == 0,
+            "sipp {mode:?}: success {} collisions {} t {:.1}",
+            sipp.success,
+            sipp.collisions,
+            sipp.sim_time
+        );
+        let astar = run_navigation(&s, &r, Algorithm::Astar, mode, 0, &NavConfig::default()).unwrap();
+        assert!(astar.collisions > 0, "astar {mode:?} was expected to meet the walker");
+    }
+}
