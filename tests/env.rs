@@ -287,7 +287,8 @@ fn continuous_trail_counts_entries_not_control_periods() {
 /// A grid-trained policy's move in continuous mode: each action ends with
 /// the robot inside the neighbouring cell in that direction, near its
 /// centre, having taken about the time the cruise speed needs for the
-/// distance (rest to rest), and a reversal stops on the previous target first.
+/// distance (rest to rest); a 45° bend is turned without coming to rest, and a
+/// turn of 90° or more stops on the previous target first.
 #[test]
 fn cell_moves_drive_the_grid_move_on_the_physics_robot() {
     use gundamq::env::ActionMeaning;
@@ -304,6 +305,7 @@ fn cell_moves_drive_the_grid_move_on_the_physics_robot() {
     let mut cell = env.decision_cell();
     assert_eq!((cell.x, cell.y), (8, 8));
     let mut periods = 0;
+    let mut previous = plan[0];
     for &a in &plan {
         let (_, info) = env.step(a);
         assert!(!info.collision && !info.terminated && !info.truncated, "{info:?}");
@@ -322,6 +324,16 @@ fn cell_moves_drive_the_grid_move_on_the_physics_robot() {
         );
         assert_eq!(info.steps, periods + env.periods().len());
         periods = info.steps;
+        // A 45° bend decided while driving is taken without coming to rest.
+        let bend = (a + 8 - previous) % 8;
+        if bend == 1 || bend == 7 {
+            let slowest = env.periods().iter().map(|p| p.v).fold(f64::INFINITY, f64::min);
+            assert!(
+                slowest > 0.05,
+                "action {a} after {previous}: slowed to {slowest:.2} m/s"
+            );
+        }
+        previous = a;
     }
     // 6 + 4 + 2 + 3 straight cells of 0.25 m and 3 + 1 diagonal ones at
     // the cruise speed (the Kobuki's 0.7 m/s): 5.2 m in 7.4 s. The stops

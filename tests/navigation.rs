@@ -265,3 +265,44 @@ fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
         assert!(astar.collisions > 0, "astar {mode:?} was expected to meet the walker");
     }
 }
+
+/// The safety layer under a policy's moves (GundamQ's and the greedy
+/// baselines' cell moves in continuous mode): a walker comes head-on
+/// down a 2 m corridor, faster than the Kobuki backs off, where the greedy
+/// rule drives straight on. With the emergency stop alone (what
+/// `--follower pure-pursuit` leaves) the robot is met; through the shield
+/// (the DWA taking over whenever the robot could no longer stop clear of
+/// what the tracker predicts) the same decisions step aside and arrive.
+#[test]
+fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
+    use gundamq::episode::learned::run_greedy;
+    let s = common::worlds::scenario(
+        "kobuki.urdf",
+        [1.0, 10.0, 0.0],
+        "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n\
+         [[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+         script = { kind = \"waypoints\", points = [[18.0, 10.0], [1.0, 10.0]], speed = 0.4, mode = \"yoyo\" }\n\
+         [goal]\nposition = [18.0, 10.0]\n",
+    );
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let stop_only = NavConfig {
+        local: Follower::PurePursuit,
+        ..NavConfig::default()
+    };
+    for seed in 0..3 {
+        let bare = run_greedy(&s, &r, true, (Mode::Continuous, seed), &stop_only).unwrap();
+        assert!(
+            bare.collisions > 0,
+            "seed {seed}: the walker was expected to meet the robot"
+        );
+        let shielded = run_greedy(&s, &r, true, (Mode::Continuous, seed), &NavConfig::default()).unwrap();
+        assert!(
+            shielded.success && shielded.collisions == 0,
+            "seed {seed}: shielded success {} collisions {} t {:.1}",
+            shielded.success,
+            shielded.collisions,
+            shielded.sim_time
+        );
+    }
+}

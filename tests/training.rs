@@ -9,6 +9,7 @@ use gundamq::env::observation::free_moves;
 use gundamq::env::Mode;
 use gundamq::env::{Env, GridEnv, ObservationConfig, RewardConfig, ACTIONS};
 use gundamq::episode::learned::run_learned;
+use gundamq::episode::navigate::NavConfig;
 use gundamq::experiment::training::{train, RunFiles, TrainConfig};
 use gundamq::scenario::Scenario;
 use rand::{Rng, SeedableRng};
@@ -98,7 +99,11 @@ fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
     let s = tiny();
     let r = robot(&s);
     let greedy = (0..5)
-        .filter(|&seed| run_learned(&s, &r, &policy, Mode::Grid, seed).unwrap().success)
+        .filter(|&seed| {
+            run_learned(&s, &r, &policy, (Mode::Grid, seed), &NavConfig::default())
+                .unwrap()
+                .success
+        })
         .count() as f64
         / 5.0;
     let random = random_policy_success(400);
@@ -153,7 +158,7 @@ fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
     ];
     let (mut wins, mut sr) = (0, 0.0);
     for (s, seed) in &maps {
-        let rec = run_learned(s, &robot(s), &policy, Mode::Grid, *seed).unwrap();
+        let rec = run_learned(s, &robot(s), &policy, (Mode::Grid, *seed), &NavConfig::default()).unwrap();
         wins += rec.success as usize;
         sr += rec.paper_sr;
     }
@@ -361,7 +366,7 @@ fn the_shipped_model_solves_the_spiral_in_both_modes() {
     let r = s.robot.load().unwrap();
     let successes = |policy: &Policy, mode: Mode| {
         (0..5)
-            .map(|seed| run_learned(&s, &r, policy, mode, seed).unwrap())
+            .map(|seed| run_learned(&s, &r, policy, (mode, seed), &NavConfig::default()).unwrap())
             .inspect(|e| assert_eq!(e.collisions, 0, "{mode:?} seed {}: {e:?}", e.seed))
             .filter(|e| e.success)
             .count()

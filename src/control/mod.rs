@@ -6,6 +6,7 @@ mod goal_seek;
 pub mod heading;
 pub mod pure_pursuit;
 pub mod safety;
+pub mod shield;
 pub mod tracker;
 
 pub use goal_seek::GoalSeek;

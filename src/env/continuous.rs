@@ -9,8 +9,9 @@
 use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
 use super::trail::{fill_trail, Trail};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, RewardTerms, StepInfo, Transition};
-use crate::control::cell_step::CellStep;
+use crate::control::cell_step::{CellStep, Route};
 use crate::control::heading::{action_heading, HeadingController};
+use crate::control::shield::Shield;
 use crate::grid::{Cell, MOVES_8};
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::Scenario;
@@ -24,11 +25,13 @@ pub enum ActionMeaning {
     #[default]
     Heading,
     /// The grid's move: drive to the centre of the neighbouring cell in the
-    /// action's direction, over several control periods. The next decision
+    /// action's direction, over several control periods, along the route
+    /// of cell centres decided so far ([`CellStep`]). The next decision
     /// falls due where the robot must start braking to stop on that centre;
     /// it starts from that target cell and observes around it (the robot is
     /// arriving there). Before a turn of 90° or more the robot first stops
-    /// on the previous target. Why: a grid-trained policy means "one cell"
+    /// on the previous target. With a [`Shield`] the moves pass through
+    /// the safety layer against tracked moving obstacles. Why: a grid-trained policy means "one cell"
     /// by an action; held for one period, a heading moves the robot a third
     /// of a cell and arcs across the corners the grid move (and its mask)
     /// ruled out: 68 of 100 held-out episodes ended in a collision.
@@ -46,6 +49,10 @@ pub struct ContinuousEnv {
     pub controller: HeadingController,
     pub actions: ActionMeaning,
     pub cell_step: CellStep,
+    /// The safety layer under cell moves against moving obstacles
+    /// ([`Shield`]); `None` (the default, and in training): the moves are
+    /// driven as decided.
+    pub shield: Option<Shield>,
     /// Truncate after this many steps (default: the time limit in control periods).
     pub max_steps: usize,
     world: PhysicsWorld,
@@ -56,8 +63,10 @@ pub struct ContinuousEnv {
     history: History,
     /// The robot's trail, kept only when the observation has its layers.
     trail: Option<Trail>,
-    /// The last cell move's action and target point.
-    previous: Option<(usize, [f64; 2])>,
+    /// The last cell move's action.
+    previous: Option<usize>,
+    /// The decided moves' route not yet driven (its end: the last target).
+    route: Route,
     /// The last cell move's target cell, where the robot is about to
     /// arrive: the next move starts from it and the observation is centred
     /// on it. `None` before the first move, or when the robot ended a move
@@ -80,6 +89,7 @@ impl ContinuousEnv {
             controller: HeadingController::default(),
             actions: ActionMeaning::default(),
             cell_step: CellStep::default(),
+            shield: None,
             max_steps: (scenario.timing.time_limit / scenario.timing.control_period).ceil() as usize,
             world,
             raster,
@@ -89,6 +99,7 @@ impl ContinuousEnv {
             history: History::default(),
             trail,
             previous: None,
+            route: Route::default(),
             committed: None,
             periods: Vec::with_capacity(2 * MAX_PERIODS_PER_MOVE),
         })
@@ -239,10 +250,14 @@ impl Env for ContinuousEnv {
         self.world = PhysicsWorld::new(&self.scenario, &self.robot, seed).expect("built once already");
         self.steps = 0;
         self.previous = None;
+        self.route = Route::default();
         self.committed = None;
         self.periods.clear();
         if let Some(t) = &mut self.trail {
             t.clear();
+        }
+        if let Some(shield) = &mut self.shield {
+            shield.reset();
         }
         let s = self.world.state();
         let d = self.distance(&s);
@@ -306,40 +321,67 @@ impl ContinuousEnv {
     /// summed; the last period's info otherwise.
     fn cell_move(&mut self, action: usize) -> StepInfo {
         let mut total = StepInfo::default();
-        let step = self.cell_step;
-        if let Some((before, target)) = self.previous {
+        let r = self.scenario.resolution;
+        if let Some(before) = self.previous {
             let turn = (action + 8 - before) % 8;
             if turn.min(8 - turn) >= 2 {
                 for _ in 0..MAX_PERIODS_PER_MOVE {
                     let s = self.world.state();
-                    if distance_to(&s, target) < 0.03 && s.v.abs() < 0.05 {
+                    if distance_to(&s, self.route.end()) < 0.03 && s.v.abs() < 0.05 {
                         break;
                     }
-                    let cmd = step.command(&s, target, true, &self.robot);
-                    if accumulate(&mut total, self.period(cmd)) {
+                    if accumulate(&mut total, self.drive(true)) {
                         return total;
                     }
                 }
+                self.route = Route::from(self.route.end());
             }
         }
-        let (here, m, r) = (self.decision_cell(), MOVES_8[action], self.scenario.resolution);
+        let (here, m) = (self.decision_cell(), MOVES_8[action]);
         let (tx, ty) = (here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64);
         let target = [(tx as f64 + 0.5) * r, (ty as f64 + 0.5) * r];
-        let near = step.decision_distance(&self.robot);
+        // On along the route while arriving at its end, else from where
+        // the robot is.
+        if self.committed.is_none() {
+            let s = self.world.state();
+            self.route = Route::from([s.x, s.y]);
+        }
+        self.route.push(target);
+        let near = self.cell_step.decision_distance(&self.robot);
         for k in 0..MAX_PERIODS_PER_MOVE {
             let s = self.world.state();
-            if k > 0 && distance_to(&s, target) <= near {
+            self.route.advance([s.x, s.y]);
+            if k > 0 && self.route.remaining([s.x, s.y]) <= near {
                 break;
             }
-            let cmd = step.command(&s, target, false, &self.robot);
-            if accumulate(&mut total, self.period(cmd)) {
+            if accumulate(&mut total, self.drive(false)) {
                 break;
             }
         }
-        self.previous = Some((action, target));
-        let arriving = distance_to(&self.world.state(), target) <= near + 1e-6;
+        self.previous = Some(action);
+        let s = self.world.state();
+        self.route.advance([s.x, s.y]);
+        let arriving = self.route.remaining([s.x, s.y]) <= near + 1e-6 && self.route.offset([s.x, s.y]) <= 0.25 * r;
         self.committed = self.raster.static_grid().checked_cell(tx, ty).filter(|_| arriving);
         total
+    }
+
+    /// One control period of the cell-step controller along the route,
+    /// through the shield when there is one.
+    fn drive(&mut self, stop: bool) -> StepInfo {
+        let s = self.world.state();
+        let nominal = self
+            .cell_step
+            .command(&s, &self.route, self.scenario.resolution, stop, &self.robot);
+        let cmd = match &mut self.shield {
+            Some(shield) => {
+                let mut path = vec![[s.x, s.y]];
+                path.extend_from_slice(&self.route.points()[1..]);
+                shield.filter(&self.world, &s, nominal, &path, &self.robot).0
+            }
+            None => self.robot.wheel_speeds(nominal.0, nominal.1),
+        };
+        self.period(cmd)
     }
 }
 

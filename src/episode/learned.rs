@@ -15,9 +15,12 @@
 //! draws) only among the moves its newest frame shows free.
 
 use super::method::Method;
+use super::navigate::NavConfig;
 use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::agent::greedy::Greedy;
 use crate::agent::model::Policy;
+use crate::control::shield::Shield;
+use crate::control::Follower;
 use crate::env::{
     ActionMeaning, ContinuousEnv, Env, GridEnv, Mode, Observation, ObservationConfig, RewardConfig, StepInfo,
 };
@@ -75,15 +78,17 @@ impl Deciding<'_> {
     }
 }
 
-/// Runs one episode of `policy` (with its ε and loop escape).
+/// Runs one episode of `policy` (with its ε and loop escape); `nav`'s
+/// local planner and emergency stop make the safety layer of its
+/// continuous-mode moves ([`Shield`]).
 pub fn run_learned(
     scenario: &Scenario,
     robot: &DiffDrive,
     policy: &Policy,
-    mode: Mode,
-    seed: u64,
+    (mode, seed): (Mode, u64),
+    nav: &NavConfig,
 ) -> Result<EpisodeRecord> {
-    run_decided(scenario, robot, Decider::Policy(policy), mode, seed)
+    run_decided(scenario, robot, Decider::Policy(policy), (mode, seed), nav)
 }
 
 /// Runs one episode of the greedy baseline, with or without the loop escape.
@@ -91,18 +96,31 @@ pub fn run_greedy(
     scenario: &Scenario,
     robot: &DiffDrive,
     escape: bool,
-    mode: Mode,
-    seed: u64,
+    (mode, seed): (Mode, u64),
+    nav: &NavConfig,
 ) -> Result<EpisodeRecord> {
-    run_decided(scenario, robot, Decider::Greedy { escape }, mode, seed)
+    run_decided(scenario, robot, Decider::Greedy { escape }, (mode, seed), nav)
+}
+
+/// The safety layer `nav` asks for: the DWA when it is the follower, and
+/// the emergency stop when that is on.
+fn shield(scenario: &Scenario, nav: &NavConfig) -> Result<Option<Shield>> {
+    let dwa = (nav.local == Follower::Dwa).then_some(nav.dwa);
+    if dwa.is_none() && !nav.emergency_stop {
+        return Ok(None);
+    }
+    let mut shield = Shield::new(scenario, dwa)?;
+    shield.stop_margin = nav.stop_margin;
+    shield.emergency_stop = nav.emergency_stop;
+    Ok(Some(shield))
 }
 
 fn run_decided(
     scenario: &Scenario,
     robot: &DiffDrive,
     decider: Decider,
-    mode: Mode,
-    seed: u64,
+    (mode, seed): (Mode, u64),
+    nav: &NavConfig,
 ) -> Result<EpisodeRecord> {
     let wall = Instant::now();
     let reference = Reference::new(scenario, robot.footprint_radius)?;
@@ -136,6 +154,7 @@ fn run_decided(
             let mut env = ContinuousEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
             if decider.cell_moves() {
                 env.actions = ActionMeaning::CellMove;
+                env.shield = shield(scenario, nav)?;
             }
             let (states, info, decisions) = episode(&mut env, &decider, seed, |e, out| match e.periods() {
                 [] => out.push(e.world().state()),

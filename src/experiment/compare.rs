@@ -159,10 +159,10 @@ pub fn run_compare(
                 Method::Planner(algo) => run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?,
                 Method::GundamQ => {
                     let policy = cfg.policy.as_ref().expect("checked above");
-                    run_learned(&scenario, &robots[si], policy, mode, seed)?
+                    run_learned(&scenario, &robots[si], policy, (mode, seed), &cfg.nav)?
                 }
-                Method::Greedy => run_greedy(&scenario, &robots[si], false, mode, seed)?,
-                Method::GreedyEscape => run_greedy(&scenario, &robots[si], true, mode, seed)?,
+                Method::Greedy => run_greedy(&scenario, &robots[si], false, (mode, seed), &cfg.nav)?,
+                Method::GreedyEscape => run_greedy(&scenario, &robots[si], true, (mode, seed), &cfg.nav)?,
             };
             record.scenario = spec.name();
             if seed != cfg.first_seed && !cfg.all_trajectories {

@@ -8,6 +8,7 @@ use crate::agent::model::{ModelCard, Policy, Selection, EVAL_EPSILON};
 use crate::agent::network::GundamQNet;
 use crate::env::Mode;
 use crate::episode::learned::run_learned;
+use crate::episode::navigate::NavConfig;
 use crate::robot::DiffDrive;
 use crate::scenario::{generated, MapFamily, Scenario, StaticMap};
 use crate::Result;
@@ -104,7 +105,7 @@ impl Validation {
         let (mut wins, mut sr) = (0usize, 0.0);
         let scenarios = self.scenarios(curriculum.size, &curriculum.urdf)?;
         for (scenario, seed) in &scenarios {
-            let rec = run_learned(scenario, robot, &policy, mode, *seed)?;
+            let rec = run_learned(scenario, robot, &policy, (mode, *seed), &NavConfig::default())?;
             wins += rec.success as usize;
             sr += rec.paper_sr;
         }
