@@ -33,7 +33,7 @@ fn decisions(c: &mut Criterion) {
         })
         .collect();
     let dwa = Dwa::new(DwaConfig::default());
-    let limit = robot.footprint_radius + dwa.config.clearance_cap + 2.0 * scenario.resolution;
+    let limit = dwa.clearance_limit(robot.footprint_radius, scenario.resolution);
     let clearance = |p: [f64; 2]| field.clearance_within(p, limit);
     let mut group = c.benchmark_group("local planner");
     group.bench_function("dwa decision, 20 moving obstacles", |b| {

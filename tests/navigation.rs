@@ -203,6 +203,10 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     assert_eq!(drove.collision_events_while_stopped(), 0);
 }
 
+/// The walls of a 2 m corridor along y = 10 across the 20 m world.
+const CORRIDOR: &str = "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
+     [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n";
+
 /// SIPP plans in time around what the tracker predicts: in a 2 m corridor
 /// crossed back and forth by a cart, it waits for the gap and passes
 /// without contact in both modes, never faster than the robot.
@@ -211,11 +215,13 @@ fn sipp_waits_for_a_cart_crossing_a_corridor_in_both_modes() {
     let s = common::worlds::scenario(
         "kobuki.urdf",
         [1.0, 10.0, 0.0],
-        "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
-         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n\
-         [[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
+        &[
+            CORRIDOR,
+            "[[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
          script = { kind = \"waypoints\", points = [[6.0, 9.3], [6.0, 10.7]], speed = 0.35, mode = \"yoyo\" }\n\
          [goal]\nposition = [12.0, 10.0]\n",
+        ]
+        .concat(),
     );
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let v_max = r.limits.max_linear_speed;
@@ -240,8 +246,7 @@ fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
     let text = format!(
         "[world]\nsize = [20.0, 20.0]\nresolution = 0.1\n[timing]\ntime_limit = 90.0\n\
          [robot]\nurdf = {:?}\nstart = [1.0, 10.0, 0.0]\n[goal]\nposition = [18.0, 10.0]\n\
-         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
-         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n\
+         {CORRIDOR}\
          [[moving]]\nshape = {{ kind = \"circle\", radius = 0.3 }}\n\
          script = {{ kind = \"waypoints\", points = [[18.0, 10.0], [1.0, 10.0]], speed = 0.4, mode = \"yoyo\" }}\n\
          [[moving]]\nshape = {{ kind = \"box\", size = [0.8, 0.5] }}\n\
@@ -279,11 +284,13 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
     let s = common::worlds::scenario(
         "kobuki.urdf",
         [1.0, 10.0, 0.0],
-        "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
-         [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n\
-         [[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+        &[
+            CORRIDOR,
+            "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
          script = { kind = \"waypoints\", points = [[18.0, 10.0], [1.0, 10.0]], speed = 0.4, mode = \"yoyo\" }\n\
          [goal]\nposition = [18.0, 10.0]\n",
+        ]
+        .concat(),
     );
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let stop_only = NavConfig {

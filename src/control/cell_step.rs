@@ -90,11 +90,9 @@ impl Route {
     pub fn advance(&mut self, p: [f64; 2]) {
         while self.points.len() > 2 {
             let (a, b) = (self.points[0], self.points[1]);
-            let len = dist(a, b);
-            let along = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / len.max(1e-12);
             // Passed the leg's end, or nearer the next leg than this one.
             let next = dist(p, project(p, b, self.points[2]));
-            if along >= len || next < dist(p, project(p, a, b)) {
+            if along(p, a, b) >= dist(a, b) || next < dist(p, project(p, a, b)) {
                 self.points.remove(0);
             } else {
                 break;
@@ -108,9 +106,7 @@ impl Route {
         match self.points.as_slice() {
             [] | [_] => 0.0,
             [a, b, rest @ ..] => {
-                let len = dist(*a, *b);
-                let along = ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / len.max(1e-12);
-                let mut left = len - along;
+                let mut left = dist(*a, *b) - along(p, *a, *b);
                 let mut prev = *b;
                 for &q in rest {
                     left += dist(prev, q);
@@ -137,10 +133,7 @@ impl Route {
         if pts.len() < 2 {
             return self.end();
         }
-        let (a, b) = (pts[0], pts[1]);
-        let len = dist(a, b).max(1e-12);
-        let along = (((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / len).max(0.0);
-        let mut s = along + ahead;
+        let mut s = along(p, pts[0], pts[1]).max(0.0) + ahead;
         for i in 0..pts.len() - 1 {
             let (a, b) = (pts[i], pts[i + 1]);
             let len = dist(a, b);
@@ -153,6 +146,12 @@ impl Route {
         }
         self.end()
     }
+}
+
+/// How far along the line from `a` toward `b` the point `p` projects, m
+/// (negative behind `a`, beyond `|ab|` past `b`).
+fn along(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    ((p[0] - a[0]) * (b[0] - a[0]) + (p[1] - a[1]) * (b[1] - a[1])) / dist(a, b).max(1e-12)
 }
 
 impl CellStep {

@@ -123,6 +123,13 @@ impl Dwa {
         Dwa { config }
     }
 
+    /// How far a static distance field must be exact for this planner, m:
+    /// the clearance it scores (footprint `radius` plus the cap) plus two
+    /// cells of `resolution` (a `DistanceField::clearance_within` limit).
+    pub fn clearance_limit(&self, radius: f64, resolution: f64) -> f64 {
+        radius + self.config.clearance_cap + 2.0 * resolution
+    }
+
     /// The body velocity (v, ω) for the next control period of length
     /// `period`, from the measured state `s`, following `path` (world
     /// waypoints, the robot's position first or near), with

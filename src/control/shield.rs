@@ -29,17 +29,6 @@ use crate::scenario::Scenario;
 use crate::sim::{PhysicsWorld, Rasterizer, RobotState};
 use crate::Result;
 
-/// What the shield did in one control period.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Verdict {
-    /// The move's own command was driven.
-    Passed,
-    /// The DWA's command replaced it.
-    Replaced,
-    /// The emergency stop halted the robot.
-    Stopped,
-}
-
 pub struct Shield {
     /// The local planner that replaces an unsafe command; `None`: the
     /// emergency stop alone.
@@ -49,8 +38,6 @@ pub struct Shield {
     /// Clearance the emergency stop looks ahead beyond the stopping distance, m.
     pub stop_margin: f64,
     tracker: Tracker,
-    /// Periods of each verdict so far (passed, replaced, stopped).
-    pub counts: [usize; 3],
 }
 
 impl Shield {
@@ -69,49 +56,44 @@ impl Shield {
             emergency_stop: true,
             stop_margin: 0.05,
             tracker: Tracker::default(),
-            counts: [0; 3],
         })
     }
 
-    /// Forgets the tracks and counts (a new episode).
+    /// Forgets the tracks (a new episode).
     pub fn reset(&mut self) {
         self.tracker = Tracker::default();
-        self.counts = [0; 3];
     }
 
     /// The wheel speeds to hold for the next period, given the move's own
-    /// body command `nominal` and the `path` it follows (the robot first).
+    /// body command `nominal` and the route points `ahead` it follows
+    /// (after the robot's position).
     pub fn filter(
         &mut self,
         world: &PhysicsWorld,
         s: &RobotState,
         nominal: (f64, f64),
-        path: &[[f64; 2]],
+        ahead: &[[f64; 2]],
         robot: &DiffDrive,
-    ) -> (WheelSpeeds, Verdict) {
-        let mut verdict = Verdict::Passed;
+    ) -> WheelSpeeds {
         let mut body = nominal;
         if let Some((dwa, field)) = &self.local {
             let tracks: Vec<Track> = self.tracker.observe(world);
-            let res = world.scenario.resolution;
-            let limit = robot.footprint_radius + dwa.config.clearance_cap + 2.0 * res;
+            let limit = dwa.clearance_limit(robot.footprint_radius, world.scenario.resolution);
             let clearance = |p: [f64; 2]| field.clearance_within(p, limit);
             let period = world.scenario.timing.control_period;
             if !stop_is_clear(s, nominal, robot, period, &dwa.config, &clearance, &tracks) {
-                body = dwa.choose(s, robot, period, path, &clearance, &tracks);
-                verdict = Verdict::Replaced;
+                // The DWA's path starts at the robot.
+                let path: Vec<[f64; 2]> = std::iter::once([s.x, s.y]).chain(ahead.iter().copied()).collect();
+                body = dwa.choose(s, robot, period, &path, &clearance, &tracks);
             }
         }
         // As for the planners: under the DWA only for a command that
         // drives forward (one that backs away must not be stopped).
         let applies = self.local.is_none() || body.0 > 0.0;
-        let mut cmd = robot.wheel_speeds(body.0, body.1);
         if self.emergency_stop && applies && imminent_collision(world, s, robot, self.stop_margin) {
-            cmd = WheelSpeeds::default();
-            verdict = Verdict::Stopped;
+            return WheelSpeeds::default();
         }
-        self.counts[verdict as usize] += 1;
-        (cmd, verdict)
+        robot.wheel_speeds(body.0, body.1)
     }
 }
 

@@ -374,11 +374,7 @@ impl ContinuousEnv {
             .cell_step
             .command(&s, &self.route, self.scenario.resolution, stop, &self.robot);
         let cmd = match &mut self.shield {
-            Some(shield) => {
-                let mut path = vec![[s.x, s.y]];
-                path.extend_from_slice(&self.route.points()[1..]);
-                shield.filter(&self.world, &s, nominal, &path, &self.robot).0
-            }
+            Some(shield) => shield.filter(&self.world, &s, nominal, &self.route.points()[1..], &self.robot),
             None => self.robot.wheel_speeds(nominal.0, nominal.1),
         };
         self.period(cmd)

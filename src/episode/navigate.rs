@@ -353,8 +353,7 @@ fn continuous(
             (Some(f), Some((dwa, field))) => {
                 let end = hold.map_or(f.path().len(), |j| j + 1);
                 let ahead = &f.path()[f.progress().min(end - 1)..end];
-                // Exact within the clearance the DWA scores, plus two cells.
-                let limit = robot.footprint_radius + cfg.dwa.clearance_cap + 2.0 * scenario.resolution;
+                let limit = dwa.clearance_limit(robot.footprint_radius, scenario.resolution);
                 let clearance = |p: [f64; 2]| field.clearance_within(p, limit);
                 let (v, w) = dwa.choose(&s, robot, control_period, ahead, &clearance, &tracks);
                 robot.wheel_speeds(v, w)
