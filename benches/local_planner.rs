@@ -1,14 +1,22 @@
 //! One DWA decision with 20 tracked moving obstacles on the `crossing`
 //! world's static distance field, beside one regulated pure-pursuit
-//! command on the same path (the reference measured in the same run).
+//! command on the same path (the reference measured in the same run);
+//! then the real-time factor of whole `crossing` episodes (A* + DWA, and
+//! A* + pure pursuit as the reference), printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gundamq::control::dwa::{Dwa, DwaConfig, Track};
 use gundamq::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
+use gundamq::control::Follower;
+use gundamq::env::Mode;
+use gundamq::episode::navigate::{run_navigation, NavConfig};
 use gundamq::experiment::suite::ScenarioSpec;
 use gundamq::grid::DistanceField;
+use gundamq::plan::Algorithm;
+use gundamq::scenario::Shape;
 use gundamq::sim::{Rasterizer, RobotState};
 use std::hint::black_box;
+use std::time::Instant;
 
 fn decisions(c: &mut Criterion) {
     let scenario = ScenarioSpec::parse("crossing").unwrap().scenario(0).unwrap();
@@ -21,14 +29,22 @@ fn decisions(c: &mut Criterion) {
         v: 0.3,
         ..Default::default()
     };
-    // 20 walkers around the robot, crossing at 0.3–0.6 m/s.
+    // 20 obstacles around the robot, crossing at 0.3–0.6 m/s: walkers,
+    // and every other one a 1 m × 0.6 m cart (a box outline).
     let tracks: Vec<Track> = (0..20)
         .map(|k| {
             let a = k as f64 * 0.314;
-            Track {
-                position: [4.0 + 3.0 * a.cos(), 3.0 + 2.5 * a.sin()],
-                velocity: [-0.3 * a.sin(), 0.3 + 0.015 * k as f64],
-                radius: 0.3,
+            let position = [4.0 + 3.0 * a.cos(), 3.0 + 2.5 * a.sin()];
+            let walker = Track::disc(position, [-0.3 * a.sin(), 0.3 + 0.015 * k as f64], 0.3);
+            let half = [0.5, 0.3];
+            match k % 2 {
+                0 => walker,
+                _ => Track {
+                    shape: Shape::Box { half },
+                    angle: a,
+                    radius: half[0].hypot(half[1]),
+                    ..walker
+                },
             }
         })
         .collect();
@@ -44,6 +60,28 @@ fn decisions(c: &mut Criterion) {
         b.iter(|| black_box(pp.command(&s, &robot)))
     });
     group.finish();
+    real_time_factor(&scenario, &robot);
+}
+
+/// Whole `crossing` episodes (A*, seeds 0–4): simulated seconds per wall
+/// second, with the DWA and with pure pursuit, printed.
+fn real_time_factor(scenario: &gundamq::scenario::Scenario, robot: &gundamq::robot::DiffDrive) {
+    for (name, local) in [("dwa", Follower::Dwa), ("pure-pursuit", Follower::PurePursuit)] {
+        let cfg = NavConfig {
+            local,
+            ..Default::default()
+        };
+        let (mut simulated, t0) = (0.0, Instant::now());
+        for seed in 0..5 {
+            let r = run_navigation(scenario, robot, Algorithm::Astar, Mode::Continuous, seed, &cfg).unwrap();
+            simulated += r.sim_time;
+        }
+        let wall = t0.elapsed().as_secs_f64();
+        eprintln!(
+            "real-time factor, crossing, A* + {name}: {:.0}x ({simulated:.1} s simulated in {wall:.3} s)",
+            simulated / wall
+        );
+    }
 }
 
 criterion_group!(benches, decisions);

@@ -313,3 +313,77 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
         );
     }
 }
+
+/// A forklift (1 m × 0.6 m) drives head-on down the middle of a 2 m
+/// aisle, leaving 0.7 m beside it. The tracker reports its outline, not
+/// only a disc around it (which, 0.58 m in radius, would leave no room):
+/// every grid planner with the DWA waits beside it and passes, no contact.
+#[test]
+fn the_local_planner_passes_a_forklift_in_an_aisle_beside_its_outline() {
+    let s = common::worlds::scenario(
+        "kobuki.urdf",
+        [1.0, 10.0, 0.0],
+        &[
+            CORRIDOR,
+            "[[moving]]\nshape = { kind = \"box\", size = [1.0, 0.6] }\n\
+         script = { kind = \"waypoints\", points = [[16.0, 10.0], [4.0, 10.0]], speed = 0.6, mode = \"yoyo\" }\n\
+         [goal]\nposition = [19.0, 10.0]\n",
+        ]
+        .concat(),
+    );
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    for algo in [Algorithm::Astar, Algorithm::Dijkstra, Algorithm::DstarLite] {
+        let e = run_navigation(&s, &r, algo, Mode::Continuous, 0, &NavConfig::default()).unwrap();
+        assert!(
+            e.success && e.collisions == 0,
+            "{algo}: success {} collisions {} at {:?}",
+            e.success,
+            e.collisions,
+            e.contacts
+        );
+    }
+}
+
+/// A 3 m hallway: a walker comes head-on at 0.6 m/s in one half while a
+/// stroller walks the robot's way down the middle at 0.25 m/s, so the
+/// robot meets the walker beside the stroller with nowhere to go but the
+/// wall. No constant arc of the DWA's both stays clear and waits there;
+/// the rollouts that brake to a stand after a side step do. Without them
+/// (`brake_after` off) the robot flees along the walker's lane and is met.
+#[test]
+fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
+    use gundamq::control::dwa::DwaConfig;
+    let text = format!(
+        "[world]\nsize = [20.0, 3.0]\nresolution = 0.1\n[timing]\ntime_limit = 90.0\n\
+         [robot]\nurdf = {:?}\nstart = [1.0, 1.5, 0.0]\n[goal]\nposition = [19.0, 1.5]\n\
+         [[moving]]\nshape = {{ kind = \"circle\", radius = 0.28 }}\n\
+         script = {{ kind = \"waypoints\", points = [[18.0, 2.2], [1.0, 2.2]], speed = 0.6, mode = \"yoyo\" }}\n\
+         [[moving]]\nshape = {{ kind = \"circle\", radius = 0.3 }}\n\
+         script = {{ kind = \"waypoints\", points = [[3.0, 1.5], [18.0, 1.5]], speed = 0.25, mode = \"once\" }}\n",
+        common::worlds::robot_path("kobuki.urdf").display().to_string()
+    );
+    let s = Scenario::from_toml(&text, std::path::Path::new("hallway.toml")).unwrap();
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let no_brakes = NavConfig {
+        dwa: DwaConfig {
+            brake_after: [-1.0, -1.0],
+            ..DwaConfig::default()
+        },
+        ..NavConfig::default()
+    };
+    for algo in [Algorithm::Dijkstra, Algorithm::DstarLite] {
+        let e = run_navigation(&s, &r, algo, Mode::Continuous, 0, &NavConfig::default()).unwrap();
+        assert!(
+            e.success && e.collisions == 0,
+            "{algo}: success {} collisions {} at {:?}",
+            e.success,
+            e.collisions,
+            e.contacts
+        );
+        let bare = run_navigation(&s, &r, algo, Mode::Continuous, 0, &no_brakes).unwrap();
+        assert!(
+            bare.collisions > 0,
+            "{algo} without braking rollouts was expected to be met"
+        );
+    }
+}

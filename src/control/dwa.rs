@@ -32,22 +32,58 @@
 //! let (v, w) = dwa.choose(&here, &robot, 0.1, &path, &open, &[]);
 //! assert!(v > 0.0 && w.abs() < 0.2);
 //! // A walker coming head-on: the chosen arc avoids it.
-//! let walker = Track { position: [1.2, 0.0], velocity: [-0.5, 0.0], radius: 0.3 };
+//! let walker = Track::disc([1.2, 0.0], [-0.5, 0.0], 0.3);
 //! let (v2, w2) = dwa.choose(&here, &robot, 0.1, &path, &open, &[walker]);
 //! assert!(v2 < v || w2.abs() > 0.1);
 //! ```
 
 use super::pure_pursuit::{dist, project};
 use crate::robot::DiffDrive;
+use crate::scenario::Shape;
 use crate::sim::RobotState;
 
-/// A moving obstacle as a tracker reports it: where it is, its estimated
-/// velocity and a disc that bounds its shape.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A moving obstacle as a tracker reports it: its observed outline and
+/// pose, its estimated velocity and a disc that bounds the outline.
+/// Extrapolated, it translates at `velocity` and keeps its heading (no
+/// turn rate is estimated).
+#[derive(Clone, Debug, PartialEq)]
 pub struct Track {
     pub position: [f64; 2],
     pub velocity: [f64; 2],
+    /// The outline in its own frame, placed at `position` turned by `angle`.
+    pub shape: Shape,
+    pub angle: f64,
+    /// Radius of the disc around `position` that bounds `shape`.
     pub radius: f64,
+}
+
+impl Track {
+    /// A disc-shaped track (what grid mode's observations give).
+    pub fn disc(position: [f64; 2], velocity: [f64; 2], radius: f64) -> Self {
+        Track {
+            position,
+            velocity,
+            shape: Shape::Circle { radius },
+            angle: 0.0,
+            radius,
+        }
+    }
+
+    /// Distance from `p` to the outline extrapolated `t` s ahead (negative
+    /// inside), or `None` when `p` lies farther than `reach` from its
+    /// bounding disc: the outline is then farther than `reach` too.
+    pub fn distance_at(&self, p: [f64; 2], t: f64, reach: f64) -> Option<f64> {
+        let (dx, dy) = (
+            p[0] - self.position[0] - self.velocity[0] * t,
+            p[1] - self.position[1] - self.velocity[1] * t,
+        );
+        let bound = self.radius + reach;
+        if dx * dx + dy * dy >= bound * bound {
+            return None;
+        }
+        let (sin, cos) = self.angle.sin_cos();
+        Some(self.shape.distance_local([cos * dx + sin * dy, -sin * dx + cos * dy]))
+    }
 }
 
 /// Tuning of the local planner.
@@ -77,6 +113,14 @@ pub struct DwaConfig {
     pub speed: f64,
     /// How far ahead of the end's projection the heading aims, m.
     pub lookahead: f64,
+    /// When something moving is within reach of the horizon, or no
+    /// constant arc stays clear, each (v, ω) is also rolled out
+    /// held for each of these times, s, then braked to rest at the
+    /// acceleration limits and stood for the rest of the horizon: the side
+    /// step that waits at a wall for a walker to pass, which no constant
+    /// arc can express (Fox et al.'s admissibility is itself about
+    /// stopping in time). Negative: unused.
+    pub brake_after: [f64; 2],
 }
 
 impl Default for DwaConfig {
@@ -95,6 +139,7 @@ impl Default for DwaConfig {
             clearance_cap: 0.5,
             speed: 0.3,
             lookahead: 0.6,
+            brake_after: [0.5, 1.0],
         }
     }
 }
@@ -162,28 +207,68 @@ impl Dwa {
         let radius = robot.footprint_radius;
         let mut best_safe: Option<Rollout> = None;
         let mut best_escape: Option<Rollout> = None;
-        for i in 0..c.v_samples {
-            let v = lerp(v_lo, v_hi, i, c.v_samples);
-            for j in 0..c.w_samples {
-                let w = lerp(w_lo, w_hi, j, c.w_samples);
-                let r = self.roll_out(s, (v, w), radius, &guide, static_clearance, tracks);
-                if r.clear_for >= c.horizon - 1e-9 {
-                    if best_safe.is_none_or(|b| r.score > b.score) {
-                        best_safe = Some(r);
+        let braking = (
+            lim.max_linear_acceleration * c.step,
+            lim.max_angular_acceleration * c.step,
+        );
+        let holds = std::iter::once(f64::INFINITY).chain(c.brake_after.into_iter().filter(|&h| h >= 0.0));
+        // Braking variants matter when something moving can reach the
+        // robot within the horizon, or when no constant arc stays clear.
+        let reach = c.horizon * lim.max_linear_speed;
+        let threatened = tracks.iter().any(|o| {
+            let gap = (o.position[0] - s.x).hypot(o.position[1] - s.y) - o.radius - radius;
+            gap < reach + c.horizon * o.velocity[0].hypot(o.velocity[1])
+        });
+        for hold in holds {
+            if best_safe.is_some() && !threatened && hold.is_finite() {
+                break;
+            }
+            for i in 0..c.v_samples {
+                let v = lerp(v_lo, v_hi, i, c.v_samples);
+                for j in 0..c.w_samples {
+                    let w = lerp(w_lo, w_hi, j, c.w_samples);
+                    let r = self.roll_out(s, (v, w, hold, braking), radius, &guide, static_clearance, tracks);
+                    if r.clear_for >= c.horizon - 1e-9 {
+                        if best_safe.is_none_or(|b| r.score > b.score) {
+                            best_safe = Some(r);
+                        }
+                    } else if best_escape
+                        .is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance))
+                    {
+                        best_escape = Some(r);
                     }
-                } else if best_escape.is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance)) {
-                    best_escape = Some(r);
                 }
             }
         }
         best_safe.or(best_escape).map_or((0.0, 0.0), |r| (r.v, r.w))
     }
 
-    /// Rolls (v, ω) out from `s` and scores it.
+    /// The body velocity that keeps the robot at `at` (where it stands
+    /// when it has no path) unless something comes at it: `choose` toward
+    /// the single point with no reward for speed (which would otherwise
+    /// pay for circling it at full speed).
+    pub fn hold(
+        &self,
+        s: &RobotState,
+        robot: &DiffDrive,
+        period: f64,
+        at: [f64; 2],
+        static_clearance: &dyn Fn([f64; 2]) -> f64,
+        tracks: &[Track],
+    ) -> (f64, f64) {
+        let still = Dwa::new(DwaConfig {
+            speed: 0.0,
+            ..self.config
+        });
+        still.choose(s, robot, period, &[at], static_clearance, tracks)
+    }
+
+    /// Rolls (v, ω) out from `s`, held for `hold` s and then braked by
+    /// `braking` = (Δv, Δω) per step, and scores it.
     fn roll_out(
         &self,
         s: &RobotState,
-        (v, w): (f64, f64),
+        (v, w, hold, braking): (f64, f64, f64, (f64, f64)),
         radius: f64,
         guide: &PathGuide,
         static_clearance: &dyn Fn([f64; 2]) -> f64,
@@ -194,19 +279,19 @@ impl Dwa {
         let (mut x, mut y, mut th) = (s.x, s.y, s.theta);
         let mut min_clearance = f64::INFINITY;
         let mut clear_for = c.horizon;
+        let (mut v_now, mut w_now) = (v, w);
         for k in 1..=steps {
             let t = k as f64 * c.step;
-            (x, y, th) = arc(x, y, th, v, w, c.step);
+            if t > hold + 1e-9 {
+                v_now = toward_zero(v_now, braking.0);
+                w_now = toward_zero(w_now, braking.1);
+            }
+            (x, y, th) = arc(x, y, th, v_now, w_now, c.step);
             let mut clearance = static_clearance([x, y]) - radius;
             for o in tracks {
-                let (dx, dy) = (
-                    x - o.position[0] - o.velocity[0] * t,
-                    y - o.position[1] - o.velocity[1] * t,
-                );
-                // Past the clearance cap an obstacle changes nothing: skip the root.
-                let reach = o.radius + radius + c.clearance_cap;
-                if dx * dx + dy * dy < reach * reach {
-                    clearance = clearance.min(dx.hypot(dy) - o.radius - radius);
+                // Past the clearance cap an obstacle changes nothing.
+                if let Some(d) = o.distance_at([x, y], t, radius + c.clearance_cap) {
+                    clearance = clearance.min(d - radius);
                 }
             }
             min_clearance = min_clearance.min(clearance);
@@ -228,6 +313,11 @@ impl Dwa {
             score,
         }
     }
+}
+
+/// `x` moved toward 0 by `step`, not past it.
+fn toward_zero(x: f64, step: f64) -> f64 {
+    x.signum() * (x.abs() - step).max(0.0)
 }
 
 /// `[now − reach, now + reach] ∩ [lo, hi]`, never empty.
@@ -379,11 +469,7 @@ mod tests {
         let s = RobotState::default();
         // A cart coming head-on fast in a corridor 1 m wide.
         let corridor = |p: [f64; 2]| 0.5 - p[1].abs();
-        let cart = Track {
-            position: [0.9, 0.0],
-            velocity: [-0.6, 0.0],
-            radius: 0.25,
-        };
+        let cart = Track::disc([0.9, 0.0], [-0.6, 0.0], 0.25);
         let path = [[0.0, 0.0], [5.0, 0.0]];
         let (v, _) = Dwa::default().choose(&s, &r, 0.1, &path, &corridor, &[cart]);
         assert!(v < 0.0, "it should back off, got v = {v}");

@@ -205,9 +205,13 @@ impl PurePursuit {
     }
 }
 
-/// Distance between two points.
+/// Distance between two points (a plain square root: `hypot` costs
+/// several times as much, and the local planner's path critic calls this
+/// for every segment of every rollout; coordinates are metres, far from
+/// overflow).
 pub(crate) fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+    (dx * dx + dy * dy).sqrt()
 }
 
 /// The nearest point of segment a–b to p.

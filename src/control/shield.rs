@@ -130,12 +130,11 @@ pub fn stop_is_clear(
         if v_now != 0.0 && static_clearance([x, y]) < r {
             return false;
         }
-        for o in tracks {
-            let dx = x - o.position[0] - o.velocity[0] * t;
-            let dy = y - o.position[1] - o.velocity[1] * t;
-            if dx.hypot(dy) - o.radius - r < config.margin {
-                return false;
-            }
+        if tracks.iter().any(|o| {
+            o.distance_at([x, y], t, r + config.margin)
+                .is_some_and(|d| d - r < config.margin)
+        }) {
+            return false;
         }
     }
     true
@@ -192,17 +191,44 @@ mod tests {
         let s = RobotState::default();
         let open = |_: [f64; 2]| 10.0;
         let cfg = DwaConfig::default();
-        let coming = Track {
-            position: [1.5, 0.0],
-            velocity: [-1.0, 0.0],
-            radius: 0.3,
-        };
-        let passing = Track {
-            position: [1.5, 1.5],
-            velocity: [0.0, 1.0],
-            radius: 0.3,
-        };
+        let coming = Track::disc([1.5, 0.0], [-1.0, 0.0], 0.3);
+        let passing = Track::disc([1.5, 1.5], [0.0, 1.0], 0.3);
         assert!(!stop_is_clear(&s, (0.0, 0.0), &r, 0.1, &cfg, &open, &[coming]));
         assert!(stop_is_clear(&s, (0.0, 0.0), &r, 0.1, &cfg, &open, &[passing]));
+    }
+
+    /// A forklift (1 m × 0.6 m) passing alongside, its side 0.3 m from
+    /// the robot's centre: clear against its outline (0.3 − radius ≥ the
+    /// margin), not against the disc that bounds it (0.58 m).
+    #[test]
+    fn a_box_track_is_judged_by_its_outline() {
+        let r = robot();
+        let s = RobotState::default();
+        let open = |_: [f64; 2]| 10.0;
+        let cfg = DwaConfig::default();
+        let gap = 0.3 - r.footprint_radius;
+        assert!(gap > cfg.margin, "the test needs room: {gap}");
+        let half: [f64; 2] = [0.5, 0.3];
+        let disc = Track::disc([1.5, 0.6], [-0.6, 0.0], half[0].hypot(half[1]));
+        let forklift = Track {
+            shape: crate::scenario::Shape::Box { half },
+            ..disc.clone()
+        };
+        assert!(stop_is_clear(
+            &s,
+            (0.0, 0.0),
+            &r,
+            0.1,
+            &cfg,
+            &open,
+            std::slice::from_ref(&forklift)
+        ));
+        assert!(!stop_is_clear(&s, (0.0, 0.0), &r, 0.1, &cfg, &open, &[disc]));
+        // Turned 90° the same box reaches 0.5 m across: now in the way.
+        let turned = Track {
+            angle: std::f64::consts::FRAC_PI_2,
+            ..forklift
+        };
+        assert!(!stop_is_clear(&s, (0.0, 0.0), &r, 0.1, &cfg, &open, &[turned]));
     }
 }

@@ -6,8 +6,10 @@
 //! [`ContinuousSpace`] of the static shapes plus the moving obstacles where
 //! they are now. A regulated pure-pursuit follower drives the body. The
 //! robot replans every `replan_period` (grid planners) or
-//! `sampling_replan_period` (sampling planners), and at once when a moving
-//! obstacle sweeps into the next `horizon` metres of its path. An emergency
+//! `sampling_replan_period` (sampling planners, in both modes), and at once
+//! when a moving obstacle sweeps into the next `horizon` metres of its
+//! path or no path was found (a sampling planner at most once per
+//! `replan_period`, a grid planner at once). An emergency
 //! stop zeroes the wheel command when the robot's disc, swept forward by
 //! its stopping distance, would touch a moving obstacle.
 //!
@@ -57,7 +59,7 @@ use std::time::Instant;
 pub struct NavConfig {
     /// Periodic replanning of grid planners, s.
     pub replan_period: f64,
-    /// Periodic replanning of RRT / RRT* in continuous mode, s.
+    /// Periodic replanning of RRT / RRT*, s.
     pub sampling_replan_period: f64,
     /// Replan at all (off: plan once and follow blindly).
     pub replanning: bool,
@@ -113,6 +115,32 @@ impl Default for NavConfig {
             sampling: SamplingConfig::default(),
             sipp_horizon: 8.0,
             sipp_speed: 0.8,
+        }
+    }
+}
+
+impl NavConfig {
+    /// How often `algo` replans periodically, s (both modes: a sampling
+    /// planner's fresh seed draws a new path each time, and a robot
+    /// switching between them every second wanders).
+    pub fn replan_period_of(&self, algo: Algorithm) -> f64 {
+        if algo.is_sampling() {
+            self.sampling_replan_period
+        } else {
+            self.replan_period
+        }
+    }
+
+    /// The least time between two plans of `algo` that a trigger (no
+    /// path, an obstacle sweeping into the path) may ask for, s: none for
+    /// grid search (it is cheap), `replan_period` for a sampling planner,
+    /// whose failure spends its whole sample budget and which would
+    /// otherwise replan every control period while traffic crosses its path.
+    pub fn min_replan_interval(&self, algo: Algorithm) -> f64 {
+        if algo.is_sampling() {
+            self.replan_period
+        } else {
+            0.0
         }
     }
 }
@@ -300,11 +328,7 @@ fn continuous(
     );
     let drive_free = |a: [f64; 2], b: [f64; 2]| Space::edge_free(&body_space, &a, &b);
     let goal = scenario.goal;
-    let period = if algo.is_sampling() {
-        cfg.sampling_replan_period
-    } else {
-        cfg.replan_period
-    };
+    let period = cfg.replan_period_of(algo);
     let mut follower: Option<PurePursuit> = None;
     // The DWA's view: static clearance from the bare static grid, moving
     // obstacles as the tracker estimates them.
@@ -317,7 +341,8 @@ fn continuous(
     };
     let control_period = scenario.timing.control_period;
     let (mut plans, mut planning) = (0usize, 0.0f64);
-    let mut next_plan = 0.0;
+    let (mut next_plan, mut earliest) = (0.0, 0.0);
+    let mut stand_at = [scenario.robot.start[0], scenario.robot.start[1]];
     let mut blocked_ahead = false;
     let mut states = vec![world.state()];
     // Observed every control period, so velocity estimates span one period.
@@ -332,13 +357,17 @@ fn continuous(
         } else {
             Vec::new()
         };
-        let due = follower.is_none() || blocked_ahead || (cfg.replanning && world.time() >= next_plan - 1e-9);
+        let now = world.time();
+        let triggered = (follower.is_none() || blocked_ahead) && now >= earliest - 1e-9;
+        let due = triggered || (cfg.replanning && now >= next_plan - 1e-9);
         if due && (cfg.replanning || plans == 0 || follower.is_none()) {
             let t0 = Instant::now();
             let path = maker.plan(&world, [s.x, s.y], &tracks);
             planning += t0.elapsed().as_secs_f64() * 1e3;
             plans += 1;
-            next_plan = world.time() + period;
+            next_plan = now + period;
+            earliest = now + cfg.min_replan_interval(algo);
+            stand_at = [s.x, s.y];
             follower = path.map(|p| PurePursuit::new(cfg.follower, p));
         }
         // A timed plan's wait: drive to the waypoint, then hold there.
@@ -350,12 +379,19 @@ fn continuous(
             maker.hold(world.time(), f.progress())
         });
         let mut cmd = match (&mut follower, &local) {
-            (Some(f), Some((dwa, field))) => {
-                let end = hold.map_or(f.path().len(), |j| j + 1);
-                let ahead = &f.path()[f.progress().min(end - 1)..end];
+            (f, Some((dwa, field))) => {
                 let limit = dwa.clearance_limit(robot.footprint_radius, scenario.resolution);
                 let clearance = |p: [f64; 2]| field.clearance_within(p, limit);
-                let (v, w) = dwa.choose(&s, robot, control_period, ahead, &clearance, &tracks);
+                let (v, w) = match f {
+                    Some(f) => {
+                        let end = hold.map_or(f.path().len(), |j| j + 1);
+                        let ahead = &f.path()[f.progress().min(end - 1)..end];
+                        dwa.choose(&s, robot, control_period, ahead, &clearance, &tracks)
+                    }
+                    // Without a path the robot holds where the last plan
+                    // failed, and still steps out of what comes at it.
+                    None => dwa.hold(&s, robot, control_period, stand_at, &clearance, &tracks),
+                };
                 robot.wheel_speeds(v, w)
             }
             (Some(f), None) => match hold {
@@ -482,7 +518,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             };
             planning += t0.elapsed().as_secs_f64() * 1e3;
             plans += 1;
-            next_plan = gw.time() + cfg.replan_period;
+            next_plan = gw.time() + cfg.replan_period_of(algo);
             path = found.unwrap_or_default();
             if algo.is_sampling() {
                 // Waypoints become the cells between them, one tick each,

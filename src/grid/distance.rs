@@ -99,10 +99,13 @@ impl DistanceField {
     }
 }
 
-/// Distance from `p` to the square of `cell` (side `r`), m.
+/// Distance from `p` to the square of `cell` (side `r`), m. (A plain
+/// square root: `hypot`'s overflow care costs several times as much, and
+/// the local planner asks this for every rollout step.)
 fn square_distance(p: [f64; 2], cell: Cell, r: f64) -> f64 {
     let gap = |v: f64, lo: f64| (lo - v).max(v - (lo + r)).max(0.0);
-    gap(p[0], cell.x as f64 * r).hypot(gap(p[1], cell.y as f64 * r))
+    let (gx, gy) = (gap(p[0], cell.x as f64 * r), gap(p[1], cell.y as f64 * r));
+    (gx * gx + gy * gy).sqrt()
 }
 
 #[cfg(test)]

@@ -72,6 +72,53 @@ impl Shape {
     }
 }
 
+impl Shape {
+    /// Signed distance from the local point `p` to the outline: the
+    /// Euclidean distance outside, minus the depth inside (exact for the
+    /// circle, the box and a convex polygon).
+    pub fn distance_local(&self, p: [f64; 2]) -> f64 {
+        match self {
+            // Plain square roots: the local planner calls this for every
+            // rollout step near an obstacle, and `hypot` costs several times as much.
+            Shape::Circle { radius } => (p[0] * p[0] + p[1] * p[1]).sqrt() - radius,
+            Shape::Box { half } => {
+                let (qx, qy) = ((p[0].abs() - half[0]).max(0.0), (p[1].abs() - half[1]).max(0.0));
+                (qx * qx + qy * qy).sqrt() + (p[0].abs() - half[0]).max(p[1].abs() - half[1]).min(0.0)
+            }
+            Shape::Polygon { points } => {
+                let n = points.len();
+                let edges = (0..n).map(|i| (points[i], points[(i + 1) % n]));
+                if self.contains_local(p) {
+                    // Inside a convex polygon the nearest boundary point
+                    // lies on the nearest edge's line.
+                    -edges
+                        .map(|(a, b)| {
+                            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+                            (ex * (p[1] - a[1]) - ey * (p[0] - a[0])) / ex.hypot(ey)
+                        })
+                        .fold(f64::INFINITY, f64::min)
+                } else {
+                    edges
+                        .map(|(a, b)| segment_distance(p, a, b))
+                        .fold(f64::INFINITY, f64::min)
+                }
+            }
+        }
+    }
+}
+
+/// Distance from `p` to the segment `a`–`b`.
+fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = ex * ex + ey * ey;
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    dist(p, [a[0] + t * ex, a[1] + t * ey])
+}
+
 impl PlacedShape {
     /// World point → the shape's local frame.
     pub fn to_local(&self, p: [f64; 2]) -> [f64; 2] {
@@ -176,6 +223,83 @@ mod tests {
             })
             .collect();
         assert!(is_convex_ccw(&pentagon));
+    }
+
+    /// Brute force: the distance to the nearest of many boundary samples,
+    /// negated inside.
+    fn sampled_distance(shape: &Shape, p: [f64; 2]) -> f64 {
+        let boundary: Vec<[f64; 2]> = match shape {
+            Shape::Circle { radius } => (0..20_000)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / 20_000.0;
+                    [radius * a.cos(), radius * a.sin()]
+                })
+                .collect(),
+            Shape::Box { half } => {
+                let c = [
+                    [-half[0], -half[1]],
+                    [half[0], -half[1]],
+                    [half[0], half[1]],
+                    [-half[0], half[1]],
+                ];
+                sample_ring(&c)
+            }
+            Shape::Polygon { points } => sample_ring(points),
+        };
+        let d = boundary.iter().map(|q| dist(p, *q)).fold(f64::INFINITY, f64::min);
+        if shape.contains_local(p) {
+            -d
+        } else {
+            d
+        }
+    }
+
+    fn sample_ring(corners: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let n = corners.len();
+        (0..n)
+            .flat_map(|i| {
+                let (a, b) = (corners[i], corners[(i + 1) % n]);
+                (0..5_000).map(move |k| {
+                    let t = k as f64 / 5_000.0;
+                    [a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1])]
+                })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn signed_distances_match_densely_sampled_outlines() {
+        let shapes = [
+            Shape::Circle { radius: 0.35 },
+            Shape::Box { half: [0.5, 0.3] },
+            // A convex pentagon off its origin, as scenario polygons may be.
+            Shape::Polygon {
+                points: vec![[-0.2, -0.4], [0.6, -0.3], [0.8, 0.2], [0.3, 0.7], [-0.4, 0.3]],
+            },
+        ];
+        // A seeded LCG grid of query points around and inside each shape.
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for shape in &shapes {
+            for _ in 0..200 {
+                let p = [next() * 2.4 - 1.2, next() * 2.4 - 1.2];
+                let (d, reference) = (shape.distance_local(p), sampled_distance(shape, p));
+                assert!(
+                    (d - reference).abs() < 1e-3,
+                    "{shape:?} at {p:?}: {d} against {reference}"
+                );
+            }
+        }
+        // Analytic: beside the box's long side, off its corner, at its centre.
+        let b = Shape::Box { half: [0.5, 0.3] };
+        assert!((b.distance_local([0.2, 0.5]) - 0.2).abs() < 1e-12);
+        assert!((b.distance_local([0.8, 0.7]) - 0.5).abs() < 1e-12);
+        assert!((b.distance_local([0.0, 0.0]) + 0.3).abs() < 1e-12);
     }
 
     #[test]
