@@ -204,3 +204,34 @@ fn the_scenario_builder_makes_what_a_scenario_file_makes() {
         "{err}"
     );
 }
+
+/// The held-out moving-obstacle worlds (`worlds/heldout/`) load, build and
+/// step, and each is solvable: without its moving obstacles A* reaches the
+/// goal in grid mode on the robot's C-space.
+#[test]
+fn every_held_out_world_loads_and_is_solvable_without_its_traffic() {
+    use gundamq::env::Mode;
+    use gundamq::episode::navigate::{run_navigation, NavConfig};
+    use gundamq::plan::Algorithm;
+    let dir = common::worlds::repo().join("worlds/heldout");
+    let mut names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    names.sort();
+    assert_eq!(names.len(), 6, "{names:?}");
+    for path in names {
+        let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        assert!(!s.moving.is_empty(), "{}: a held-out world has traffic", path.display());
+        let r = DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options).unwrap();
+        let mut w = PhysicsWorld::new(&s, &r, s.seed).unwrap();
+        for _ in 0..20 {
+            w.control_step();
+        }
+        assert!(w.state().x.is_finite());
+        s.moving.clear();
+        let e = run_navigation(&s, &r, Algorithm::Astar, Mode::Grid, 0, &NavConfig::default()).unwrap();
+        assert!(e.success, "{}: unsolvable without traffic", path.display());
+    }
+}
