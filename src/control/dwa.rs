@@ -15,6 +15,12 @@
 //! clearance and its speed (the critics of Nav2's DWB, after the paper's
 //! heading, distance and velocity terms).
 //!
+//! A moving obstacle is its observed outline (disc, box or polygon) moved
+//! at its estimated velocity, measured by exact signed distance. While one
+//! can reach the robot within the horizon, each (v, ω) is also rolled out
+//! held for a while and then braked to a stand (`brake_after`): the side
+//! step that waits for a walker to pass.
+//!
 //! When no rollout is admissible and something is coming, the robot gets
 //! out of the way: it takes the rollout that stays clear longest (then the
 //! one with the most clearance), which may back off or turn aside, instead
