@@ -75,6 +75,57 @@ impl Track {
         }
     }
 
+    /// Discs that together cover the outline: `(centre, radius)` in world
+    /// coordinates. A circle is itself; a box is split along its long side
+    /// into squares' worth of discs (a 3 m × 0.15 m barrier arm is 20 discs
+    /// of 0.1 m rather than one of 1.5 m); a polygon is covered as its box
+    /// in its own frame. For planners that think in discs (SIPP).
+    pub fn covering_discs(&self) -> Vec<([f64; 2], f64)> {
+        let (centre, half) = match &self.shape {
+            Shape::Circle { radius } => return vec![(self.position, *radius)],
+            Shape::Box { half } => ([0.0, 0.0], *half),
+            Shape::Polygon { points } => {
+                let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+                for p in points {
+                    for k in 0..2 {
+                        lo[k] = lo[k].min(p[k]);
+                        hi[k] = hi[k].max(p[k]);
+                    }
+                }
+                (
+                    [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0],
+                    [(hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0],
+                )
+            }
+        };
+        let along_x = half[0] >= half[1];
+        let (long, short) = if along_x {
+            (half[0], half[1])
+        } else {
+            (half[1], half[0])
+        };
+        // One disc per square of side 2·short, at most 32.
+        let n = ((long / short.max(1e-9)).ceil() as usize).clamp(1, 32);
+        let piece = long / n as f64;
+        let radius = piece.hypot(short);
+        let (sin, cos) = self.angle.sin_cos();
+        (0..n)
+            .map(|i| {
+                let a = -long + (2 * i + 1) as f64 * piece;
+                let local = if along_x {
+                    [centre[0] + a, centre[1]]
+                } else {
+                    [centre[0], centre[1] + a]
+                };
+                let world = [
+                    self.position[0] + cos * local[0] - sin * local[1],
+                    self.position[1] + sin * local[0] + cos * local[1],
+                ];
+                (world, radius)
+            })
+            .collect()
+    }
+
     /// Distance from `p` to the outline extrapolated `t` s ahead (negative
     /// inside), or `None` when `p` lies farther than `reach` from its
     /// bounding disc: the outline is then farther than `reach` too.
@@ -436,6 +487,53 @@ mod tests {
         }
         assert!((x - 2.0).abs() < 1e-9 && (y - 2.0).abs() < 1e-9, "({x}, {y})");
         assert!((th - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+
+    /// The covering discs hold every point of the outline, and an
+    /// elongated box needs far smaller ones than its bounding disc.
+    #[test]
+    fn covering_discs_cover_the_outline() {
+        let shapes = [
+            Shape::Box { half: [1.5, 0.075] },
+            Shape::Box { half: [0.3, 0.5] },
+            Shape::Polygon {
+                points: vec![[-0.35, -0.3], [0.4, 0.0], [-0.35, 0.3]],
+            },
+        ];
+        for (k, shape) in shapes.into_iter().enumerate() {
+            let track = Track {
+                shape,
+                angle: 0.4 + k as f64,
+                ..Track::disc([2.0, -1.0], [0.0, 0.0], 0.0)
+            };
+            let discs = track.covering_discs();
+            let (sin, cos) = track.angle.sin_cos();
+            // A grid of local points; those inside the outline must be in a disc.
+            for i in 0..=60 {
+                for j in 0..=60 {
+                    let local = [-1.6 + 3.2 * i as f64 / 60.0, -1.6 + 3.2 * j as f64 / 60.0];
+                    if !track.shape.contains_local(local) {
+                        continue;
+                    }
+                    let w = [
+                        track.position[0] + cos * local[0] - sin * local[1],
+                        track.position[1] + sin * local[0] + cos * local[1],
+                    ];
+                    assert!(
+                        discs.iter().any(|(c, r)| dist(*c, w) <= r + 1e-9),
+                        "{:?}: {local:?} uncovered",
+                        track.shape
+                    );
+                }
+            }
+        }
+        let arm = Track {
+            shape: Shape::Box { half: [1.5, 0.075] },
+            ..Track::disc([0.0, 0.0], [0.0, 0.0], 1.5)
+        };
+        let discs = arm.covering_discs();
+        assert_eq!(discs.len(), 20);
+        assert!(discs.iter().all(|(_, r)| *r < 0.11), "{discs:?}");
     }
 
     #[test]

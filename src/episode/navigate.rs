@@ -569,14 +569,17 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     Ok(record(episode(&reference), outcome))
 }
 
-/// Tracks as SIPP's discs: each bounding disc grown by the robot's radius.
+/// Tracks as SIPP's discs: the discs covering each outline, grown by the
+/// robot's radius, moving at the track's velocity.
 fn moving_discs(tracks: &[Track], radius: f64) -> Vec<MovingDisc> {
     tracks
         .iter()
-        .map(|t| MovingDisc {
-            position: t.position,
-            velocity: t.velocity,
-            radius: t.radius + radius,
+        .flat_map(|t| {
+            t.covering_discs().into_iter().map(|(position, r)| MovingDisc {
+                position,
+                velocity: t.velocity,
+                radius: r + radius,
+            })
         })
         .collect()
 }

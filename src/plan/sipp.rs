@@ -52,9 +52,10 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 use std::time::{Duration, Instant};
 
-/// A moving obstacle predicted at constant velocity: a disc of `radius`
-/// (its shape's bounding disc plus the robot's footprint radius: a cell
-/// is taken while its square comes closer than that to the centre).
+/// A moving obstacle (or one of the discs covering its outline) predicted
+/// at constant velocity: a disc of `radius` (the obstacle's disc plus the
+/// robot's footprint radius: a cell is taken while its square comes
+/// closer than that to the centre).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MovingDisc {
     /// Centre at the timeline's start time, m.
