@@ -9,7 +9,7 @@ use crate::sim::PhysicsWorld;
 
 /// One obstacle as seen now: position, outline and heading (`None` for
 /// a disc of the given bounding radius, as grid mode observes them).
-pub type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
+type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
 
 /// Finite-difference velocity estimates of the world's moving obstacles.
 #[derive(Clone, Debug, Default)]
@@ -19,9 +19,9 @@ pub struct Tracker {
 }
 
 impl Tracker {
-    /// Observes the world now; returns the active obstacles as tracks (a
-    /// disc bounding each shape, the velocity estimated from the previous
-    /// observation: zero on the first).
+    /// Observes the world now; returns the active obstacles as tracks (the
+    /// observed outline and heading, a disc bounding it, the velocity
+    /// estimated from the previous observation: zero on the first).
     pub fn observe(&mut self, world: &PhysicsWorld) -> Vec<Track> {
         let seen = world.obstacles().map(|o| {
             o.active
