@@ -340,8 +340,8 @@ impl Dwa {
         for k in 1..=steps {
             let t = k as f64 * c.step;
             if t > hold + 1e-9 {
-                v_now = toward_zero(v_now, braking.0);
-                w_now = toward_zero(w_now, braking.1);
+                v_now = toward(v_now, 0.0, braking.0);
+                w_now = toward(w_now, 0.0, braking.1);
             }
             (x, y, th) = arc(x, y, th, v_now, w_now, c.step);
             let mut clearance = static_clearance([x, y]) - radius;
@@ -372,9 +372,13 @@ impl Dwa {
     }
 }
 
-/// `x` moved toward 0 by `step`, not past it.
-fn toward_zero(x: f64, step: f64) -> f64 {
-    x.signum() * (x.abs() - step).max(0.0)
+/// `x` moved toward `to` by `step`, not past it.
+pub(crate) fn toward(x: f64, to: f64, step: f64) -> f64 {
+    if (to - x).abs() <= step {
+        to
+    } else {
+        x + step * (to - x).signum()
+    }
 }
 
 /// `[now − reach, now + reach] ∩ [lo, hi]`, never empty.

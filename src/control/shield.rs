@@ -20,7 +20,7 @@
 //! (`--follower pure-pursuit`) only the emergency stop remains, as for the
 //! planners.
 
-use super::dwa::{Dwa, DwaConfig, Track};
+use super::dwa::{toward, Dwa, DwaConfig, Track};
 use super::safety::imminent_collision;
 use super::tracker::Tracker;
 use crate::grid::DistanceField;
@@ -138,15 +138,6 @@ pub fn stop_is_clear(
         }
     }
     true
-}
-
-/// `x` moved toward `to` by `step`, not past it.
-fn toward(x: f64, to: f64, step: f64) -> f64 {
-    if (to - x).abs() <= step {
-        to
-    } else {
-        x + step * (to - x).signum()
-    }
 }
 
 #[cfg(test)]

@@ -2,6 +2,7 @@
 //! obstacles where they ended, driven paths (one or many, with a legend),
 //! start and goal.
 
+use crate::scenario::shapes::box_corners;
 use crate::scenario::{PlacedShape, Scenario, Shape};
 use crate::sim::physics::border_walls;
 use std::fmt::Write;
@@ -55,15 +56,7 @@ fn shape_svg(out: &mut String, s: &PlacedShape, k: f64, h: f64, style: &str) {
                 radius * k
             );
         }
-        Shape::Box { half } => {
-            let pts = [
-                [-half[0], -half[1]],
-                [half[0], -half[1]],
-                [half[0], half[1]],
-                [-half[0], half[1]],
-            ];
-            polygon(out, s, &pts, k, h, style);
-        }
+        Shape::Box { half } => polygon(out, s, &box_corners(*half), k, h, style),
         Shape::Polygon { points } => polygon(out, s, points, k, h, style),
     }
 }

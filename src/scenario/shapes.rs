@@ -107,6 +107,17 @@ impl Shape {
     }
 }
 
+/// The corners of a box of `half` extents around the local origin,
+/// counter-clockwise from the lower left.
+pub fn box_corners(half: [f64; 2]) -> [[f64; 2]; 4] {
+    [
+        [-half[0], -half[1]],
+        [half[0], -half[1]],
+        [half[0], half[1]],
+        [-half[0], half[1]],
+    ]
+}
+
 /// Distance from `p` to the segment `a`–`b`.
 fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
@@ -142,14 +153,7 @@ impl PlacedShape {
                     [self.position[0] + r, self.position[1] + r],
                 );
             }
-            Shape::Box { half } => {
-                vec![
-                    [-half[0], -half[1]],
-                    [half[0], -half[1]],
-                    [half[0], half[1]],
-                    [-half[0], half[1]],
-                ]
-            }
+            Shape::Box { half } => box_corners(*half).to_vec(),
             Shape::Polygon { points } => points.clone(),
         };
         let mut lo = [f64::INFINITY; 2];
@@ -235,15 +239,7 @@ mod tests {
                     [radius * a.cos(), radius * a.sin()]
                 })
                 .collect(),
-            Shape::Box { half } => {
-                let c = [
-                    [-half[0], -half[1]],
-                    [half[0], -half[1]],
-                    [half[0], half[1]],
-                    [-half[0], half[1]],
-                ];
-                sample_ring(&c)
-            }
+            Shape::Box { half } => sample_ring(&box_corners(*half)),
             Shape::Polygon { points } => sample_ring(points),
         };
         let d = boundary.iter().map(|q| dist(p, *q)).fold(f64::INFINITY, f64::min);
