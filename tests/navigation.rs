@@ -207,21 +207,32 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
 const CORRIDOR: &str = "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
      [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n";
 
+/// A Kobuki at the west end of the corridor, with `rest` (its traffic
+/// and goal) added.
+fn kobuki_corridor(rest: &str) -> Scenario {
+    common::worlds::scenario("kobuki.urdf", [1.0, 10.0, 0.0], &[CORRIDOR, rest].concat())
+}
+
+/// Asserts that `e` arrived without any contact.
+fn assert_clean(e: &gundamq::episode::EpisodeRecord, what: &str) {
+    assert!(
+        e.success && e.collisions == 0,
+        "{what}: success {} collisions {} at {:?}",
+        e.success,
+        e.collisions,
+        e.contacts
+    );
+}
+
 /// SIPP plans in time around what the tracker predicts: in a 2 m corridor
 /// crossed back and forth by a cart, it waits for the gap and passes
 /// without contact in both modes, never faster than the robot.
 #[test]
 fn sipp_waits_for_a_cart_crossing_a_corridor_in_both_modes() {
-    let s = common::worlds::scenario(
-        "kobuki.urdf",
-        [1.0, 10.0, 0.0],
-        &[
-            CORRIDOR,
-            "[[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
+    let s = kobuki_corridor(
+        "[[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
          script = { kind = \"waypoints\", points = [[6.0, 9.3], [6.0, 10.7]], speed = 0.35, mode = \"yoyo\" }\n\
          [goal]\nposition = [12.0, 10.0]\n",
-        ]
-        .concat(),
     );
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let v_max = r.limits.max_linear_speed;
@@ -281,16 +292,10 @@ fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
 #[test]
 fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
     use gundamq::episode::learned::run_greedy;
-    let s = common::worlds::scenario(
-        "kobuki.urdf",
-        [1.0, 10.0, 0.0],
-        &[
-            CORRIDOR,
-            "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+    let s = kobuki_corridor(
+        "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
          script = { kind = \"waypoints\", points = [[18.0, 10.0], [1.0, 10.0]], speed = 0.4, mode = \"yoyo\" }\n\
          [goal]\nposition = [18.0, 10.0]\n",
-        ]
-        .concat(),
     );
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let stop_only = NavConfig {
@@ -320,27 +325,15 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
 /// every grid planner with the DWA waits beside it and passes, no contact.
 #[test]
 fn the_local_planner_passes_a_forklift_in_an_aisle_beside_its_outline() {
-    let s = common::worlds::scenario(
-        "kobuki.urdf",
-        [1.0, 10.0, 0.0],
-        &[
-            CORRIDOR,
-            "[[moving]]\nshape = { kind = \"box\", size = [1.0, 0.6] }\n\
+    let s = kobuki_corridor(
+        "[[moving]]\nshape = { kind = \"box\", size = [1.0, 0.6] }\n\
          script = { kind = \"waypoints\", points = [[16.0, 10.0], [4.0, 10.0]], speed = 0.6, mode = \"yoyo\" }\n\
          [goal]\nposition = [19.0, 10.0]\n",
-        ]
-        .concat(),
     );
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     for algo in [Algorithm::Astar, Algorithm::Dijkstra, Algorithm::DstarLite] {
         let e = run_navigation(&s, &r, algo, Mode::Continuous, 0, &NavConfig::default()).unwrap();
-        assert!(
-            e.success && e.collisions == 0,
-            "{algo}: success {} collisions {} at {:?}",
-            e.success,
-            e.collisions,
-            e.contacts
-        );
+        assert_clean(&e, &algo.to_string());
     }
 }
 
@@ -373,13 +366,7 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
     };
     for algo in [Algorithm::Dijkstra, Algorithm::DstarLite] {
         let e = run_navigation(&s, &r, algo, Mode::Continuous, 0, &NavConfig::default()).unwrap();
-        assert!(
-            e.success && e.collisions == 0,
-            "{algo}: success {} collisions {} at {:?}",
-            e.success,
-            e.collisions,
-            e.contacts
-        );
+        assert_clean(&e, &algo.to_string());
         let bare = run_navigation(&s, &r, algo, Mode::Continuous, 0, &no_brakes).unwrap();
         assert!(
             bare.collisions > 0,
