@@ -59,6 +59,30 @@ fn absurd_scenario_numbers_are_refused_with_their_field() {
     for (e, needle) in cases {
         assert!(e.contains("w.toml") && e.contains(needle), "{needle}: {e}");
     }
+    // Moving obstacles faster than any robot gundamq simulates, in every script.
+    let scripts = [
+        (
+            "{ kind = \"waypoints\", points = [[2.0, 2.0], [8.0, 2.0]], speed = 1e300 }",
+            "moving[0].script.speed",
+        ),
+        (
+            "{ kind = \"bounce\", start = [5.0, 5.0], velocity = [40.0, 40.0] }",
+            "moving[0].script.velocity",
+        ),
+        (
+            "{ kind = \"random-walk\", start = [5.0, 5.0], speed = 51.0 }",
+            "moving[0].script.speed",
+        ),
+    ];
+    for (script, needle) in scripts {
+        let e = scenario_err(&format!(
+            "[[moving]]\nshape = {{ kind = \"circle\", radius = 0.3 }}\nscript = {script}\n"
+        ));
+        assert!(
+            e.contains("w.toml") && e.contains(needle) && e.contains("faster"),
+            "{needle}: {e}"
+        );
+    }
 }
 
 #[test]

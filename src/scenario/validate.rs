@@ -8,6 +8,7 @@ use super::script::Script;
 use super::shapes::{is_convex_ccw, polygon_area, PlacedShape, Shape};
 use super::world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};
 use super::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
+use crate::robot::bounds::MAX_SPEED;
 use crate::robot::urdf::UrdfOptions;
 use crate::robot::xacro::XacroOptions;
 use crate::{Error, Result};
@@ -38,7 +39,13 @@ pub mod bounds {
 impl Validator<'_> {
     fn at_most(&self, field: &str, v: f64, max: f64, why: &str) -> Result<f64> {
         if v > max {
-            return Err(self.err(field, format!("{v} is more than {max}, {why}")));
+            // 1e300 as 1e300, not as its 301 digits.
+            let shown = if v.abs() < 1e9 {
+                format!("{v}")
+            } else {
+                format!("{v:e}")
+            };
+            return Err(self.err(field, format!("{shown} is more than {max}, {why}")));
         }
         Ok(v)
     }
@@ -390,7 +397,15 @@ impl Validator<'_> {
         })
     }
 
-    /// An obstacle script's points inside the world, speeds positive.
+    /// A moving obstacle's speed, no faster than a robot may be (past it
+    /// the physics steps past contacts and the tracker's estimates mean
+    /// nothing).
+    fn obstacle_speed(&self, field: &str, v: f64) -> Result<f64> {
+        self.at_most(field, v, MAX_SPEED, "faster than gundamq simulates (m/s)")
+    }
+
+    /// An obstacle script's points inside the world, speeds positive and
+    /// at most [`MAX_SPEED`].
     fn script(&self, s: &str, script: &Script, size: [f64; 2]) -> Result<()> {
         match script {
             Script::Waypoints { points, speed, .. } => {
@@ -400,11 +415,13 @@ impl Validator<'_> {
                 for (k, p) in points.iter().enumerate() {
                     self.inside(&format!("{s}.points[{k}]"), *p, size)?;
                 }
-                self.positive(&format!("{s}.speed"), *speed)?;
+                let field = format!("{s}.speed");
+                self.obstacle_speed(&field, self.positive(&field, *speed)?)?;
             }
             Script::Bounce { start, velocity } => {
                 self.inside(&format!("{s}.start"), *start, size)?;
                 self.finite(&format!("{s}.velocity"), velocity)?;
+                self.obstacle_speed(&format!("{s}.velocity"), velocity[0].hypot(velocity[1]))?;
             }
             Script::RandomWalk {
                 start,
@@ -412,7 +429,8 @@ impl Validator<'_> {
                 turn_every,
             } => {
                 self.inside(&format!("{s}.start"), *start, size)?;
-                self.positive(&format!("{s}.speed"), *speed)?;
+                let field = format!("{s}.speed");
+                self.obstacle_speed(&field, self.positive(&field, *speed)?)?;
                 self.positive(&format!("{s}.turn_every"), *turn_every)?;
             }
             Script::Still { position } => self.inside(&format!("{s}.position"), *position, size)?,
