@@ -3,6 +3,8 @@
 //! ends it loops in, and both baselines as methods of `compare` in both
 //! modes.
 
+mod common;
+
 use gundamq::agent::greedy::Greedy;
 use gundamq::env::{Env, GridEnv, Mode, ObservationConfig, RewardConfig};
 use gundamq::experiment::compare::{run_compare, CompareConfig, Method};
@@ -100,5 +102,83 @@ fn both_baselines_run_in_both_modes_and_parse_by_name() {
     for r in &records {
         assert!(r.success, "{} {} in an empty room", r.method, r.mode);
         assert!(r.ratio.unwrap() < 1.05, "straight to the goal: {:?}", r.ratio);
+    }
+}
+
+/// A learned method's window and moves are counted in cells, so it moves on
+/// its training maps' cells in any world: in the 0.1 m `empty` room the
+/// baselines (and the shipped GundamQ, trained on 0.25 m maps) step from one
+/// 0.25 m cell centre to the next, while the optimum they are scored
+/// against stays the world's own (the planners' reference).
+#[test]
+fn learned_methods_move_on_their_training_cells_in_a_finer_world() {
+    let specs = [ScenarioSpec::parse("empty").unwrap()];
+    let cfg = CompareConfig {
+        algos: vec![Method::GreedyEscape, "astar".parse().unwrap()],
+        modes: vec![Mode::Grid],
+        seeds: 1,
+        ..Default::default()
+    };
+    let records = run_compare(&specs, &cfg, &|| {}).unwrap();
+    let of = |m: Method| records.iter().find(|r| r.method == m).unwrap();
+    let (greedy, astar) = (of(Method::GreedyEscape), of("astar".parse().unwrap()));
+    let on_centres = |r: &gundamq::episode::EpisodeRecord, cell: f64| {
+        r.trajectory.iter().all(|p| {
+            p.iter()
+                .all(|&x| ((x / cell - 0.5) - (x / cell - 0.5).round()).abs() < 1e-6)
+        })
+    };
+    assert!(greedy.trajectory.len() > 10);
+    assert!(on_centres(greedy, 0.25), "greedy on 0.25 m cells");
+    assert!(
+        on_centres(astar, 0.1) && !on_centres(astar, 0.25),
+        "A* on the world's 0.1 m cells"
+    );
+    // Step lengths: one 0.25 m cell straight or √2 of it diagonally.
+    for w in greedy.trajectory.windows(2) {
+        let d = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+        assert!(
+            (d - 0.25).abs() < 1e-6 || (d - 0.25 * 2f64.sqrt()).abs() < 1e-6,
+            "step {d}"
+        );
+    }
+    assert_eq!(greedy.optimal, astar.optimal, "the same optimum for both");
+}
+
+/// A world whose free space is narrower than two of the learned methods'
+/// cells: at its own 0.05 m cells the 0.5 m-wide strip has a free lane for
+/// the Kobuki (0.18 m radius; grid A* drives it), on 0.25 m cells every
+/// cell centre lies within 0.18 m of an edge, so every cell is blocked. The baselines then
+/// record a failed episode that never moved, in both modes, rather than
+/// stopping the whole comparison with an error.
+#[test]
+fn a_world_too_narrow_for_the_learned_cells_is_a_failed_episode_not_an_error() {
+    let text = format!(
+        "name = \"strip\"\n[world]\nsize = [4.0, 0.5]\nresolution = 0.05\n[timing]\ntime_limit = 60.0\n\
+         [robot]\nurdf = {:?}\nstart = [0.5, 0.25, 0.0]\n[goal]\nposition = [3.5, 0.25]\n",
+        common::worlds::robot_path("kobuki.urdf").display().to_string()
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("strip.toml");
+    std::fs::write(&path, text).unwrap();
+    let specs = [ScenarioSpec::parse(path.to_str().unwrap()).unwrap()];
+    let cfg = CompareConfig {
+        algos: vec![Method::GreedyEscape, "astar".parse().unwrap()],
+        seeds: 1,
+        ..Default::default()
+    };
+    let records = run_compare(&specs, &cfg, &|| {}).unwrap();
+    assert_eq!(records.len(), 4);
+    for r in &records {
+        if r.method == Method::GreedyEscape {
+            assert!(!r.success && !r.reached, "{} {r:?}", r.mode);
+            assert!(
+                r.length < 1e-9 && (r.final_distance - 3.0).abs() < 1e-6,
+                "{} never moved: {r:?}",
+                r.mode
+            );
+        } else if r.mode == Mode::Grid {
+            assert!(r.success, "A* drives the strip");
+        }
     }
 }

@@ -97,6 +97,10 @@ fn a_short_run_on_a_tiny_map_learns_far_above_a_random_policy() {
     assert!(policy.card.action_mask, "trained masked, acts masked");
     policy.epsilon = 0.0; // greedy
     let s = tiny();
+    assert_eq!(
+        policy.card.resolution, s.resolution,
+        "the card records the cells it trained on"
+    );
     let r = robot(&s);
     let greedy = (0..5)
         .filter(|&seed| {
@@ -286,6 +290,9 @@ fn the_shipped_model_loads_and_acts() {
     let obs = policy.observation();
     assert_eq!(policy.q_values(&obs).len(), ACTIONS);
     assert_eq!(policy.card.format, gundamq::agent::model::MODEL_FORMAT);
+    // Its card predates the field: it trained on the generated 0.25 m maps.
+    assert_eq!(policy.card.resolution, gundamq::scenario::GENERATED_RESOLUTION);
+    assert_eq!(policy.card.resolution, 0.25);
 }
 
 #[test]

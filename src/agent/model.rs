@@ -34,6 +34,12 @@ pub struct ModelCard {
     pub observation: ObservationConfig,
     /// The mode it was trained in.
     pub trained_mode: Mode,
+    /// Cell size of the maps it was trained on, m. Its window, goal vector
+    /// and moves are counted in cells, so it observes and moves on a grid
+    /// of this size in every world (cards from before the field: the
+    /// generated maps' 0.25 m).
+    #[serde(default = "generated_resolution")]
+    pub resolution: f64,
     pub seed: u64,
     /// Environment steps and episodes trained.
     pub steps: usize,
@@ -51,6 +57,10 @@ pub struct ModelCard {
     /// When training validated its snapshots: the one these weights are.
     #[serde(default)]
     pub selected: Option<Selection>,
+}
+
+fn generated_resolution() -> f64 {
+    crate::scenario::GENERATED_RESOLUTION
 }
 
 /// A validated training snapshot: where it was taken and how it scored on

@@ -168,6 +168,15 @@ impl ContinuousEnv {
         self.raster.static_grid().clamped_cell(p)
     }
 
+    /// Whether the static C-space grid has a free cell for the start and
+    /// one for the goal (as grid mode needs to place them).
+    pub fn placeable(&self) -> bool {
+        let g = self.raster.static_grid();
+        let start = self.scenario.robot.start;
+        g.nearest_free(self.cell_of([start[0], start[1]])).is_some()
+            && g.nearest_free(self.cell_of(self.scenario.goal.position)).is_some()
+    }
+
     /// Whether the goal can be reached from the start on the static C-space grid.
     pub fn goal_reachable(&self) -> bool {
         let g = self.raster.static_grid();

@@ -53,6 +53,17 @@ impl Decider<'_> {
         }
     }
 
+    /// The cell size it observes and moves on, m: a policy's training
+    /// maps' (its window and moves are counted in cells); the baselines
+    /// take the generated maps' size, the shipped GundamQ's, so that they
+    /// make the same moves.
+    fn resolution(&self) -> f64 {
+        match self {
+            Decider::Policy(p) => p.card.resolution,
+            Decider::Greedy { .. } => crate::scenario::GENERATED_RESOLUTION,
+        }
+    }
+
     /// Whether continuous mode drives the grid's cell moves (a policy
     /// trained in continuous mode keeps its headings).
     fn cell_moves(&self) -> bool {
@@ -123,11 +134,34 @@ fn run_decided(
     nav: &NavConfig,
 ) -> Result<EpisodeRecord> {
     let wall = Instant::now();
+    // The optimum is the world's; the moves are made on the decider's grid.
     let reference = Reference::new(scenario, robot.footprint_radius)?;
+    let world = scenario;
+    let scenario = &Scenario {
+        resolution: decider.resolution(),
+        ..scenario.clone()
+    };
     let obs_cfg = decider.observation();
+    // Where the decider's grid has no free cell at the start or the goal
+    // that the world's own grid has, it cannot start: a failed episode,
+    // as a planner's without a free start cell.
+    let stuck = || Outcome {
+        trajectory: vec![[world.robot.start[0], world.robot.start[1]]],
+        ..Default::default()
+    };
     let outcome = match mode {
         Mode::Grid => {
-            let mut env = GridEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
+            let Some(mut env) = on_own_grid(
+                |s| GridEnv::new(s, robot, obs_cfg, RewardConfig::default()),
+                scenario,
+                world,
+            )?
+            else {
+                return Ok(record(
+                    episode_of(world, &decider, (mode, seed), &reference, wall),
+                    stuck(),
+                ));
+            };
             let (cells, info, decisions) = episode(&mut env, &decider, seed, |e, out| out.push(e.cell()))?;
             Outcome {
                 reached: info.reached,
@@ -151,10 +185,25 @@ fn run_decided(
             }
         }
         Mode::Continuous => {
-            let mut env = ContinuousEnv::new(scenario, robot, obs_cfg, RewardConfig::default())?;
+            let make = |s: &Scenario| {
+                let env = ContinuousEnv::new(s, robot, obs_cfg, RewardConfig::default())?;
+                match env.placeable() {
+                    true => Ok(env),
+                    false => Err(crate::Error::invalid(
+                        "robot.start",
+                        "no free cell of the C-space grid near the start or the goal",
+                    )),
+                }
+            };
+            let Some(mut env) = on_own_grid(make, scenario, world)? else {
+                return Ok(record(
+                    episode_of(world, &decider, (mode, seed), &reference, wall),
+                    stuck(),
+                ));
+            };
             if decider.cell_moves() {
                 env.actions = ActionMeaning::CellMove;
-                env.shield = shield(scenario, nav)?;
+                env.shield = shield(world, nav)?;
             }
             let (states, info, decisions) = episode(&mut env, &decider, seed, |e, out| match e.periods() {
                 [] => out.push(e.world().state()),
@@ -172,15 +221,38 @@ fn run_decided(
             }
         }
     };
-    let episode = Episode {
-        scenario,
+    Ok(record(
+        episode_of(world, &decider, (mode, seed), &reference, wall),
+        outcome,
+    ))
+}
+
+fn episode_of<'a>(
+    world: &'a Scenario,
+    decider: &Decider,
+    (mode, seed): (Mode, u64),
+    reference: &'a Reference,
+    wall: Instant,
+) -> Episode<'a> {
+    Episode {
+        scenario: world,
         method: decider.method(),
         mode,
         seed,
-        reference: &reference,
+        reference,
         wall,
-    };
-    Ok(record(episode, outcome))
+    }
+}
+
+/// `make(own)`, or `None` when that fails where `make(world)` (the same
+/// world at its own resolution) does not; an error of the world itself is
+/// returned.
+fn on_own_grid<E>(make: impl Fn(&Scenario) -> Result<E>, own: &Scenario, world: &Scenario) -> Result<Option<E>> {
+    match make(own) {
+        Ok(env) => Ok(Some(env)),
+        Err(e) if own.resolution == world.resolution => Err(e),
+        Err(_) => make(world).map(|_| None),
+    }
 }
 
 /// Runs `decider` from `reset(seed)` to the episode's end; returns what

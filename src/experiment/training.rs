@@ -108,6 +108,11 @@ impl TrainConfig {
             network: self.dqn.network(),
             observation: self.dqn.observation,
             trained_mode: self.mode,
+            resolution: self
+                .curriculum
+                .fixed
+                .as_ref()
+                .map_or(crate::scenario::GENERATED_RESOLUTION, |s| s.resolution),
             seed: self.seed,
             steps: state.step,
             episodes: state.episode,

@@ -91,8 +91,12 @@ pub fn grid_boxes(grid: &OccupancyGrid, cell: f64, origin: [f64; 2]) -> Vec<Plac
         .collect()
 }
 
+/// Cell size of built and generated worlds (the random, maze and complex
+/// maps GundamQ trains on), m.
+pub const GENERATED_RESOLUTION: f64 = 0.25;
+
 /// Builds a [`Scenario`]; the defaults are those of a scenario file
-/// (timing, 0.2 m goal tolerance, seed 0) with 0.25 m cells and the
+/// (timing, 0.2 m goal tolerance, seed 0) with [`GENERATED_RESOLUTION`] cells and the
 /// shipped Kobuki.
 #[derive(Clone, Debug)]
 pub struct ScenarioBuilder {
@@ -110,7 +114,7 @@ impl ScenarioBuilder {
                 path: PathBuf::from(format!("{name}.generated")),
                 seed: 0,
                 size,
-                resolution: 0.25,
+                resolution: GENERATED_RESOLUTION,
                 timing: Timing::default(),
                 robot: RobotSetup {
                     urdf: PathBuf::from("robots/kobuki.urdf"),

@@ -11,7 +11,7 @@ pub mod shapes;
 mod validate;
 pub mod world_file;
 
-pub use builder::{generated, MapFamily, ScenarioBuilder};
+pub use builder::{generated, MapFamily, ScenarioBuilder, GENERATED_RESOLUTION};
 pub use generators::{random_map, static_map, RandomMapConfig, StaticMap};
 pub use map_io::{load_map, parse_ascii, parse_movingai, GridMap};
 pub use script::{Script, ScriptState, WaypointMode};
