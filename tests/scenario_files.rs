@@ -5,7 +5,7 @@ mod common;
 
 use common::worlds::robot_path;
 use gundamq::robot::DiffDrive;
-use gundamq::scenario::Scenario;
+use gundamq::scenario::{Scenario, Shape};
 use gundamq::sim::PhysicsWorld;
 use std::path::Path;
 
@@ -21,6 +21,28 @@ const WORLDS: [&str; 9] = [
     "dynamic-15",
 ];
 
+/// Steps `w` for a minute, checking that no person (a circle) walks through
+/// a static obstacle: shutters and doors, boxes, slide into their walls by
+/// design, people do not walk through pillars.
+fn step_a_minute_with_people_clear_of_statics(path: &Path, s: &Scenario, w: &mut PhysicsWorld) {
+    for _ in 0..600 {
+        w.control_step();
+        let people = w
+            .obstacles()
+            .enumerate()
+            .filter(|(_, o)| o.active && matches!(o.shape, Shape::Circle { .. }));
+        for (k, o) in people {
+            assert!(
+                !s.in_static_obstacle(o.position),
+                "{}: moving obstacle {k} inside a static obstacle at {:?}, t = {:.1} s",
+                path.display(),
+                o.position,
+                w.time()
+            );
+        }
+    }
+}
+
 #[test]
 fn every_shipped_world_loads_builds_and_steps() {
     for name in WORLDS {
@@ -29,9 +51,7 @@ fn every_shipped_world_loads_builds_and_steps() {
         assert_eq!(s.name, name);
         let r = DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options).unwrap();
         let mut w = PhysicsWorld::new(&s, &r, s.seed).unwrap();
-        for _ in 0..20 {
-            w.control_step();
-        }
+        step_a_minute_with_people_clear_of_statics(&path, &s, &mut w);
         assert!(w.state().x.is_finite());
     }
     let dynamic = Scenario::load(&common::worlds::repo().join("worlds/dynamic-15.toml")).unwrap();
@@ -206,8 +226,9 @@ fn the_scenario_builder_makes_what_a_scenario_file_makes() {
 }
 
 /// The held-out moving-obstacle worlds (`worlds/heldout/`) load, build and
-/// step, and each is solvable: without its moving obstacles A* reaches the
-/// goal in grid mode on the robot's C-space.
+/// step, their people keep clear of the static obstacles, and each is
+/// solvable: without its moving obstacles A* reaches the goal in grid mode
+/// on the robot's C-space.
 #[test]
 fn every_held_out_world_loads_and_is_solvable_without_its_traffic() {
     use gundamq::env::Mode;
@@ -220,15 +241,13 @@ fn every_held_out_world_loads_and_is_solvable_without_its_traffic() {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .collect();
     names.sort();
-    assert_eq!(names.len(), 6, "{names:?}");
+    assert_eq!(names.len(), 9, "{names:?}");
     for path in names {
         let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert!(!s.moving.is_empty(), "{}: a held-out world has traffic", path.display());
         let r = DiffDrive::from_urdf_with(&s.robot.urdf, &s.robot.options).unwrap();
         let mut w = PhysicsWorld::new(&s, &r, s.seed).unwrap();
-        for _ in 0..20 {
-            w.control_step();
-        }
+        step_a_minute_with_people_clear_of_statics(&path, &s, &mut w);
         assert!(w.state().x.is_finite());
         s.moving.clear();
         let e = run_navigation(&s, &r, Algorithm::Astar, Mode::Grid, 0, &NavConfig::default()).unwrap();
