@@ -201,6 +201,110 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
     assert!(err.to_string().contains("same"), "{err}");
 }
 
+/// The episode log without its wall-time column.
+fn log_without_wall_time(path: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(path).unwrap();
+    text.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect()
+}
+
+/// A run stopped between checkpoints (as by Ctrl-C) and resumed learns
+/// exactly what the same run learns uninterrupted: the checkpoint holds the
+/// replay memory and the episode-draw generator as well as the networks and
+/// the optimizer, so the episodes, losses and final weights are identical.
+#[test]
+fn a_run_stopped_and_resumed_learns_exactly_what_an_uninterrupted_one_learns() {
+    use gundamq::experiment::training::train_until;
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
+    let mut cfg = config(900);
+    cfg.checkpoint_every = 300;
+    cfg.validation.every = 300;
+    cfg.validation.maps = 1;
+    let dir = tempfile::tempdir().unwrap();
+    let whole = RunFiles::new(dir.path(), "whole");
+    let a = train(&cfg, &whole, false, "test", &mut |_| {}).unwrap();
+
+    let parts = RunFiles::new(dir.path(), "parts");
+    let stop = AtomicBool::new(false);
+    let first = train_until(&cfg, &parts, (false, &stop), "test", &mut |p| {
+        if p.step >= 420 {
+            stop.store(true, Ordering::Relaxed);
+        }
+    })
+    .unwrap();
+    assert!(
+        first.interrupted && first.state.step > 420 && first.state.step < 600,
+        "{:?}",
+        first.state.step
+    );
+    assert!(parts.checkpoint.join("replay.bin").exists());
+    let never = AtomicBool::new(false);
+    let b = train_until(&cfg, &parts, (true, &never), "test", &mut |_| {}).unwrap();
+
+    assert_eq!(
+        (b.state.step, b.state.episode, b.state.learn_steps),
+        (a.state.step, a.state.episode, a.state.learn_steps)
+    );
+    assert_eq!(b.state.best, a.state.best);
+    assert_eq!(
+        log_without_wall_time(&parts.episodes),
+        log_without_wall_time(&whole.episodes)
+    );
+    // The same weights: the same Q-values, to the bit, along an episode.
+    let (pa, pb) = (Policy::load(&whole.model).unwrap(), Policy::load(&parts.model).unwrap());
+    let s = tiny();
+    let mut env = GridEnv::new(&s, &robot(&s), pa.card.observation, RewardConfig::default()).unwrap();
+    let mut obs = env.reset(0).0.clone();
+    for k in 0..20 {
+        let (qa, qb) = (pa.q_values(&obs), pb.q_values(&obs));
+        assert!(
+            qa.iter().zip(&qb).all(|(a, b)| a.to_bits() == b.to_bits()),
+            "step {k}: {qa:?} vs {qb:?}"
+        );
+        let (next, info) = env.step(k % ACTIONS);
+        obs = next.clone();
+        if info.terminated || info.truncated {
+            obs = env.reset(k as u64).0.clone();
+        }
+    }
+}
+
+/// A checkpoint's replay memory that does not fit the run, or is cut
+/// short, is an error naming the file.
+#[test]
+fn a_damaged_replay_memory_is_an_error_naming_it() {
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let files = RunFiles::new(dir.path(), "r");
+    let mut cfg = config(300);
+    cfg.checkpoint_every = 300;
+    train(&cfg, &files, false, "test", &mut |_| {}).unwrap();
+    let replay = files.checkpoint.join("replay.bin");
+    let good = std::fs::read(&replay).unwrap();
+    let more = config(600);
+    // Cut short.
+    std::fs::write(&replay, &good[..good.len() / 2]).unwrap();
+    let err = train(&more, &files, true, "test", &mut |_| {}).unwrap_err().to_string();
+    assert!(err.contains("replay.bin") && err.contains("truncated"), "{err}");
+    // Another replay capacity.
+    std::fs::write(&replay, &good).unwrap();
+    let mut other = config(600);
+    other.dqn.replay.capacity = 4_000;
+    let err = train(&other, &files, true, "test", &mut |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("replay.bin") && err.contains("capacity"), "{err}");
+    // Not a replay memory at all.
+    std::fs::write(&replay, b"hello").unwrap();
+    let err = train(&more, &files, true, "test", &mut |_| {}).unwrap_err().to_string();
+    assert!(err.contains("replay.bin"), "{err}");
+    // None (a checkpoint of an older build): the buffer refills.
+    std::fs::remove_file(&replay).unwrap();
+    assert_eq!(train(&more, &files, true, "test", &mut |_| {}).unwrap().state.step, 600);
+}
+
 #[test]
 fn bad_model_files_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();

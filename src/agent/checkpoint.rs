@@ -1,8 +1,9 @@
 //! Checkpoints of a [`Learner`]: the online and target networks, the
-//! optimizer state and the caller's run state (JSON), in one folder that
+//! optimizer state, the replay memory (`replay.bin`: frames, transitions
+//! and priorities) and the caller's run state (JSON), in one folder that
 //! is written whole and swapped in, so an interruption leaves either the
-//! old or the new checkpoint complete. The replay buffer is not saved: a
-//! resumed run refills it.
+//! old or the new checkpoint complete. A checkpoint from before the replay
+//! memory was saved resumes with an empty buffer.
 
 use super::dqn::Learner;
 use super::network::GundamQNet;
@@ -16,6 +17,7 @@ struct Files {
     online: PathBuf,
     target: PathBuf,
     adam: PathBuf,
+    replay: PathBuf,
     state: PathBuf,
 }
 
@@ -25,6 +27,7 @@ impl Files {
             online: dir.join("online.bpk"),
             target: dir.join("target.bpk"),
             adam: dir.join("adam.bpk"),
+            replay: dir.join("replay.bin"),
             state: dir.join("state.json"),
         }
     }
@@ -49,6 +52,7 @@ pub fn save(dir: &Path, learner: &Learner, state: &serde_json::Value) -> Result<
     target.save(&f.target).map_err(|e| write(&f.target, e))?;
     let adam = learner.optimizer.to_record();
     adam.save(&f.adam).map_err(|e| write(&f.adam, e))?;
+    learner.save_replay(&f.replay)?;
     let json = serde_json::to_string_pretty(state).expect("JSON values serialize");
     std::fs::write(&f.state, json).map_err(|e| Error::io(&f.state, e))?;
     let _ = std::fs::remove_dir_all(&old);
@@ -85,9 +89,10 @@ pub fn read_state(dir: &Path) -> Result<(serde_json::Value, PathBuf)> {
     Ok((json, file))
 }
 
-/// Loads the networks and the optimizer state of the checkpoint in `dir`
-/// into `learner`, which then counts `learn_steps` learning steps.
-pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<()> {
+/// Loads the networks, the optimizer state and the replay memory of the
+/// checkpoint in `dir` into `learner`, which then counts `learn_steps`
+/// learning steps. Returns whether the checkpoint had a replay memory.
+pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<bool> {
     let f = Files::in_dir(&existing(dir));
     let load = |m: GundamQNet, p: &Path| -> Result<GundamQNet> {
         let rec = ModuleRecord::load(p).map_err(|e| model_error(p, e))?;
@@ -98,5 +103,9 @@ pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<
     let rec = burn::optim::OptimizerRecord::load(&f.adam).map_err(|e| model_error(&f.adam, e))?;
     let optimizer = learner.optimizer.clone().load_record(rec);
     learner.restore(online, target, optimizer, learn_steps);
-    Ok(())
+    let has_replay = f.replay.exists();
+    if has_replay {
+        learner.load_replay(&f.replay)?;
+    }
+    Ok(has_replay)
 }

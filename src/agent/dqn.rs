@@ -24,6 +24,7 @@ use super::explore::{argmax, masked, select_action, Epsilon, Exploration};
 use super::frames::FrameRing;
 use super::network::{sequence_tensors, Architecture, GundamQNet, NetworkConfig, Variant};
 use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
+use super::replay_file::{Reader, Writer};
 use crate::env::observation::{free_moves, free_moves_in};
 use crate::env::{Observation, ObservationConfig, ACTIONS, VECTOR};
 use crate::grid::Cell;
@@ -335,6 +336,46 @@ impl Learner {
         self.target = target;
         self.optimizer = optimizer;
         self.learn_steps = learn_steps;
+    }
+
+    /// Writes the replay memory (frames, transitions, priorities) to
+    /// `path`, for a checkpoint taken at an episode's end.
+    pub fn save_replay(&self, path: &std::path::Path) -> Result<()> {
+        let mut w = Writer::new();
+        self.frames.write(&mut w);
+        self.replay.write(&mut w, |w, s| {
+            w.u64(s.frame);
+            w.raw(&[s.action, s.horizon, s.terminated as u8]);
+            w.raw(&s.reward.to_le_bytes());
+        });
+        w.u64(self.frame);
+        w.save(path)
+    }
+
+    /// Reads the replay memory [`Self::save_replay`] wrote into this
+    /// learner, whose replay capacity and observation must be the same.
+    pub fn load_replay(&mut self, path: &std::path::Path) -> Result<()> {
+        let bytes = std::fs::read(path).map_err(|e| crate::Error::io(path, e))?;
+        let mut r = Reader::new(&bytes, path)?;
+        self.frames.read(&mut r)?;
+        let frames = self.frames.pushed();
+        self.replay.read(&mut r, |r| {
+            let frame = r.u64()?;
+            let mut b = [0u8; 7];
+            r.raw_into(&mut b)?;
+            if frame >= frames || b[1] == 0 || b[2] > 1 {
+                return Err(r.error(format!("a transition refers to frame {frame} of {frames}")));
+            }
+            Ok(StoredStep {
+                frame,
+                action: b[0],
+                horizon: b[1],
+                terminated: b[2] == 1,
+                reward: f32::from_le_bytes([b[3], b[4], b[5], b[6]]),
+            })
+        })?;
+        self.frame = r.u64()?;
+        r.finish()
     }
 
     /// The online network's weights as they are now, without autodiff.

@@ -14,7 +14,9 @@
 //!
 //! [`Observation::repeat_latest`]: crate::env::Observation::repeat_latest
 
+use super::replay_file::{Reader, Writer};
 use crate::env::VECTOR;
+use crate::Result;
 
 const UNIT: f32 = 240.0;
 
@@ -71,6 +73,29 @@ impl FrameRing {
         self.episode_start[slot] = self.current_start;
         self.next += 1;
         g
+    }
+
+    /// Appends the ring to a checkpoint's replay memory.
+    pub(crate) fn write(&self, w: &mut Writer) {
+        w.u64(self.frame_len as u64);
+        w.u64(self.capacity as u64);
+        w.u64(self.next);
+        w.u64(self.current_start);
+        w.raw(&self.frames);
+        w.f32s(&self.vector);
+        w.u64s(&self.episode_start);
+    }
+
+    /// Reads back what [`Self::write`] wrote into this ring, which must
+    /// have the same frame length and capacity.
+    pub(crate) fn read(&mut self, r: &mut Reader) -> Result<()> {
+        r.size("the frame length", self.frame_len)?;
+        r.size("the frame ring's capacity", self.capacity)?;
+        self.next = r.u64()?;
+        self.current_start = r.u64()?;
+        r.raw_into(&mut self.frames)?;
+        r.f32s_into(&mut self.vector)?;
+        r.u64s_into(&mut self.episode_start)
     }
 
     /// Whether frame `g` is still stored.

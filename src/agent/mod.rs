@@ -19,6 +19,7 @@ pub mod greedy;
 pub mod model;
 pub mod network;
 pub mod replay;
+mod replay_file;
 
 /// The device networks run on: burn's `flex` CPU backend, or, built with
 /// `--features cuda` / `--features libtorch`, burn's CUDA or LibTorch

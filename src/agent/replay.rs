@@ -11,6 +11,8 @@
 //! importance-sampling weights `w_i = (N · P(i))^{−β} / max_j w_j` use a `β`
 //! annealed linearly from `beta_start` to 1.
 
+use super::replay_file::{Reader, Writer};
+use crate::Result;
 use rand::Rng;
 
 /// A binary sum tree over `capacity` leaves: O(log n) update and prefix search.
@@ -170,6 +172,34 @@ impl<T> PrioritizedReplay<T> {
         self.tree.set(i, self.max_priority.powf(self.config.priority_exponent));
         self.next = (i + 1) % self.config.capacity;
         i
+    }
+
+    /// Appends the replay to a checkpoint's replay memory, each item by `item`.
+    pub(crate) fn write(&self, w: &mut Writer, item: impl Fn(&mut Writer, &T)) {
+        w.u64(self.config.capacity as u64);
+        w.u64(self.items.len() as u64);
+        w.u64(self.next as u64);
+        w.f64(self.max_priority);
+        for x in &self.items {
+            item(w, x);
+        }
+        w.f64s(&self.tree.nodes);
+    }
+
+    /// Reads back what [`Self::write`] wrote into this (empty) replay of
+    /// the same capacity, each item by `item`.
+    pub(crate) fn read(&mut self, r: &mut Reader, item: impl Fn(&mut Reader) -> Result<T>) -> Result<()> {
+        r.size("the replay capacity", self.config.capacity)?;
+        let len = r.count("the replay's length", self.config.capacity)?;
+        let next = r.count("the replay's next slot", self.config.capacity.saturating_sub(1))?;
+        self.max_priority = r.f64()?;
+        self.items.clear();
+        self.items.reserve(len);
+        for _ in 0..len {
+            self.items.push(item(r)?);
+        }
+        self.next = next;
+        r.f64s_into(&mut self.tree.nodes)
     }
 
     /// `β` after `step` learning steps.

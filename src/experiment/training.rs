@@ -138,6 +138,45 @@ pub struct TrainState {
     pub best: Option<Selection>,
     /// Step of the next validation.
     pub next_validation: usize,
+    /// The episode-draw generator where the run continues (checkpoints
+    /// from before the field: re-derived from the seed and step).
+    #[serde(default)]
+    pub rng: Option<RngState>,
+}
+
+/// A [`ChaCha8Rng`]'s exact position, as a checkpoint keeps it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RngState {
+    /// The 32-byte seed, hex.
+    pub seed: String,
+    pub stream: u64,
+    /// The word position (a u128), decimal.
+    pub word_pos: String,
+}
+
+impl RngState {
+    pub fn of(rng: &ChaCha8Rng) -> Self {
+        RngState {
+            seed: rng.get_seed().iter().map(|b| format!("{b:02x}")).collect(),
+            stream: rng.get_stream(),
+            word_pos: rng.get_word_pos().to_string(),
+        }
+    }
+
+    /// The generator again, or `None` when a field does not parse.
+    pub fn restore(&self) -> Option<ChaCha8Rng> {
+        if self.seed.len() != 64 {
+            return None;
+        }
+        let mut seed = [0u8; 32];
+        for (k, b) in seed.iter_mut().enumerate() {
+            *b = u8::from_str_radix(self.seed.get(2 * k..2 * k + 2)?, 16).ok()?;
+        }
+        let mut rng = ChaCha8Rng::from_seed(seed);
+        rng.set_stream(self.stream);
+        rng.set_word_pos(self.word_pos.parse().ok()?);
+        Some(rng)
+    }
 }
 
 impl TrainState {
@@ -237,10 +276,11 @@ pub fn train(
 
 /// [`train`] that also stops at the first episode end after `stop` is
 /// set (SIGINT, SIGTERM): it writes a checkpoint there and returns the
-/// summary with `interrupted`, so `resume` continues the run. A resumed
-/// run's replay buffer starts empty and its episode draws restart from
-/// the checkpoint's step, so it does not learn the same bits as an
-/// uninterrupted one (the episode log and counters continue exactly).
+/// summary with `interrupted`, so `resume` continues the run. The
+/// checkpoint holds everything that learns (networks, optimizer, replay
+/// memory) and the episode-draw generator, so a resumed run with the same
+/// configuration learns the same bits as an uninterrupted one; from a
+/// checkpoint without a replay memory (older builds) the buffer refills.
 pub fn train_until(
     cfg: &TrainConfig,
     files: &RunFiles,
@@ -268,7 +308,11 @@ pub fn train_until(
         files,
         command,
         learner,
-        rng: rng_at(cfg.seed, state.step),
+        rng: state
+            .rng
+            .as_ref()
+            .and_then(RngState::restore)
+            .unwrap_or_else(|| rng_at(cfg.seed, state.step)),
         state,
         robot,
         last_loss: f64::NAN,
@@ -297,9 +341,9 @@ pub fn train_until(
         }
         if run.state.step >= next_checkpoint || run.state.step >= cfg.total_steps {
             log.flush().map_err(|e| Error::io(&files.episodes, e))?;
+            run.rng = rng_at(cfg.seed, run.state.step);
             run.checkpoint()?;
             next_checkpoint += cfg.checkpoint_every;
-            run.rng = rng_at(cfg.seed, run.state.step);
         }
         if stop.load(std::sync::atomic::Ordering::Relaxed) && run.state.step < cfg.total_steps {
             log.flush().map_err(|e| Error::io(&files.episodes, e))?;
@@ -428,6 +472,7 @@ impl Run<'_> {
 
     fn checkpoint(&mut self) -> Result<()> {
         self.state.learn_steps = self.learner.learn_steps;
+        self.state.rng = Some(RngState::of(&self.rng));
         let json = serde_json::json!({ "config": self.cfg, "state": self.state });
         checkpoint::save(&self.files.checkpoint, &self.learner, &json)
     }
