@@ -203,6 +203,47 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     assert_eq!(drove.collision_events_while_stopped(), 0);
 }
 
+/// A grid-mode robot held where it stands (here: its goal is walled in, so
+/// no planner finds a path) steps out of the way of a walker coming
+/// straight at it instead of waiting to be struck, as the continuous
+/// robot's local planner does.
+#[test]
+fn the_grid_robot_steps_aside_from_a_walker_instead_of_being_struck_standing() {
+    use gundamq::env::Mode;
+    use gundamq::episode::navigate::{run_navigation, NavConfig};
+    use gundamq::plan::Algorithm;
+    let s = common::worlds::scenario(
+        "kobuki.urdf",
+        [5.0, 10.0, 0.0],
+        "[[obstacles]]\nkind = \"box\"\ncenter = [15.0, 11.1]\nsize = [2.4, 0.2]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [15.0, 8.9]\nsize = [2.4, 0.2]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [13.9, 10.0]\nsize = [0.2, 2.4]\n\
+         [[obstacles]]\nkind = \"box\"\ncenter = [16.1, 10.0]\nsize = [0.2, 2.4]\n\
+         [[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+         script = { kind = \"waypoints\", points = [[5.0, 16.0], [5.0, 4.0]], speed = 0.6, mode = \"once\" }\n\
+         [goal]\nposition = [15.0, 10.0]\n",
+    );
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    for algo in [
+        Algorithm::Bfs,
+        Algorithm::Dijkstra,
+        Algorithm::Astar,
+        Algorithm::AdaptiveAstar,
+        Algorithm::DstarLite,
+    ] {
+        let e = run_navigation(&s, &r, algo, Mode::Grid, 0, &NavConfig::default()).unwrap();
+        assert!(!e.reached, "{algo:?}: the goal is walled in");
+        assert_eq!(e.collisions, 0, "{algo:?}: struck at {:?}", e.contacts);
+        let start = e.trajectory[0];
+        assert!(
+            e.trajectory
+                .iter()
+                .any(|p| (p[0] - start[0]).hypot(p[1] - start[1]) > 0.2),
+            "{algo:?} stepped aside"
+        );
+    }
+}
+
 /// The walls of a 2 m corridor along y = 10 across the 20 m world.
 const CORRIDOR: &str = "[[obstacles]]\nkind = \"box\"\ncenter = [10.0, 4.5]\nsize = [20.0, 9.0]\n\
      [[obstacles]]\nkind = \"box\"\ncenter = [10.0, 15.5]\nsize = [20.0, 9.0]\n";

@@ -40,7 +40,7 @@ use crate::control::safety::{imminent_collision, path_blocked, pose};
 use crate::control::tracker::Tracker;
 use crate::control::Follower;
 use crate::env::Mode;
-use crate::grid::{walk, Cell, DistanceField};
+use crate::grid::{walk, Cell, Connectivity, DistanceField, OccupancyGrid, MOVES_8};
 use crate::plan::continuous_space::ContinuousSpace;
 use crate::plan::sipp::{sipp, MovingDisc, SippConfig, TimedPlan, Timeline};
 use crate::plan::space::Space;
@@ -482,6 +482,9 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         // against the obstacles where they are, the others against the
         // look-ahead layer.
         let mut occupancy = if timed { gw.occupancy_now() } else { gw.occupancy() };
+        // Something moving will be on the robot's cell within the
+        // look-ahead (SIPP's schedule does its own waiting).
+        let threatened = !timed && occupancy.is_blocked(here);
         // Observed every tick, so the velocity estimates span one tick
         // (only SIPP reads them).
         let tracks = if timed {
@@ -545,6 +548,25 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
                 step += 1;
             }
         }
+        // Held where something is coming: step aside to the free
+        // neighbour nearest the goal, as the continuous robot's local
+        // planner does, rather than wait to be struck.
+        if here == was && threatened && cfg.replanning {
+            // Cells the sweep keeps clear for longer are the better refuge.
+            gw.set_prediction(EVADE_LOOK_AHEAD * cfg.prediction);
+            let longer = gw.occupancy();
+            gw.set_prediction(cfg.prediction);
+            if let Some(n) = evasive_cell(&gw.static_grid, [&longer, &occupancy], here, goal) {
+                dt = tick
+                    * if n.x != here.x && n.y != here.y {
+                        std::f64::consts::SQRT_2
+                    } else {
+                        1.0
+                    };
+                here = n;
+                path.clear();
+            }
+        }
         gw.advance(dt);
         cells.push(here);
         let now = gw.moving_at(here);
@@ -567,6 +589,29 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         ..Outcome::of_cells(&cells, res, gw.time())
     };
     Ok(record(episode(&reference), outcome))
+}
+
+/// How much longer than the planners' look-ahead a grid robot's evasive
+/// step looks for a refuge.
+const EVADE_LOOK_AHEAD: f64 = 3.0;
+
+/// The neighbour of `here` a move may reach on the static grid (the corner
+/// rule) that the first look-ahead layer of `layers` shows free, else the
+/// second, nearest `goal` among them.
+fn evasive_cell(statics: &OccupancyGrid, layers: [&OccupancyGrid; 2], here: Cell, goal: Cell) -> Option<Cell> {
+    let d = |c: Cell| (c.x as f64 - goal.x as f64).hypot(c.y as f64 - goal.y as f64);
+    let moves: Vec<Cell> = MOVES_8
+        .iter()
+        .filter_map(|m| statics.checked_cell(here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64))
+        .filter(|&n| statics.move_cost(here, n, Connectivity::Eight).is_some())
+        .collect();
+    layers.iter().find_map(|layer| {
+        moves
+            .iter()
+            .copied()
+            .filter(|&n| layer.is_free(n))
+            .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+    })
 }
 
 /// Tracks as SIPP's discs: the discs covering each outline, grown by the
