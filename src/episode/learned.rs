@@ -142,6 +142,14 @@ fn run_decided(
         ..scenario.clone()
     };
     let obs_cfg = decider.observation();
+    let episode_of = || Episode {
+        scenario: world,
+        method: decider.method(),
+        mode,
+        seed,
+        reference: &reference,
+        wall,
+    };
     // Where the decider's grid has no free cell at the start or the goal
     // that the world's own grid has, it cannot start: a failed episode,
     // as a planner's without a free start cell.
@@ -157,10 +165,7 @@ fn run_decided(
                 world,
             )?
             else {
-                return Ok(record(
-                    episode_of(world, &decider, (mode, seed), &reference, wall),
-                    stuck(),
-                ));
+                return Ok(record(episode_of(), stuck()));
             };
             let (cells, info, decisions) = episode(&mut env, &decider, seed, |e, out| out.push(e.cell()))?;
             Outcome {
@@ -196,10 +201,7 @@ fn run_decided(
                 }
             };
             let Some(mut env) = on_own_grid(make, scenario, world)? else {
-                return Ok(record(
-                    episode_of(world, &decider, (mode, seed), &reference, wall),
-                    stuck(),
-                ));
+                return Ok(record(episode_of(), stuck()));
             };
             if decider.cell_moves() {
                 env.actions = ActionMeaning::CellMove;
@@ -221,27 +223,7 @@ fn run_decided(
             }
         }
     };
-    Ok(record(
-        episode_of(world, &decider, (mode, seed), &reference, wall),
-        outcome,
-    ))
-}
-
-fn episode_of<'a>(
-    world: &'a Scenario,
-    decider: &Decider,
-    (mode, seed): (Mode, u64),
-    reference: &'a Reference,
-    wall: Instant,
-) -> Episode<'a> {
-    Episode {
-        scenario: world,
-        method: decider.method(),
-        mode,
-        seed,
-        reference,
-        wall,
-    }
+    Ok(record(episode_of(), outcome))
 }
 
 /// `make(own)`, or `None` when that fails where `make(world)` (the same

@@ -538,12 +538,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
                 // The schedule says wait: until the departure, a tick at most.
                 dt = (depart - gw.time()).min(tick);
             } else if !occupancy.is_blocked(n) || !cfg.replanning {
-                dt = tick
-                    * if n.x != here.x && n.y != here.y {
-                        std::f64::consts::SQRT_2
-                    } else {
-                        1.0
-                    };
+                dt = tick * move_ticks(here, n);
                 here = n;
                 step += 1;
             }
@@ -553,16 +548,9 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         // planner does, rather than wait to be struck.
         if here == was && threatened && cfg.replanning {
             // Cells the sweep keeps clear for longer are the better refuge.
-            gw.set_prediction(EVADE_LOOK_AHEAD * cfg.prediction);
-            let longer = gw.occupancy();
-            gw.set_prediction(cfg.prediction);
+            let longer = gw.occupancy_within(EVADE_LOOK_AHEAD * cfg.prediction);
             if let Some(n) = evasive_cell(&gw.static_grid, [&longer, &occupancy], here, goal) {
-                dt = tick
-                    * if n.x != here.x && n.y != here.y {
-                        std::f64::consts::SQRT_2
-                    } else {
-                        1.0
-                    };
+                dt = tick * move_ticks(here, n);
                 here = n;
                 path.clear();
             }
@@ -589,6 +577,16 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         ..Outcome::of_cells(&cells, res, gw.time())
     };
     Ok(record(episode(&reference), outcome))
+}
+
+/// Ticks a move between neighbours `a` and `b` lasts: one straight, √2
+/// diagonally.
+fn move_ticks(a: Cell, b: Cell) -> f64 {
+    if a.x != b.x && a.y != b.y {
+        crate::grid::SQRT_2
+    } else {
+        1.0
+    }
 }
 
 /// How much longer than the planners' look-ahead a grid robot's evasive

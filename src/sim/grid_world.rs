@@ -144,26 +144,35 @@ impl GridWorld {
     }
 
     fn rasterize_moving(&mut self) {
-        self.moving.clear();
-        self.moving.resize(self.static_grid.len(), false);
-        self.predicted.clear();
-        self.predicted.resize(self.static_grid.len(), false);
-        let t = self.time;
+        let (mut moving, mut predicted) = (std::mem::take(&mut self.moving), std::mem::take(&mut self.predicted));
+        for layer in [&mut moving, &mut predicted] {
+            layer.clear();
+            layer.resize(self.static_grid.len(), false);
+        }
+        self.sweep(self.prediction, |i, now| {
+            predicted[i] = true;
+            if now {
+                moving[i] = true;
+            }
+        });
+        (self.moving, self.predicted) = (moving, predicted);
+    }
+
+    /// Calls `mark(cell index, now)` for every cell an active moving
+    /// obstacle (inflated by the robot's radius) covers now or at the
+    /// look-ahead times of `horizon` s (`now` is false for those).
+    fn sweep(&self, horizon: f64, mut mark: impl FnMut(usize, bool)) {
         let w = self.static_grid.width();
         for (o, m) in self.obstacles.iter().zip(&self.scenario.moving) {
-            if !m.active(t) {
+            if !m.active(self.time) {
                 continue;
             }
-            for tau in predicted_times(self.prediction) {
+            for tau in predicted_times(horizon) {
                 let s = &o.state;
                 let p = [s.position[0] + s.velocity[0] * tau, s.position[1] + s.velocity[1] * tau];
-                let (moving, predicted) = (&mut self.moving, &mut self.predicted);
                 self.raster
                     .shape_cells(o.shape.as_ref(), &pose(p, o.angle), self.robot_radius, |c| {
-                        predicted[c.y * w + c.x] = true;
-                        if tau == 0.0 {
-                            moving[c.y * w + c.x] = true;
-                        }
+                        mark(c.y * w + c.x, tau == 0.0)
                     });
             }
         }
@@ -183,6 +192,15 @@ impl GridWorld {
     /// Static and (predicted) moving layers together: what a planner sees now.
     pub fn occupancy(&self) -> OccupancyGrid {
         self.static_with(&self.predicted)
+    }
+
+    /// The static layer with the moving obstacles marked where they are
+    /// and where their velocity takes them within `horizon` s (the
+    /// planning layer's look-ahead left as it is).
+    pub fn occupancy_within(&self, horizon: f64) -> OccupancyGrid {
+        let mut layer = vec![false; self.static_grid.len()];
+        self.sweep(horizon, |i, _| layer[i] = true);
+        self.static_with(&layer)
     }
 
     /// Static and moving layers as they are now, without the look-ahead:
