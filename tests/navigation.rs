@@ -415,3 +415,44 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
         );
     }
 }
+
+/// A gate across a 2 m corridor lifts into the wall and drops again, open
+/// for a few seconds of every twelve. While it is down no path gets past
+/// its look-ahead sweep; planning round it where it stands, the
+/// continuous robot drives up to it under its local planner and goes
+/// through when it lifts. Holding where the plan failed (the fallback
+/// off), it only moves while a whole way is clear, and grid search's
+/// robot arrives a gate cycle later (A* 42.5 s against 34.6 s).
+#[test]
+fn a_robot_waits_at_a_closed_gate_not_where_its_plan_failed() {
+    let s = kobuki_corridor(
+        "[[moving]]\nshape = { kind = \"box\", size = [0.3, 2.0] }\n\
+         script = { kind = \"waypoints\", points = [[10.0, 10.0], [10.0, 12.4]], speed = 0.4, mode = \"yoyo\" }\n\
+         [goal]\nposition = [19.0, 10.0]\n",
+    );
+    let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
+    let holding = NavConfig {
+        present_fallback: false,
+        ..NavConfig::default()
+    };
+    let mode = Mode::Continuous;
+    {
+        for algo in [Algorithm::Astar, Algorithm::DstarLite, Algorithm::Rrt] {
+            let e = run_navigation(&s, &r, algo, mode, 0, &NavConfig::default()).unwrap();
+            let held = run_navigation(&s, &r, algo, mode, 0, &holding).unwrap();
+            eprintln!(
+                "{algo} {mode:?}: {:.1} s ({} contacts), holding {:.1} s reached {} ({} contacts)",
+                e.sim_time, e.collisions, held.sim_time, held.reached, held.collisions
+            );
+            assert_clean(&e, &format!("{algo} {mode:?}"));
+            // RRT replans at most once a second and on its 5 s period, so
+            // it rarely holds for long either way.
+            assert!(
+                algo.is_sampling() || !held.reached || held.sim_time > e.sim_time + 1.0,
+                "{algo} {mode:?}: holding arrived in {:.1} s, planning round the gate in {:.1} s",
+                held.sim_time,
+                e.sim_time
+            );
+        }
+    }
+}

@@ -94,6 +94,17 @@ pub struct NavConfig {
     /// The speed SIPP schedules continuous-mode moves at, as a share of
     /// the top speed (turns and acceleration keep the body below it).
     pub sipp_speed: f64,
+    /// Continuous mode: when no path gets past the moving obstacles'
+    /// look-ahead sweep (`prediction`), plan round them where they are
+    /// now and let the local planner keep the robot out of their way: it
+    /// advances toward the gap the sweep closes and takes it when it
+    /// opens, instead of standing where the plan failed until a whole way
+    /// is clear (a barrier that lifts for a few seconds was never passed).
+    /// Off: it holds. Grid mode always holds: it has no local planner, and
+    /// its one-cell move check let the robot walk into a cart's lane on
+    /// such a path and stand there to be struck (measured on the held-out
+    /// `crosswalk`).
+    pub present_fallback: bool,
 }
 
 impl Default for NavConfig {
@@ -115,6 +126,7 @@ impl Default for NavConfig {
             sampling: SamplingConfig::default(),
             sipp_horizon: 8.0,
             sipp_speed: 0.8,
+            present_fallback: true,
         }
     }
 }
@@ -214,12 +226,25 @@ impl<'a> PathMaker<'a> {
     /// leaves its schedule in `self.schedule`.
     fn plan(&mut self, world: &PhysicsWorld, here: [f64; 2], tracks: &[Track]) -> Option<Vec<[f64; 2]>> {
         self.schedule = None;
-        if self.planner.algo.is_sampling() {
-            self.sampling_path(world, here)
+        let path = if self.planner.algo.is_sampling() {
+            self.sampling_path(world, here, self.cfg.prediction)
         } else if self.planner.algo == Algorithm::Sipp {
             self.timed_path(world, here, tracks)
         } else {
-            self.grid_path(world, here)
+            self.grid_path(world, here, self.cfg.prediction)
+        };
+        // Only a sweep can differ from the present: without anything
+        // moving, a second try would only be a second sample budget.
+        let moving = world
+            .obstacles()
+            .any(|o| o.active && o.velocity[0].hypot(o.velocity[1]) > 1e-9);
+        if path.is_some() || !self.cfg.present_fallback || self.cfg.prediction <= 0.0 || !moving {
+            return path;
+        }
+        if self.planner.algo.is_sampling() {
+            self.sampling_path(world, here, 0.0)
+        } else {
+            self.grid_path(world, here, 0.0)
         }
     }
 
@@ -234,7 +259,7 @@ impl<'a> PathMaker<'a> {
         timeline.release(start, now, cfg.diagonal);
         let Ok(plan) = sipp(grid, &timeline, start, self.reference.goal?, now, &cfg) else {
             // No safe schedule: A* on the look-ahead layer, as the others.
-            return self.grid_path(world, here);
+            return self.grid_path(world, here, self.cfg.prediction);
         };
         let pts = self.waypoints(here, &plan.cells());
         self.schedule = Some(plan);
@@ -263,11 +288,11 @@ impl<'a> PathMaker<'a> {
     }
 
     /// RRT / RRT* in the continuous space of the static shapes and the
-    /// moving obstacles at their predicted positions.
-    fn sampling_path(&mut self, world: &PhysicsWorld, here: [f64; 2]) -> Option<Vec<[f64; 2]>> {
+    /// moving obstacles at their positions predicted over `prediction` s.
+    fn sampling_path(&mut self, world: &PhysicsWorld, here: [f64; 2], prediction: f64) -> Option<Vec<[f64; 2]>> {
         let mut obstacles = self.statics.clone();
         for o in world.obstacles().filter(|o| o.active) {
-            for tau in predicted_times(self.cfg.prediction) {
+            for tau in predicted_times(prediction) {
                 let p = [o.position[0] + o.velocity[0] * tau, o.position[1] + o.velocity[1] * tau];
                 obstacles.push((o.collider_shape.clone(), pose(p, o.angle)));
             }
@@ -291,10 +316,11 @@ impl<'a> PathMaker<'a> {
         Some(path)
     }
 
-    /// A grid planner on the C-space grid with moving obstacles marked
-    /// where they are and where their velocity takes them.
-    fn grid_path(&mut self, world: &PhysicsWorld, here: [f64; 2]) -> Option<Vec<[f64; 2]>> {
-        let occupancy = self.raster.full_grid_predicted(world, self.cfg.prediction);
+    /// A grid planner on the C-space grid with the moving obstacles marked
+    /// where they are and where their velocity takes them within
+    /// `prediction` s.
+    fn grid_path(&mut self, world: &PhysicsWorld, here: [f64; 2], prediction: f64) -> Option<Vec<[f64; 2]>> {
+        let occupancy = self.raster.full_grid_predicted(world, prediction);
         let start = occupancy.nearest_free(self.reference.cell(here))?;
         let p = self.planner.plan_grid(&occupancy, start, self.reference.goal?).ok()?;
         let cells = if self.cfg.smooth {
