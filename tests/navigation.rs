@@ -422,7 +422,8 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
 /// continuous robot drives up to it under its local planner and goes
 /// through when it lifts. Holding where the plan failed (the fallback
 /// off), it only moves while a whole way is clear, and grid search's
-/// robot arrives a gate cycle later (A* 42.5 s against 34.6 s).
+/// robot arrives a gate cycle later (A* 42.5 s against 34.6 s). Grid
+/// mode is not changed by the fallback.
 #[test]
 fn a_robot_waits_at_a_closed_gate_not_where_its_plan_failed() {
     let s = kobuki_corridor(
@@ -435,24 +436,27 @@ fn a_robot_waits_at_a_closed_gate_not_where_its_plan_failed() {
         present_fallback: false,
         ..NavConfig::default()
     };
-    let mode = Mode::Continuous;
-    {
-        for algo in [Algorithm::Astar, Algorithm::DstarLite, Algorithm::Rrt] {
-            let e = run_navigation(&s, &r, algo, mode, 0, &NavConfig::default()).unwrap();
-            let held = run_navigation(&s, &r, algo, mode, 0, &holding).unwrap();
-            eprintln!(
-                "{algo} {mode:?}: {:.1} s ({} contacts), holding {:.1} s reached {} ({} contacts)",
-                e.sim_time, e.collisions, held.sim_time, held.reached, held.collisions
-            );
-            assert_clean(&e, &format!("{algo} {mode:?}"));
-            // RRT replans at most once a second and on its 5 s period, so
-            // it rarely holds for long either way.
-            assert!(
-                algo.is_sampling() || !held.reached || held.sim_time > e.sim_time + 1.0,
-                "{algo} {mode:?}: holding arrived in {:.1} s, planning round the gate in {:.1} s",
-                held.sim_time,
-                e.sim_time
-            );
-        }
+    for algo in [Algorithm::Astar, Algorithm::DstarLite, Algorithm::Rrt] {
+        let run = |mode, cfg: &NavConfig| run_navigation(&s, &r, algo, mode, 0, cfg).unwrap();
+        let (e, held) = (
+            run(Mode::Continuous, &NavConfig::default()),
+            run(Mode::Continuous, &holding),
+        );
+        eprintln!(
+            "{algo}: {:.1} s ({} contacts), holding {:.1} s reached {} ({} contacts)",
+            e.sim_time, e.collisions, held.sim_time, held.reached, held.collisions
+        );
+        assert_clean(&e, &algo.to_string());
+        // RRT replans at most once a second and on its 5 s period, so it
+        // rarely holds for long either way.
+        assert!(
+            algo.is_sampling() || !held.reached || held.sim_time > e.sim_time + 1.0,
+            "{algo}: holding arrived in {:.1} s, planning round the gate in {:.1} s",
+            held.sim_time,
+            e.sim_time
+        );
+        // Grid mode, without a local planner, holds either way.
+        let (g, g_held) = (run(Mode::Grid, &NavConfig::default()), run(Mode::Grid, &holding));
+        assert_eq!(g.trajectory, g_held.trajectory, "{algo} grid");
     }
 }
