@@ -91,7 +91,14 @@ fn adaptive_astar_stays_optimal_as_cells_block_and_free() {
                     assert_valid_path(&grid, &plan.cells, here, goal, conn, plan.cost);
                     here = plan.cells[plan.cells.len().min(3) - 1];
                 }
-                let n = rng.random_range(1..=6);
+                // Sometimes many cells at once, as when a moving
+                // obstacle's sweep appears or the planner falls back to
+                // the obstacles' present footprint.
+                let n = if rng.random_bool(0.3) {
+                    rng.random_range(20..=80)
+                } else {
+                    rng.random_range(1..=6)
+                };
                 let changed = flip_random(&mut grid, &mut rng, n, [here, goal]);
                 adaptive.update(&grid, &changed);
             }
