@@ -40,7 +40,7 @@ use crate::control::safety::{imminent_collision, path_blocked, pose};
 use crate::control::tracker::Tracker;
 use crate::control::Follower;
 use crate::env::Mode;
-use crate::grid::{walk, Cell, Connectivity, DistanceField, OccupancyGrid, MOVES_8};
+use crate::grid::{walk, Cell, Connectivity, DistanceField, OccupancyGrid};
 use crate::plan::continuous_space::ContinuousSpace;
 use crate::plan::sipp::{sipp, MovingDisc, SippConfig, TimedPlan, Timeline};
 use crate::plan::space::Space;
@@ -624,15 +624,11 @@ const EVADE_LOOK_AHEAD: f64 = 3.0;
 /// second, nearest `goal` among them.
 fn evasive_cell(statics: &OccupancyGrid, layers: [&OccupancyGrid; 2], here: Cell, goal: Cell) -> Option<Cell> {
     let d = |c: Cell| (c.x as f64 - goal.x as f64).hypot(c.y as f64 - goal.y as f64);
-    let moves: Vec<Cell> = MOVES_8
-        .iter()
-        .filter_map(|m| statics.checked_cell(here.x as i64 + m.dx as i64, here.y as i64 + m.dy as i64))
-        .filter(|&n| statics.move_cost(here, n, Connectivity::Eight).is_some())
-        .collect();
+    let moves = statics.neighbours(here, Connectivity::Eight);
     layers.iter().find_map(|layer| {
         moves
             .iter()
-            .copied()
+            .map(|&(n, _)| n)
             .filter(|&n| layer.is_free(n))
             .min_by(|&a, &b| d(a).total_cmp(&d(b)))
     })
