@@ -226,25 +226,33 @@ impl<'a> PathMaker<'a> {
     /// leaves its schedule in `self.schedule`.
     fn plan(&mut self, world: &PhysicsWorld, here: [f64; 2], tracks: &[Track]) -> Option<Vec<[f64; 2]>> {
         self.schedule = None;
-        let path = if self.planner.algo.is_sampling() {
-            self.sampling_path(world, here, self.cfg.prediction)
-        } else if self.planner.algo == Algorithm::Sipp {
+        let path = if self.planner.algo == Algorithm::Sipp {
             self.timed_path(world, here, tracks)
         } else {
-            self.grid_path(world, here, self.cfg.prediction)
+            self.untimed_path(world, here, self.cfg.prediction)
         };
+        if path.is_some() || !self.cfg.present_fallback || self.cfg.prediction <= 0.0 {
+            return path;
+        }
         // Only a sweep can differ from the present: without anything
         // moving, a second try would only be a second sample budget.
         let moving = world
             .obstacles()
             .any(|o| o.active && o.velocity[0].hypot(o.velocity[1]) > 1e-9);
-        if path.is_some() || !self.cfg.present_fallback || self.cfg.prediction <= 0.0 || !moving {
-            return path;
-        }
-        if self.planner.algo.is_sampling() {
-            self.sampling_path(world, here, 0.0)
+        if moving {
+            self.untimed_path(world, here, 0.0)
         } else {
-            self.grid_path(world, here, 0.0)
+            None
+        }
+    }
+
+    /// The sampling or grid planner's path round the moving obstacles
+    /// predicted over `prediction` s (SIPP's fallback is grid search).
+    fn untimed_path(&mut self, world: &PhysicsWorld, here: [f64; 2], prediction: f64) -> Option<Vec<[f64; 2]>> {
+        if self.planner.algo.is_sampling() {
+            self.sampling_path(world, here, prediction)
+        } else {
+            self.grid_path(world, here, prediction)
         }
     }
 
