@@ -394,7 +394,7 @@ fn the_shipped_model_loads_and_acts() {
     let obs = policy.observation();
     assert_eq!(policy.q_values(&obs).len(), ACTIONS);
     assert_eq!(policy.card.format, gundamq::agent::model::MODEL_FORMAT);
-    // Its card predates the field: it trained on the generated 0.25 m maps.
+    // It trained on the generated 0.25 m maps.
     assert_eq!(policy.card.resolution, gundamq::scenario::GENERATED_RESOLUTION);
     assert_eq!(policy.card.resolution, 0.25);
 }
@@ -464,15 +464,15 @@ fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
 }
 
 /// The shipped model with its defaults (evaluation ε 0.05, loop escape on)
-/// drives the paper's spiral map to the goal without a collision: in grid
+/// drives the paper's maze map to the goal without a collision: in grid
 /// mode at every one of seeds 0–4, in continuous mode (each move a cell
 /// move) at four of them or more. Without the escape the same network
 /// reaches the goal at one seed at most.
 #[test]
-fn the_shipped_model_solves_the_spiral_in_both_modes() {
+fn the_shipped_model_solves_the_maze_in_both_modes() {
     let policy = Policy::shipped().unwrap();
     assert_eq!(policy.revisit_penalty, gundamq::agent::model::REVISIT_PENALTY);
-    let spec = gundamq::experiment::suite::ScenarioSpec::parse("spiral").unwrap();
+    let spec = gundamq::experiment::suite::ScenarioSpec::parse("maze").unwrap();
     let s = spec.scenario(0).unwrap();
     let r = s.robot.load().unwrap();
     let successes = |policy: &Policy, mode: Mode| {
