@@ -360,6 +360,36 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
     }
 }
 
+/// A policy's moves stay out of the moving obstacles' predicted sweep, the
+/// look-ahead layer the planners plan on (`NavConfig::prediction`, from the
+/// obstacles' measured velocities): on `crossing` the greedy rule in grid
+/// mode walks into the walkers' lanes without it and is struck; with it,
+/// the same rule arrives without a contact.
+#[test]
+fn a_policys_moves_stay_out_of_the_predicted_sweep_in_grid_mode() {
+    use gundamq::episode::learned::run_greedy;
+    let (s, r) = load("crossing");
+    let present_only = NavConfig {
+        prediction: 0.0,
+        ..NavConfig::default()
+    };
+    for seed in 0..3 {
+        let bare = run_greedy(&s, &r, false, (Mode::Grid, seed), &present_only).unwrap();
+        assert!(
+            bare.collisions > 0,
+            "seed {seed}: a walker was expected to meet the robot"
+        );
+        let masked = run_greedy(&s, &r, false, (Mode::Grid, seed), &NavConfig::default()).unwrap();
+        assert!(
+            masked.success && masked.collisions == 0,
+            "seed {seed}: success {} collisions {} t {:.1}",
+            masked.success,
+            masked.collisions,
+            masked.sim_time
+        );
+    }
+}
+
 /// A forklift (1 m × 0.6 m) drives head-on down the middle of a 2 m
 /// aisle, leaving 0.7 m beside it. The tracker reports its outline, not
 /// only a disc around it (which, 0.58 m in radius, would leave no room):

@@ -6,7 +6,7 @@
 //! smoothness term uses the body's measured acceleration, per control
 //! period.
 
-use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
+use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector, moves_clear_in};
 use super::trail::{fill_trail, Trail};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, RewardTerms, StepInfo, Transition};
 use crate::control::cell_step::{CellStep, Route};
@@ -53,6 +53,11 @@ pub struct ContinuousEnv {
     /// ([`Shield`]); `None` (the default, and in training): the moves are
     /// driven as decided.
     pub shield: Option<Shield>,
+    /// Look-ahead of the moving obstacles' sweep that the action mask
+    /// keeps the moves out of, s ([`Observation::sweep_free`]; the planners
+    /// plan on the same sweep, `NavConfig::prediction`); 0 (the default,
+    /// and in training): the mask is the newest frame's alone.
+    pub sweep_mask: f64,
     /// Truncate after this many steps (default: the time limit in control periods).
     pub max_steps: usize,
     world: PhysicsWorld,
@@ -90,6 +95,7 @@ impl ContinuousEnv {
             actions: ActionMeaning::default(),
             cell_step: CellStep::default(),
             shield: None,
+            sweep_mask: 0.0,
             max_steps: (scenario.timing.time_limit / scenario.timing.control_period).ceil() as usize,
             world,
             raster,
@@ -235,6 +241,8 @@ impl ContinuousEnv {
                 fill_trail(frame, w, coarse, t, here);
             }
         });
+        self.obs.sweep_free = (self.sweep_mask > 0.0)
+            .then(|| moves_clear_in(&self.raster.full_grid_predicted(&self.world, self.sweep_mask), here));
     }
 }
 

@@ -3,7 +3,7 @@
 //! off the grid, or into (or being run over by) a moving obstacle is a
 //! collision and ends the episode.
 
-use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector};
+use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector, moves_clear_in};
 use super::trail::{fill_trail, Trail};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
@@ -19,6 +19,12 @@ pub struct GridEnv {
     pub reward: RewardConfig,
     /// Truncate after this many steps (default: the time limit in ticks).
     pub max_steps: usize,
+    /// Look-ahead of the moving obstacles' sweep that the action mask
+    /// keeps the moves out of, s ([`Observation::sweep_free`]; the planners
+    /// plan on the same sweep, `NavConfig::prediction`); 0 (the default,
+    /// and in training): the mask is the newest frame's alone.
+    pub sweep_mask: f64,
+
     world: GridWorld,
     obs: Observation,
     start: Cell,
@@ -50,6 +56,7 @@ impl GridEnv {
             robot: robot.clone(),
             reward,
             max_steps: (scenario.timing.time_limit / tick).ceil() as usize,
+            sweep_mask: 0.0,
             world,
             obs: Observation::new(obs),
             start,
@@ -120,6 +127,8 @@ impl GridEnv {
                 fill_trail(frame, w, coarse, t, here);
             }
         });
+        self.obs.sweep_free =
+            (self.sweep_mask > 0.0).then(|| moves_clear_in(&self.world.occupancy_within(self.sweep_mask), here));
     }
 }
 

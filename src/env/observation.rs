@@ -97,6 +97,12 @@ pub struct Observation {
     pub frames: Vec<f32>,
     /// `history × VECTOR`: each frame's [`frame_vector`].
     pub vector: Vec<f32>,
+    /// The moves that stay out of the moving obstacles' predicted sweep
+    /// (their cells now and where their velocities take them within the
+    /// look-ahead the planners plan with), when the environment was asked
+    /// to predict (`sweep_mask`, at evaluation); `None` in training. Not
+    /// an input of the network: it narrows [`free_moves`].
+    pub sweep_free: Option<[bool; crate::env::ACTIONS]>,
 }
 
 impl Observation {
@@ -108,6 +114,7 @@ impl Observation {
             channels: cfg.channels(),
             frames: vec![0.0; cfg.history * cfg.channels() * cfg.window * cfg.window],
             vector: vec![0.0; cfg.history * VECTOR],
+            sweep_free: None,
         }
     }
 
@@ -234,32 +241,86 @@ pub fn fill_block_shares(
 /// for a diagonal both side cells free too (the grid's corner rule). It
 /// reads only what the agent sees, so masking actions by it is the agent
 /// declining moves into what is in front of it, not planning.
+///
+/// With [`Observation::sweep_free`] set, only the moves that also stay out
+/// of the moving obstacles' predicted sweep, the layer the planners plan
+/// on; when the sweep leaves no move, the frame's free moves (the robot
+/// must move, and the safety layer under the move still guards it).
 pub fn free_moves(obs: &Observation) -> [bool; crate::env::ACTIONS] {
-    free_moves_in(obs.latest(), obs.window)
+    let frame = free_moves_in(obs.latest(), obs.window);
+    let Some(sweep) = obs.sweep_free else {
+        return frame;
+    };
+    let both: [bool; crate::env::ACTIONS] = std::array::from_fn(|a| frame[a] && sweep[a]);
+    match both.contains(&true) {
+        true => both,
+        false => frame,
+    }
+}
+
+/// The moves from `here` whose target cell, and for a diagonal both side
+/// cells (the grid's corner rule), `blocked` leaves free.
+pub fn moves_clear_of(here: Cell, blocked: impl Fn(i64, i64) -> bool) -> [bool; crate::env::ACTIONS] {
+    let (x, y) = (here.x as i64, here.y as i64);
+    let free = |dx: i64, dy: i64| !blocked(x + dx, y + dy);
+    std::array::from_fn(|a| {
+        let m = crate::grid::MOVES_8[a];
+        let (dx, dy) = (m.dx as i64, m.dy as i64);
+        free(dx, dy) && (dx == 0 || dy == 0 || (free(dx, 0) && free(0, dy)))
+    })
+}
+
+/// [`moves_clear_of`] the blocked cells of `grid` (off the grid counts as blocked).
+pub fn moves_clear_in(grid: &OccupancyGrid, here: Cell) -> [bool; crate::env::ACTIONS] {
+    moves_clear_of(here, |x, y| grid.checked_cell(x, y).is_none_or(|c| grid.is_blocked(c)))
 }
 
 /// [`free_moves`] of one `window`-sized frame.
 pub fn free_moves_in(frame: &[f32], w: usize) -> [bool; crate::env::ACTIONS] {
-    let half = (w / 2) as i64;
-    let free = |dx: i64, dy: i64| {
-        let (x, y) = (half + dx, half + dy);
+    let half = w / 2;
+    moves_clear_of(Cell::new(half, half), |x, y| {
         if x < 0 || y < 0 || x >= w as i64 || y >= w as i64 {
-            return false;
+            return true;
         }
         let (x, y) = (x as usize, y as usize);
-        frame[cell_index(w, 0, x, y)] < 0.5 && frame[cell_index(w, 1, x, y)] < 0.5
-    };
-    let mut out = [false; crate::env::ACTIONS];
-    for (a, m) in crate::grid::MOVES_8.iter().enumerate() {
-        let (dx, dy) = (m.dx as i64, m.dy as i64);
-        out[a] = free(dx, dy) && (dx == 0 || dy == 0 || (free(dx, 0) && free(0, dy)));
-    }
-    out
+        frame[cell_index(w, 0, x, y)] >= 0.5 || frame[cell_index(w, 1, x, y)] >= 0.5
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_sweep_narrows_the_frames_free_moves_unless_it_leaves_none() {
+        use crate::env::ACTIONS;
+        let cfg = ObservationConfig {
+            window: 4,
+            history: 1,
+            coarse: 1,
+            trail: false,
+        };
+        let mut o = Observation::new(cfg);
+        // A static cell east of the centre (2, 2): E is blocked, and so
+        // are the diagonals NE and SE by the corner rule.
+        o.push([0.0; VECTOR], |f| f[cell_index(4, 0, 3, 2)] = 1.0);
+        let frame = free_moves(&o);
+        let east = |a: usize| crate::grid::MOVES_8[a].dx == 1;
+        assert!((0..ACTIONS).all(|a| frame[a] != east(a)), "{frame:?}");
+        // The sweep keeps only the moves with dx = -1 free.
+        let west: [bool; ACTIONS] = std::array::from_fn(|a| crate::grid::MOVES_8[a].dx == -1);
+        o.sweep_free = Some(west);
+        assert_eq!(free_moves(&o), west);
+        // A sweep that leaves no move the frame allows changes nothing.
+        o.sweep_free = Some(std::array::from_fn(east));
+        assert_eq!(free_moves(&o), frame);
+        // moves_clear_in on a grid: the same corner rule, off-grid blocked.
+        let mut g = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        g.set_blocked(Cell::new(2, 1), true);
+        assert_eq!(moves_clear_in(&g, Cell::new(1, 1)), frame);
+        // From the corner: N, E and NE; the rest leave the grid.
+        assert_eq!(moves_clear_in(&g, Cell::new(0, 0)).iter().filter(|&&f| f).count(), 3);
+    }
 
     #[test]
     fn history_shifts_oldest_first() {

@@ -12,7 +12,10 @@
 //! The policy's evaluation ε (default 0.05, DQN's evaluation protocol)
 //! draws from the episode's seed, so an episode is still deterministic.
 //! A model trained with the action mask chooses (greedily and in its ε
-//! draws) only among the moves its newest frame shows free.
+//! draws) only among the moves its newest frame shows free; at evaluation,
+//! in both modes, also only among those that stay out of the moving
+//! obstacles' predicted sweep (the planners' look-ahead layer,
+//! [`NavConfig::prediction`]) while any does.
 
 use super::method::Method;
 use super::navigate::NavConfig;
@@ -167,6 +170,7 @@ fn run_decided(
             else {
                 return Ok(record(episode_of(), stuck()));
             };
+            env.sweep_mask = nav.prediction;
             let (cells, info, decisions) = episode(&mut env, &decider, seed, |e, out| out.push(e.cell()))?;
             Outcome {
                 reached: info.reached,
@@ -206,6 +210,7 @@ fn run_decided(
             if decider.cell_moves() {
                 env.actions = ActionMeaning::CellMove;
                 env.shield = shield(world, nav)?;
+                env.sweep_mask = nav.prediction;
             }
             let (states, info, decisions) = episode(&mut env, &decider, seed, |e, out| match e.periods() {
                 [] => out.push(e.world().state()),
