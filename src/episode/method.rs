@@ -22,7 +22,7 @@ impl Method {
     /// with no `--algos`; its 60 s budget on 2 cores leaves out the
     /// baselines, which `--algos …,greedy,greedy-escape` adds).
     pub fn all() -> Vec<Method> {
-        let mut v: Vec<Method> = Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect();
+        let mut v: Vec<Method> = Algorithm::PAPER.iter().map(|&a| Method::Planner(a)).collect();
         v.push(Method::GundamQ);
         v
     }

@@ -108,7 +108,7 @@ pub struct CompareConfig {
 impl Default for CompareConfig {
     fn default() -> Self {
         CompareConfig {
-            algos: Algorithm::ALL.iter().map(|&a| Method::Planner(a)).collect(),
+            algos: Algorithm::PAPER.iter().map(|&a| Method::Planner(a)).collect(),
             modes: vec![Mode::Grid, Mode::Continuous],
             seeds: 5,
             first_seed: 0,

@@ -13,7 +13,7 @@ use crate::grid::Connectivity;
 use crate::Error;
 use serde::{Deserialize, Serialize};
 
-/// Every grid planner: the paper's seven ([`Algorithm::ALL`]) and SIPP
+/// Every grid planner: the paper's seven ([`Algorithm::PAPER`]) and SIPP
 /// ([`Algorithm::EVERY`]), which plans in time around predicted traffic.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -30,7 +30,7 @@ pub enum Algorithm {
 
 impl Algorithm {
     /// The paper's planners: the default comparison.
-    pub const ALL: [Algorithm; 7] = [
+    pub const PAPER: [Algorithm; 7] = [
         Algorithm::Bfs,
         Algorithm::Dijkstra,
         Algorithm::Astar,
@@ -40,7 +40,7 @@ impl Algorithm {
         Algorithm::RrtStar,
     ];
 
-    /// Every planner that parses: [`Algorithm::ALL`] and SIPP (opt-in,
+    /// Every planner that parses: [`Algorithm::PAPER`] and SIPP (opt-in,
     /// `--algos sipp`, beyond the paper).
     pub const EVERY: [Algorithm; 8] = [
         Algorithm::Bfs,
