@@ -2,7 +2,11 @@
 //! nearest-site distance transform (each cell keeps the blocked cell whose
 //! centre is nearest, propagated from the obstacles outward in order of
 //! distance, as in Danielsson's "Euclidean distance mapping", CGIP 1980),
-//! then the exact distance from a query point to that cell's square.
+//! then the exact distance from a query point to that cell's square. The
+//! outside of the grid counts as blocked, as [`OccupancyGrid::is_blocked`]
+//! says: the world's border is a wall (`sim::physics::border_walls`), and
+//! a grid without a blocked cell would otherwise report no obstacle up to
+//! its edge.
 
 use super::{Cell, OccupancyGrid};
 use std::cmp::Reverse;
@@ -64,9 +68,10 @@ impl DistanceField {
     }
 
     /// Distance from the world point `p` (m) to the nearest of the blocked
-    /// squares kept by its cell and the 8 around it, m (0 inside one;
-    /// infinite without any). The neighbours' sites cover a point near
-    /// its cell's edge, whose nearest square may differ from the centre's.
+    /// squares kept by its cell and the 8 around it, or to the grid's
+    /// border if that is nearer, m (0 inside one or outside the grid). The
+    /// neighbours' sites cover a point near its cell's edge, whose nearest
+    /// square may differ from the centre's.
     pub fn clearance(&self, p: [f64; 2]) -> f64 {
         self.clearance_within(p, f64::INFINITY)
     }
@@ -76,13 +81,15 @@ impl DistanceField {
     /// (the neighbours' sites can be at most about two cells nearer).
     pub fn clearance_within(&self, p: [f64; 2], limit: f64) -> f64 {
         let r = self.resolution;
+        let (w, h) = (self.width as f64 * r, self.height as f64 * r);
+        let border = p[0].min(p[1]).min(w - p[0]).min(h - p[1]).max(0.0);
         let cx = ((p[0] / r).floor().max(0.0) as i64).min(self.width as i64 - 1);
         let cy = ((p[1] / r).floor().max(0.0) as i64).min(self.height as i64 - 1);
         let own = self.site[cy as usize * self.width + cx as usize];
         if own == usize::MAX {
-            return f64::INFINITY;
+            return border;
         }
-        let d = square_distance(p, Cell::new(own % self.width, own / self.width), r);
+        let d = square_distance(p, Cell::new(own % self.width, own / self.width), r).min(border);
         if d >= limit {
             return d;
         }
@@ -129,10 +136,11 @@ mod tests {
             let field = DistanceField::new(&grid);
             for _ in 0..200 {
                 let p = [rng.random_range(0.0..w as f64 * r), rng.random_range(0.0..h as f64 * r)];
+                let border = p[0].min(p[1]).min(w as f64 * r - p[0]).min(h as f64 * r - p[1]);
                 let exact = (0..w * h)
                     .filter(|&i| grid.is_blocked_index(i))
                     .map(|i| square_distance(p, Cell::new(i % w, i / w), r))
-                    .fold(f64::INFINITY, f64::min);
+                    .fold(border, f64::min);
                 let got = field.clearance(p);
                 assert!(got >= exact - 1e-12, "the field can only overestimate: {got} < {exact}");
                 worst = worst.max(got - exact);
@@ -142,12 +150,18 @@ mod tests {
     }
 
     #[test]
-    fn an_empty_grid_has_infinite_clearance_and_a_blocked_cell_none() {
-        let mut grid = OccupancyGrid::new(4, 4, 0.5).unwrap();
-        assert_eq!(DistanceField::new(&grid).clearance([1.0, 1.0]), f64::INFINITY);
-        grid.set_blocked(Cell::new(0, 0), true);
+    fn the_border_is_a_wall_and_a_blocked_cell_has_no_clearance() {
+        // 8 × 8 cells of 0.5 m, nothing blocked: the border is the obstacle
+        // (the world's border walls), at 1 m from (1, 1.5) and 0 outside.
+        let mut grid = OccupancyGrid::new(8, 8, 0.5).unwrap();
+        let empty = DistanceField::new(&grid);
+        assert!((empty.clearance([1.0, 1.5]) - 1.0).abs() < 1e-12);
+        assert!((empty.clearance([3.75, 2.0]) - 0.25).abs() < 1e-12);
+        assert_eq!(empty.clearance([-0.5, 2.0]), 0.0);
+        grid.set_blocked(Cell::new(2, 2), true);
         let f = DistanceField::new(&grid);
-        assert_eq!(f.clearance([0.25, 0.25]), 0.0);
-        assert!((f.clearance([1.5, 0.25]) - 1.0).abs() < 1e-12);
+        assert_eq!(f.clearance([1.25, 1.25]), 0.0);
+        // 1 m right of the blocked square, 1.25 m from the nearest border.
+        assert!((f.clearance([2.5, 1.25]) - 1.0).abs() < 1e-12);
     }
 }
