@@ -390,6 +390,24 @@ fn a_policys_moves_stay_out_of_the_predicted_sweep_in_grid_mode() {
     }
 }
 
+/// Where nothing moves, the sweep is the static map the frame already
+/// shows: the same episodes with and without it, in both modes.
+#[test]
+fn the_sweep_mask_changes_nothing_on_a_static_map() {
+    use gundamq::episode::learned::run_greedy;
+    let (s, r) = load("maze");
+    let present_only = NavConfig {
+        prediction: 0.0,
+        ..NavConfig::default()
+    };
+    for mode in [Mode::Grid, Mode::Continuous] {
+        let with = run_greedy(&s, &r, true, (mode, 0), &NavConfig::default()).unwrap();
+        let without = run_greedy(&s, &r, true, (mode, 0), &present_only).unwrap();
+        assert_eq!(with.trajectory, without.trajectory, "{mode:?}");
+        assert_eq!(with.success, without.success, "{mode:?}");
+    }
+}
+
 /// A forklift (1 m × 0.6 m) drives head-on down the middle of a 2 m
 /// aisle, leaving 0.7 m beside it. The tracker reports its outline, not
 /// only a disc around it (which, 0.58 m in radius, would leave no room):
