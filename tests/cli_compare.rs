@@ -205,4 +205,12 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
         !o.status.success() && err.contains("error: --steps: must be at least 1"),
         "{err}"
     );
+    for lr in ["0", "1.5", "NaN"] {
+        let o = gundamq(&["train", "--lr", lr, "--out", out]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains("error: --lr: must be in (0, 1)"),
+            "{lr}: {err}"
+        );
+    }
 }

@@ -142,6 +142,9 @@ impl DqnConfig {
         if !(0.0..=1.0).contains(&self.gamma) {
             return bad("gamma", "must be in [0, 1]");
         }
+        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0 && self.learning_rate < 1.0) {
+            return bad("learning_rate", "must be in (0, 1)");
+        }
         if self.replay.capacity < self.batch_size {
             return bad("replay.capacity", "must hold at least one batch");
         }

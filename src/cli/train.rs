@@ -70,6 +70,9 @@ pub struct TrainArgs {
     /// Discount γ (default 0.99, the paper's).
     #[arg(long)]
     pub gamma: Option<f64>,
+    /// Adam's learning rate (default 1e-3).
+    #[arg(long)]
+    pub lr: Option<f64>,
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
     #[arg(long)]
     pub n_step: Option<usize>,
@@ -82,8 +85,9 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 7] = [
+const FLAGS: [(&str, &str); 8] = [
     ("total_steps", "--steps"),
+    ("learning_rate", "--lr"),
     ("n_step", "--n-step"),
     ("gamma", "--gamma"),
     ("escape", "--escape"),
@@ -113,6 +117,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         validate_structured: args.validate_structured,
         trail: args.trail,
         gamma: args.gamma,
+        learning_rate: args.lr,
         n_step: args.n_step,
         validate_every: args.validate_every,
         checkpoint_every: args.checkpoint_every,

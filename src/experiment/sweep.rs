@@ -39,6 +39,8 @@ pub struct TrainSettings {
     pub validate_structured: Option<usize>,
     pub trail: Option<bool>,
     pub gamma: Option<f64>,
+    /// Adam's learning rate (default 1e-3).
+    pub learning_rate: Option<f64>,
     pub n_step: Option<usize>,
     pub validate_every: Option<usize>,
     pub checkpoint_every: Option<usize>,
@@ -71,6 +73,7 @@ impl TrainSettings {
             validate_structured,
             trail,
             gamma,
+            learning_rate,
             n_step,
             validate_every,
             checkpoint_every
@@ -107,6 +110,7 @@ impl TrainSettings {
         d.action_mask = self.action_mask.unwrap_or(d.action_mask);
         d.observation.trail = self.trail.unwrap_or(d.observation.trail);
         (d.gamma, d.n_step) = (self.gamma.unwrap_or(d.gamma), self.n_step.unwrap_or(d.n_step));
+        d.learning_rate = self.learning_rate.unwrap_or(d.learning_rate);
         cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);
         cfg.collision_ends_episode = self.collision_ends.unwrap_or(cfg.collision_ends_episode);
         if let Some(c) = self.escape {
