@@ -24,7 +24,6 @@ pub struct GridEnv {
     /// plan on the same sweep, `NavConfig::prediction`); 0 (the default,
     /// and in training): the mask is the newest frame's alone.
     pub sweep_mask: f64,
-
     world: GridWorld,
     obs: Observation,
     start: Cell,
