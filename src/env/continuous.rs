@@ -53,11 +53,6 @@ pub struct ContinuousEnv {
     /// ([`Shield`]); `None` (the default, and in training): the moves are
     /// driven as decided.
     pub shield: Option<Shield>,
-    /// Look-ahead of the moving obstacles' sweep that the action mask
-    /// keeps the moves out of, s ([`Observation::sweep_free`]; the planners
-    /// plan on the same sweep, `NavConfig::prediction`); 0 (the default,
-    /// and in training): the mask is the newest frame's alone.
-    pub sweep_mask: f64,
     /// Truncate after this many steps (default: the time limit in control periods).
     pub max_steps: usize,
     world: PhysicsWorld,
@@ -68,6 +63,8 @@ pub struct ContinuousEnv {
     history: History,
     /// The robot's trail, kept only when the observation has its layers.
     trail: Option<Trail>,
+    /// See [`Self::set_sweep_mask`].
+    sweep_mask: f64,
     /// The last cell move's action.
     previous: Option<usize>,
     /// The decided moves' route not yet driven (its end: the last target).
@@ -113,6 +110,15 @@ impl ContinuousEnv {
 
     pub fn world(&self) -> &PhysicsWorld {
         &self.world
+    }
+
+    /// Keeps the action mask's moves out of the moving obstacles' sweep
+    /// over `horizon` s ([`Observation::sweep_free`]; the planners plan on
+    /// the same sweep, `NavConfig::prediction`); 0 (the default, and in
+    /// training): the mask is the newest frame's alone. Takes effect from
+    /// the next observation.
+    pub fn set_sweep_mask(&mut self, horizon: f64) {
+        self.sweep_mask = horizon;
     }
 
     /// The observation of the last reset or step.

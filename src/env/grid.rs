@@ -3,7 +3,7 @@
 //! off the grid, or into (or being run over by) a moving obstacle is a
 //! collision and ends the episode.
 
-use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector, moves_clear_in};
+use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector, moves_clear_of};
 use super::trail::{fill_trail, Trail};
 use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
 use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
@@ -19,11 +19,6 @@ pub struct GridEnv {
     pub reward: RewardConfig,
     /// Truncate after this many steps (default: the time limit in ticks).
     pub max_steps: usize,
-    /// Look-ahead of the moving obstacles' sweep that the action mask
-    /// keeps the moves out of, s ([`Observation::sweep_free`]; the planners
-    /// plan on the same sweep, `NavConfig::prediction`); 0 (the default,
-    /// and in training): the mask is the newest frame's alone.
-    pub sweep_mask: f64,
     world: GridWorld,
     obs: Observation,
     start: Cell,
@@ -55,7 +50,6 @@ impl GridEnv {
             robot: robot.clone(),
             reward,
             max_steps: (scenario.timing.time_limit / tick).ceil() as usize,
-            sweep_mask: 0.0,
             world,
             obs: Observation::new(obs),
             start,
@@ -66,6 +60,15 @@ impl GridEnv {
             history: History::default(),
             trail,
         })
+    }
+
+    /// Keeps the action mask's moves out of the moving obstacles' sweep
+    /// over `horizon` s ([`Observation::sweep_free`]; the planners plan on
+    /// the same sweep, `NavConfig::prediction`); 0 (the default, and in
+    /// training): the mask is the newest frame's alone. Takes effect from
+    /// the next observation.
+    pub fn set_sweep_mask(&mut self, horizon: f64) {
+        self.world.set_prediction(horizon);
     }
 
     /// The robot's cell.
@@ -126,8 +129,15 @@ impl GridEnv {
                 fill_trail(frame, w, coarse, t, here);
             }
         });
-        self.obs.sweep_free =
-            (self.sweep_mask > 0.0).then(|| moves_clear_in(&self.world.occupancy_within(self.sweep_mask), here));
+        // The world keeps the sweep as its planning layer, updated as it advances.
+        let w = &self.world;
+        self.obs.sweep_free = (w.prediction > 0.0).then(|| {
+            let g = &w.static_grid;
+            moves_clear_of(here, |x, y| {
+                g.checked_cell(x, y)
+                    .is_none_or(|c| g.is_blocked(c) || w.predicted_at(c))
+            })
+        });
     }
 }
 

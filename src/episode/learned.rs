@@ -170,7 +170,7 @@ fn run_decided(
             else {
                 return Ok(record(episode_of(), stuck()));
             };
-            env.sweep_mask = nav.prediction;
+            env.set_sweep_mask(nav.prediction);
             let (cells, info, decisions) = episode(&mut env, &decider, seed, |e, out| out.push(e.cell()))?;
             Outcome {
                 reached: info.reached,
@@ -210,7 +210,7 @@ fn run_decided(
             if decider.cell_moves() {
                 env.actions = ActionMeaning::CellMove;
                 env.shield = shield(world, nav)?;
-                env.sweep_mask = nav.prediction;
+                env.set_sweep_mask(nav.prediction);
             }
             let (states, info, decisions) = episode(&mut env, &decider, seed, |e, out| match e.periods() {
                 [] => out.push(e.world().state()),

@@ -183,6 +183,12 @@ impl GridWorld {
         self.static_grid.contains(c) && self.moving[self.static_grid.index(c)]
     }
 
+    /// True when a moving obstacle (inflated) covers the cell now or where
+    /// its velocity takes it within [`Self::prediction`] s: the planning layer.
+    pub fn predicted_at(&self, c: Cell) -> bool {
+        self.static_grid.contains(c) && self.predicted[self.static_grid.index(c)]
+    }
+
     /// Sets the planning layer's look-ahead, s.
     pub fn set_prediction(&mut self, horizon: f64) {
         self.prediction = horizon;
