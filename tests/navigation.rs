@@ -332,7 +332,6 @@ fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
 /// what the tracker predicts) the same decisions step aside and arrive.
 #[test]
 fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
-    use gundamq::episode::learned::run_greedy;
     let s = kobuki_corridor(
         "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
          script = { kind = \"waypoints\", points = [[18.0, 10.0], [1.0, 10.0]], speed = 0.4, mode = \"yoyo\" }\n\
@@ -343,19 +342,33 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
         local: Follower::PurePursuit,
         ..NavConfig::default()
     };
+    greedy_is_met_without_and_arrives_with(&s, &r, (true, Mode::Continuous), &stop_only, "the shield");
+}
+
+/// At seeds 0–2 the greedy rule (`escape`, in `mode`) is met under `bare`
+/// and arrives with no contact under the default configuration, which
+/// adds `what`.
+fn greedy_is_met_without_and_arrives_with(
+    s: &Scenario,
+    r: &DiffDrive,
+    (escape, mode): (bool, Mode),
+    bare: &NavConfig,
+    what: &str,
+) {
+    use gundamq::episode::learned::run_greedy;
     for seed in 0..3 {
-        let bare = run_greedy(&s, &r, true, (Mode::Continuous, seed), &stop_only).unwrap();
+        let met = run_greedy(s, r, escape, (mode, seed), bare).unwrap();
         assert!(
-            bare.collisions > 0,
-            "seed {seed}: the walker was expected to meet the robot"
+            met.collisions > 0,
+            "seed {seed}: without {what} a moving obstacle was expected to meet the robot"
         );
-        let shielded = run_greedy(&s, &r, true, (Mode::Continuous, seed), &NavConfig::default()).unwrap();
+        let with = run_greedy(s, r, escape, (mode, seed), &NavConfig::default()).unwrap();
         assert!(
-            shielded.success && shielded.collisions == 0,
-            "seed {seed}: shielded success {} collisions {} t {:.1}",
-            shielded.success,
-            shielded.collisions,
-            shielded.sim_time
+            with.success && with.collisions == 0,
+            "seed {seed}, with {what}: success {} collisions {} t {:.1}",
+            with.success,
+            with.collisions,
+            with.sim_time
         );
     }
 }
@@ -367,27 +380,12 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
 /// the same rule arrives without a contact.
 #[test]
 fn a_policys_moves_stay_out_of_the_predicted_sweep_in_grid_mode() {
-    use gundamq::episode::learned::run_greedy;
     let (s, r) = load("crossing");
     let present_only = NavConfig {
         prediction: 0.0,
         ..NavConfig::default()
     };
-    for seed in 0..3 {
-        let bare = run_greedy(&s, &r, false, (Mode::Grid, seed), &present_only).unwrap();
-        assert!(
-            bare.collisions > 0,
-            "seed {seed}: a walker was expected to meet the robot"
-        );
-        let masked = run_greedy(&s, &r, false, (Mode::Grid, seed), &NavConfig::default()).unwrap();
-        assert!(
-            masked.success && masked.collisions == 0,
-            "seed {seed}: success {} collisions {} t {:.1}",
-            masked.success,
-            masked.collisions,
-            masked.sim_time
-        );
-    }
+    greedy_is_met_without_and_arrives_with(&s, &r, (false, Mode::Grid), &present_only, "the sweep mask");
 }
 
 /// Where nothing moves, the sweep is the static map the frame already
