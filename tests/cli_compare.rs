@@ -213,4 +213,12 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
             "{lr}: {err}"
         );
     }
+    for d in ["0.3", "NaN", "-0.1"] {
+        let o = gundamq(&["train", &format!("--min-density={d}"), "--out", out]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(
+            !o.status.success() && err.contains("error: --min-density: must be in [0, 0.25]"),
+            "{d}: {err}"
+        );
+    }
 }

@@ -19,7 +19,7 @@ fn ok(args: &[&str]) -> Output {
 
 const SWEEP: &str = "[defaults]\nsteps = 100\nvalidate_every = 0\ncheckpoint_every = 50\n\n\
                      [[run]]\nvariant = \"full\"\nseed = 1\n\n[[run]]\nvariant = \"full\"\nseed = 2\n\n\
-                     [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\n";
+                     [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\nmin_density = 0.0\n";
 
 #[test]
 fn sweep_entries_take_the_defaults_and_their_own_names() {
@@ -38,8 +38,10 @@ fn sweep_entries_take_the_defaults_and_their_own_names() {
         (cfg.total_steps, cfg.seed, cfg.validation.every, cfg.checkpoint_every),
         (100, 1, 0, 50)
     );
+    assert_eq!(cfg.curriculum.min_density, 0.05, "the default curriculum");
     let e = sweep.entry(2, &file).unwrap();
     assert_eq!((e.name(), e.steps), ("custom".to_string(), Some(120)));
+    assert_eq!(e.config().curriculum.min_density, 0.0);
     let err = sweep.entry(3, &file).unwrap_err().to_string();
     assert!(err.contains("s.toml") && err.contains("no entry 3"), "{err}");
     std::fs::write(&file, "[[run]]\nvariant = \"full\"\nsteps = \"many\"\n").unwrap();

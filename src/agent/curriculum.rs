@@ -154,3 +154,32 @@ impl Curriculum {
         })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    /// With the lowest density at 0 the first draws are empty rooms, and
+    /// later random maps draw their density from the whole range.
+    #[test]
+    fn a_zero_lowest_density_starts_in_empty_rooms() {
+        let c = Curriculum {
+            min_density: 0.0,
+            ..Curriculum::default()
+        };
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..5 {
+            let d = c.draw(0.0, &mut rng).unwrap();
+            assert_eq!((d.family, d.density), (Some(MapFamily::Random), 0.0));
+            assert!(d.scenario.statics.is_empty(), "{} statics", d.scenario.statics.len());
+        }
+        let late: Vec<f64> = (0..200)
+            .map(|_| c.draw(1.0, &mut rng).unwrap())
+            .filter(|d| d.family == Some(MapFamily::Random))
+            .map(|d| d.density)
+            .collect();
+        assert!(late.iter().all(|&x| (0.0..=c.max_density).contains(&x)));
+        assert!(late.iter().any(|&x| x < 0.05) && late.iter().any(|&x| x > 0.2), "{late:?}");
+    }
+}

@@ -76,6 +76,9 @@ pub struct TrainArgs {
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
     #[arg(long)]
     pub n_step: Option<usize>,
+    /// The lowest obstacle density of the curriculum's random maps (default 0.05; 0 includes empty rooms).
+    #[arg(long)]
+    pub min_density: Option<f64>,
     /// Validate the network on held-out maps every N steps and keep the best snapshot (default 5000; 0: keep the last).
     #[arg(long)]
     pub validate_every: Option<usize>,
@@ -85,10 +88,11 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 8] = [
+const FLAGS: [(&str, &str); 9] = [
     ("total_steps", "--steps"),
     ("learning_rate", "--lr"),
     ("n_step", "--n-step"),
+    ("curriculum.min_density", "--min-density"),
     ("gamma", "--gamma"),
     ("escape", "--escape"),
     ("validation.escape", "--validate-escape"),
@@ -119,6 +123,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         gamma: args.gamma,
         learning_rate: args.lr,
         n_step: args.n_step,
+        min_density: args.min_density,
         validate_every: args.validate_every,
         checkpoint_every: args.checkpoint_every,
     }

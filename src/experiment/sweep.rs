@@ -42,6 +42,8 @@ pub struct TrainSettings {
     /// Adam's learning rate (default 1e-3).
     pub learning_rate: Option<f64>,
     pub n_step: Option<usize>,
+    /// The curriculum's lowest random-map density (default 0.05).
+    pub min_density: Option<f64>,
     pub validate_every: Option<usize>,
     pub checkpoint_every: Option<usize>,
 }
@@ -75,6 +77,7 @@ impl TrainSettings {
             gamma,
             learning_rate,
             n_step,
+            min_density,
             validate_every,
             checkpoint_every
         )
@@ -111,6 +114,8 @@ impl TrainSettings {
         d.observation.trail = self.trail.unwrap_or(d.observation.trail);
         (d.gamma, d.n_step) = (self.gamma.unwrap_or(d.gamma), self.n_step.unwrap_or(d.n_step));
         d.learning_rate = self.learning_rate.unwrap_or(d.learning_rate);
+        let c = &mut cfg.curriculum;
+        c.min_density = self.min_density.unwrap_or(c.min_density);
         cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);
         cfg.collision_ends_episode = self.collision_ends.unwrap_or(cfg.collision_ends_episode);
         if let Some(c) = self.escape {

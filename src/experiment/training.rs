@@ -93,6 +93,13 @@ impl TrainConfig {
         if self.checkpoint_every == 0 {
             return Err(Error::invalid("checkpoint_every", "must be at least 1"));
         }
+        let c = &self.curriculum;
+        if !(c.min_density >= 0.0 && c.min_density <= c.max_density) {
+            return Err(Error::invalid(
+                "curriculum.min_density",
+                format!("must be in [0, {}] (the curriculum's highest density)", c.max_density),
+            ));
+        }
         for (field, c) in [("escape", self.escape), ("validation.escape", self.validation.escape)] {
             if !(c >= 0.0 && c.is_finite()) {
                 return Err(Error::invalid(field, "must be a finite number ≥ 0"));
