@@ -21,6 +21,13 @@
 //! held for a while and then braked to a stand (`brake_after`): the side
 //! step that waits for a walker to pass.
 //!
+//! When the path ahead lies behind the robot (`rotate_first`), nothing
+//! moving is near and the robot is all but stopped, it first turns in
+//! place at its full turn rate, braking to end on the bearing (as Nav2's
+//! rotation shim does): a constant arc that ends on the bearing turns at
+//! only the error over the horizon. A disc turning in place touches no
+//! wall.
+//!
 //! When no rollout is admissible and something is coming, the robot gets
 //! out of the way: it takes the rollout that stays clear longest (then the
 //! one with the most clearance), which may back off or turn aside, instead
@@ -178,6 +185,12 @@ pub struct DwaConfig {
     /// arc can express (Fox et al.'s admissibility is itself about
     /// stopping in time). Negative: unused.
     pub brake_after: [f64; 2],
+    /// Heading error to the path ahead, rad, above which a robot that can
+    /// stop within one period turns in place first, when nothing moving
+    /// is within reach: constant arcs scored where they end turn at only
+    /// error / horizon, so a robot facing away from its path turned round
+    /// at a fraction of its turn rate. Above π: never.
+    pub rotate_first: f64,
 }
 
 impl Default for DwaConfig {
@@ -197,6 +210,7 @@ impl Default for DwaConfig {
             speed: 0.3,
             lookahead: 0.6,
             brake_after: [0.5, 1.0],
+            rotate_first: 1.75,
         }
     }
 }
@@ -246,6 +260,18 @@ impl Dwa {
         static_clearance: &dyn Fn([f64; 2]) -> f64,
         tracks: &[Track],
     ) -> (f64, f64) {
+        self.choose_guided(s, robot, period, &PathGuide::new(path), static_clearance, tracks)
+    }
+
+    fn choose_guided(
+        &self,
+        s: &RobotState,
+        robot: &DiffDrive,
+        period: f64,
+        guide: &PathGuide,
+        static_clearance: &dyn Fn([f64; 2]) -> f64,
+        tracks: &[Track],
+    ) -> (f64, f64) {
         let c = &self.config;
         let lim = robot.limits;
         let (v_lo, v_hi) = window(
@@ -260,7 +286,6 @@ impl Dwa {
             -lim.max_angular_speed,
             lim.max_angular_speed,
         );
-        let guide = PathGuide::new(path);
         let radius = robot.footprint_radius;
         let mut best_safe: Option<Rollout> = None;
         let mut best_escape: Option<Rollout> = None;
@@ -276,6 +301,15 @@ impl Dwa {
             let gap = (o.position[0] - s.x).hypot(o.position[1] - s.y) - o.radius - radius;
             gap < reach + c.horizon * o.velocity[0].hypot(o.velocity[1])
         });
+        let (_, _, ahead) = guide.cost_to_go([s.x, s.y], c.lookahead);
+        let error = wrap(guide.bearing([s.x, s.y], ahead) - s.theta);
+        let stoppable = s.v.abs() <= lim.max_linear_acceleration * period;
+        if !threatened && stoppable && error.abs() > c.rotate_first {
+            // The fastest turn that can still stop on the bearing.
+            let rate = (2.0 * lim.max_angular_acceleration * error.abs()).sqrt();
+            let w = (error.signum() * rate.min(lim.max_angular_speed)).clamp(w_lo, w_hi);
+            return (0.0f64.clamp(v_lo, v_hi), w);
+        }
         for hold in holds {
             if best_safe.is_some() && !threatened && hold.is_finite() {
                 break;
@@ -284,7 +318,7 @@ impl Dwa {
                 let v = lerp(v_lo, v_hi, i, c.v_samples);
                 for j in 0..c.w_samples {
                     let w = lerp(w_lo, w_hi, j, c.w_samples);
-                    let r = self.roll_out(s, (v, w, hold, braking), radius, &guide, static_clearance, tracks);
+                    let r = self.roll_out(s, (v, w, hold, braking), radius, guide, static_clearance, tracks);
                     if r.clear_for >= c.horizon - 1e-9 {
                         if best_safe.is_none_or(|b| r.score > b.score) {
                             best_safe = Some(r);
@@ -301,15 +335,19 @@ impl Dwa {
     }
 
     /// The body velocity that keeps the robot at `at` (where it stands
-    /// when it has no path) unless something comes at it: `choose` toward
-    /// the single point with no reward for speed (which would otherwise
-    /// pay for circling it at full speed).
+    /// when it has no path), turned towards `face` (the goal: where the
+    /// next path most likely leads), unless something comes at it:
+    /// `choose` toward the single point with no reward for speed (which
+    /// would otherwise pay for circling it at full speed). The heading is
+    /// scored against `face`'s bearing, not the bearing of `at` from the
+    /// rollout's end: that one is noise when the end is on `at`, and chasing
+    /// it spun the robot in place at full turn rate.
     pub fn hold(
         &self,
         s: &RobotState,
         robot: &DiffDrive,
         period: f64,
-        at: [f64; 2],
+        (at, face): ([f64; 2], [f64; 2]),
         static_clearance: &dyn Fn([f64; 2]) -> f64,
         tracks: &[Track],
     ) -> (f64, f64) {
@@ -317,7 +355,12 @@ impl Dwa {
             speed: 0.0,
             ..self.config
         });
-        still.choose(s, robot, period, &[at], static_clearance, tracks)
+        let path = [at];
+        let mut guide = PathGuide::new(&path);
+        if dist(face, at) > 1e-9 {
+            guide.facing = Some((face[1] - at[1]).atan2(face[0] - at[0]));
+        }
+        still.choose_guided(s, robot, period, &guide, static_clearance, tracks)
     }
 
     /// Rolls (v, ω) out from `s`, held for `hold` s and then braked by
@@ -358,7 +401,7 @@ impl Dwa {
             }
         }
         let (to_go, off_path, ahead) = guide.cost_to_go([x, y], c.lookahead);
-        let heading_error = wrap((ahead[1] - y).atan2(ahead[0] - x) - th).abs();
+        let heading_error = wrap(guide.bearing([x, y], ahead) - th).abs();
         let score = -c.cost_to_go * to_go - c.path_distance * off_path - c.heading * heading_error
             + c.clearance * min_clearance.min(c.clearance_cap)
             + c.speed * v;
@@ -419,6 +462,8 @@ struct PathGuide<'a> {
     path: &'a [[f64; 2]],
     /// `left[i]`: length from vertex i to the end.
     left: Vec<f64>,
+    /// The heading to hold, rad, in place of the bearing of the path ahead.
+    facing: Option<f64>,
 }
 
 impl<'a> PathGuide<'a> {
@@ -427,7 +472,11 @@ impl<'a> PathGuide<'a> {
         for i in (0..path.len().saturating_sub(1)).rev() {
             left[i] = left[i + 1] + dist(path[i], path[i + 1]);
         }
-        PathGuide { path, left }
+        PathGuide {
+            path,
+            left,
+            facing: None,
+        }
     }
 
     /// (cost to go, distance off the path, the point `lookahead` metres
@@ -452,6 +501,11 @@ impl<'a> PathGuide<'a> {
         let (off, i, q) = best;
         let to_go = off + dist(q, self.path[i + 1]) + self.left[i + 1];
         (to_go, off, self.along(i, q, lookahead))
+    }
+
+    /// The heading to aim at from `p`, with `ahead` the path point ahead.
+    fn bearing(&self, p: [f64; 2], ahead: [f64; 2]) -> f64 {
+        self.facing.unwrap_or_else(|| (ahead[1] - p[1]).atan2(ahead[0] - p[0]))
     }
 
     /// The point `ahead` metres along the path from `q` on segment `i`.
@@ -538,6 +592,69 @@ mod tests {
         let discs = arm.covering_discs();
         assert_eq!(discs.len(), 20);
         assert!(discs.iter().all(|(_, r)| *r < 0.11), "{discs:?}");
+    }
+
+    /// Holding without a path (nothing coming), the robot stays where it
+    /// stands and turns to face the goal's bearing, then stops turning:
+    /// it does not spin in place (it did, at full turn rate, when the
+    /// heading aimed at the point it stood on).
+    #[test]
+    fn holding_turns_to_face_the_goal_and_stays_put() {
+        let r = robot();
+        let dwa = Dwa::default();
+        let (at, goal): ([f64; 2], [f64; 2]) = ([1.0, 1.0], [-3.0, 5.0]);
+        let bearing = (goal[1] - at[1]).atan2(goal[0] - at[0]);
+        let mut s = RobotState {
+            x: at[0],
+            y: at[1],
+            ..Default::default()
+        };
+        let period = 0.1;
+        // The heading is scored at the rollouts' 2 s end, so the turn
+        // closes in on the bearing with a 2 s time constant.
+        for _ in 0..100 {
+            let (v, w) = dwa.hold(&s, &r, period, (at, goal), &|_| 10.0, &[]);
+            (s.x, s.y, s.theta) = arc(s.x, s.y, s.theta, v, w, period);
+            (s.v, s.omega) = (v, w);
+        }
+        assert!(
+            wrap(s.theta - bearing).abs() < 0.1,
+            "heading {} against {bearing}",
+            s.theta
+        );
+        assert!(
+            s.omega.abs() < 0.2 && s.v.abs() < 0.02,
+            "still moving: v {} ω {}",
+            s.v,
+            s.omega
+        );
+        assert!(dist([s.x, s.y], at) < 0.05, "drifted to ({}, {})", s.x, s.y);
+    }
+
+    /// A robot at rest facing away from its path turns round at close to
+    /// its turn rate: within the time a bang-bang turn of π takes (speed
+    /// up, cruise at the top rate, slow down) and half a second. Constant
+    /// arcs alone, scored where they end, took 3.4 s (error / horizon).
+    #[test]
+    fn a_robot_facing_away_from_its_path_turns_round_at_its_turn_rate() {
+        let r = robot();
+        let (w_max, a) = (r.limits.max_angular_speed, r.limits.max_angular_acceleration);
+        let bang_bang = std::f64::consts::PI / w_max + w_max / a;
+        let dwa = Dwa::default();
+        let path = [[0.0, 0.0], [-5.0, 0.0]];
+        let mut s = RobotState::default();
+        let period = 0.1;
+        let mut t = 0.0;
+        while wrap(std::f64::consts::PI - s.theta).abs() > 0.3 && t < 30.0 {
+            let (v, w) = dwa.choose(&s, &r, period, &path, &|_| 10.0, &[]);
+            (s.x, s.y, s.theta) = arc(s.x, s.y, s.theta, v, w, period);
+            (s.v, s.omega) = (v, w);
+            t += period;
+        }
+        assert!(
+            t <= bang_bang + 0.5,
+            "faced the path after {t:.1} s (a bang-bang turn: {bang_bang:.1} s)"
+        );
     }
 
     #[test]
