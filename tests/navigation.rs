@@ -506,3 +506,36 @@ fn a_robot_waits_at_a_closed_gate_not_where_its_plan_failed() {
         assert_eq!(g.trajectory, g_held.trajectory, "{algo} grid");
     }
 }
+
+/// A cart parks on the goal for a while (out of the corridor's end wall,
+/// a few turns on the goal, back into the wall) while the robot is still
+/// far down the corridor. Every replan fails while it covers the goal, but
+/// nothing blocks the way there: the robot keeps its path and drives on,
+/// in both modes, and arrives about when it would in an empty corridor
+/// (holding where the first replan failed cost the time the cart stood there).
+#[test]
+fn a_failed_replan_keeps_a_path_nothing_blocks() {
+    let goal = "[goal]\nposition = [19.0, 10.0]\n";
+    let cart = "[[moving]]\nshape = { kind = \"box\", size = [0.6, 0.6] }\n\
+         script = { kind = \"waypoints\", points = [[19.0, 12.5], [19.0, 10.0], [19.0, 10.4], [19.0, 10.0], \
+         [19.0, 10.4], [19.0, 10.0], [19.0, 12.5]], speed = 0.25, mode = \"once\" }\n";
+    let (with_cart, empty) = (kobuki_corridor(&[cart, goal].concat()), kobuki_corridor(goal));
+    let r = DiffDrive::from_urdf(&with_cart.robot.urdf).unwrap();
+    for mode in [Mode::Grid, Mode::Continuous] {
+        for algo in [Algorithm::Astar, Algorithm::Rrt] {
+            let run = |s: &Scenario| run_navigation(s, &r, algo, mode, 0, &NavConfig::default()).unwrap();
+            let (e, free) = (run(&with_cart), run(&empty));
+            eprintln!(
+                "{algo} {mode:?}: {:.1} s with the cart, {:.1} s without",
+                e.sim_time, free.sim_time
+            );
+            assert_clean(&e, &format!("{algo} {mode:?}"));
+            assert!(
+                e.sim_time < free.sim_time + 2.0,
+                "{algo} {mode:?}: {:.1} s with the cart on the goal for a while, {:.1} s without",
+                e.sim_time,
+                free.sim_time
+            );
+        }
+    }
+}

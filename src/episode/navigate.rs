@@ -395,6 +395,7 @@ fn continuous(
         let triggered = (follower.is_none() || blocked_ahead) && now >= earliest - 1e-9;
         let due = triggered || (cfg.replanning && now >= next_plan - 1e-9);
         if due && (cfg.replanning || plans == 0 || follower.is_none()) {
+            let previous = maker.schedule.take();
             let t0 = Instant::now();
             let path = maker.plan(&world, [s.x, s.y], &tracks);
             planning += t0.elapsed().as_secs_f64() * 1e3;
@@ -402,7 +403,15 @@ fn continuous(
             next_plan = now + period;
             earliest = now + cfg.min_replan_interval(algo);
             stand_at = [s.x, s.y];
-            follower = path.map(|p| PurePursuit::new(cfg.follower, p));
+            // A periodic replan that fails keeps a path nothing blocks: a
+            // sampling planner's failure is often its sample budget, not
+            // the map, and someone passing over the goal fails every plan
+            // while the way there is still clear.
+            if path.is_some() || blocked_ahead {
+                follower = path.map(|p| PurePursuit::new(cfg.follower, p));
+            } else if follower.is_some() {
+                maker.schedule = previous;
+            }
         }
         // A timed plan's wait: drive to the waypoint, then hold there.
         // (Pure pursuit updates its own progress when there is no schedule.)
@@ -423,8 +432,16 @@ fn continuous(
                         dwa.choose(&s, robot, control_period, ahead, &clearance, &tracks)
                     }
                     // Without a path the robot holds where the last plan
-                    // failed, and still steps out of what comes at it.
-                    None => dwa.hold(&s, robot, control_period, stand_at, &clearance, &tracks),
+                    // failed, turned to the goal, and still steps out of
+                    // what comes at it.
+                    None => dwa.hold(
+                        &s,
+                        robot,
+                        control_period,
+                        (stand_at, goal.position),
+                        &clearance,
+                        &tracks,
+                    ),
                 };
                 robot.wheel_speeds(v, w)
             }
@@ -536,6 +553,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             // Standing in a moving obstacle's inflated cells must not
             // stop the planner from finding the way out.
             occupancy.set_blocked(here, false);
+            let previous = schedule.take();
             let t0 = Instant::now();
             let found = if timed {
                 let discs = moving_discs(&tracks, radius);
@@ -556,13 +574,25 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             planning += t0.elapsed().as_secs_f64() * 1e3;
             plans += 1;
             next_plan = gw.time() + cfg.replan_period_of(algo);
-            path = found.unwrap_or_default();
-            if algo.is_sampling() {
-                // Waypoints become the cells between them, one tick each,
-                // each checked against the moving layer like grid search's.
-                path = walk_waypoints(&path, |c| occupancy.is_free(c));
+            match found {
+                Some(found) => {
+                    // Waypoints become the cells between them, one tick each,
+                    // each checked against the moving layer like grid search's.
+                    path = if algo.is_sampling() {
+                        walk_waypoints(&found, |c| occupancy.is_free(c))
+                    } else {
+                        found
+                    };
+                    step = 0;
+                }
+                // A periodic replan that fails keeps a path whose next
+                // move is free, as continuous mode does.
+                None if !blocked => schedule = previous,
+                None => {
+                    path.clear();
+                    step = 0;
+                }
             }
-            step = 0;
         }
         let mut dt = tick;
         let was = here;
