@@ -466,43 +466,47 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
 /// for a few seconds of every twelve. While it is down no path gets past
 /// its look-ahead sweep; planning round it where it stands, the
 /// continuous robot drives up to it under its local planner and goes
-/// through when it lifts. Holding where the plan failed (the fallback
-/// off), it only moves while a whole way is clear, and grid search's
-/// robot arrives a gate cycle later (A* 42.5 s against 34.6 s). Grid
-/// mode is not changed by the fallback.
+/// through when it lifts: it loses at most one gate cycle against the
+/// empty corridor. (Holding where the plan failed, the fallback off, A*
+/// once arrived a cycle later, 42.5 s against 34.6 s; since a failed
+/// periodic replan keeps a path nothing blocks, that robot too drives on
+/// until the gate is within the blocking check's reach.) Grid mode is not
+/// changed by the fallback.
 #[test]
 fn a_robot_waits_at_a_closed_gate_not_where_its_plan_failed() {
-    let s = kobuki_corridor(
-        "[[moving]]\nshape = { kind = \"box\", size = [0.3, 2.0] }\n\
-         script = { kind = \"waypoints\", points = [[10.0, 10.0], [10.0, 12.4]], speed = 0.4, mode = \"yoyo\" }\n\
-         [goal]\nposition = [19.0, 10.0]\n",
-    );
+    let goal = "[goal]\nposition = [19.0, 10.0]\n";
+    let gate = "[[moving]]\nshape = { kind = \"box\", size = [0.3, 2.0] }\n\
+         script = { kind = \"waypoints\", points = [[10.0, 10.0], [10.0, 12.4]], speed = 0.4, mode = \"yoyo\" }\n";
+    let (s, empty) = (kobuki_corridor(&[gate, goal].concat()), kobuki_corridor(goal));
+    let cycle = 2.0 * 2.4 / 0.4;
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
     let holding = NavConfig {
         present_fallback: false,
         ..NavConfig::default()
     };
     for algo in [Algorithm::Astar, Algorithm::DstarLite, Algorithm::Rrt] {
-        let run = |mode, cfg: &NavConfig| run_navigation(&s, &r, algo, mode, 0, cfg).unwrap();
-        let (e, held) = (
-            run(Mode::Continuous, &NavConfig::default()),
-            run(Mode::Continuous, &holding),
+        let run = |s: &Scenario, mode, cfg: &NavConfig| run_navigation(s, &r, algo, mode, 0, cfg).unwrap();
+        let (e, free, held) = (
+            run(&s, Mode::Continuous, &NavConfig::default()),
+            run(&empty, Mode::Continuous, &NavConfig::default()),
+            run(&s, Mode::Continuous, &holding),
         );
         eprintln!(
-            "{algo}: {:.1} s ({} contacts), holding {:.1} s reached {} ({} contacts)",
-            e.sim_time, e.collisions, held.sim_time, held.reached, held.collisions
+            "{algo}: {:.1} s ({} contacts), {:.1} s without the gate, holding {:.1} s reached {} ({} contacts)",
+            e.sim_time, e.collisions, free.sim_time, held.sim_time, held.reached, held.collisions
         );
         assert_clean(&e, &algo.to_string());
-        // RRT replans at most once a second and on its 5 s period, so it
-        // rarely holds for long either way.
         assert!(
-            algo.is_sampling() || !held.reached || held.sim_time > e.sim_time + 1.0,
-            "{algo}: holding arrived in {:.1} s, planning round the gate in {:.1} s",
-            held.sim_time,
-            e.sim_time
+            e.sim_time <= free.sim_time + cycle,
+            "{algo}: {:.1} s, more than a gate cycle ({cycle} s) over the empty corridor's {:.1} s",
+            e.sim_time,
+            free.sim_time
         );
         // Grid mode, without a local planner, holds either way.
-        let (g, g_held) = (run(Mode::Grid, &NavConfig::default()), run(Mode::Grid, &holding));
+        let (g, g_held) = (
+            run(&s, Mode::Grid, &NavConfig::default()),
+            run(&s, Mode::Grid, &holding),
+        );
         assert_eq!(g.trajectory, g_held.trajectory, "{algo} grid");
     }
 }
