@@ -180,6 +180,9 @@ mod tests {
             .map(|d| d.density)
             .collect();
         assert!(late.iter().all(|&x| (0.0..=c.max_density).contains(&x)));
-        assert!(late.iter().any(|&x| x < 0.05) && late.iter().any(|&x| x > 0.2), "{late:?}");
+        assert!(
+            late.iter().any(|&x| x < 0.05) && late.iter().any(|&x| x > 0.2),
+            "{late:?}"
+        );
     }
 }
