@@ -301,14 +301,16 @@ impl Dwa {
             let gap = (o.position[0] - s.x).hypot(o.position[1] - s.y) - o.radius - radius;
             gap < reach + c.horizon * o.velocity[0].hypot(o.velocity[1])
         });
-        let (_, _, ahead) = guide.cost_to_go([s.x, s.y], c.lookahead);
-        let error = wrap(guide.bearing([s.x, s.y], ahead) - s.theta);
         let stoppable = s.v.abs() <= lim.max_linear_acceleration * period;
-        if !threatened && stoppable && error.abs() > c.rotate_first {
-            // The fastest turn that can still stop on the bearing.
-            let rate = (2.0 * lim.max_angular_acceleration * error.abs()).sqrt();
-            let w = (error.signum() * rate.min(lim.max_angular_speed)).clamp(w_lo, w_hi);
-            return (0.0f64.clamp(v_lo, v_hi), w);
+        if !threatened && stoppable {
+            let (_, _, ahead) = guide.cost_to_go([s.x, s.y], c.lookahead);
+            let error = wrap(guide.bearing([s.x, s.y], ahead) - s.theta);
+            if error.abs() > c.rotate_first {
+                // The fastest turn that can still stop on the bearing.
+                let rate = (2.0 * lim.max_angular_acceleration * error.abs()).sqrt();
+                let w = (error.signum() * rate.min(lim.max_angular_speed)).clamp(w_lo, w_hi);
+                return (0.0f64.clamp(v_lo, v_hi), w);
+            }
         }
         for hold in holds {
             if best_safe.is_some() && !threatened && hold.is_finite() {
