@@ -55,6 +55,13 @@ fn decisions(c: &mut Criterion) {
     group.bench_function("dwa decision, 20 moving obstacles", |b| {
         b.iter(|| black_box(dwa.choose(&s, &robot, 0.1, &path, &clearance, &tracks)))
     });
+    // The same 20 plus a walker 0.8 m ahead coming head-on at 0.6 m/s:
+    // no arc of the window stays clear, so the ramped escape rollouts run too.
+    let mut cornered = tracks.clone();
+    cornered.push(Track::disc([4.8, 3.0], [-0.6, 0.0], 0.3));
+    group.bench_function("dwa decision, 21 moving obstacles, nothing admissible", |b| {
+        b.iter(|| black_box(dwa.choose(&s, &robot, 0.1, &path, &clearance, &cornered)))
+    });
     let mut pp = PurePursuit::new(PurePursuitConfig::default(), path.clone());
     group.bench_function("pure-pursuit command (reference)", |b| {
         b.iter(|| black_box(pp.command(&s, &robot)))

@@ -290,8 +290,10 @@ fn sipp_waits_for_a_cart_crossing_a_corridor_in_both_modes() {
 }
 
 /// Traffic that never yields: a walker comes head-on down a 2 m corridor,
-/// beside a parked cart. A* on its look-ahead layer meets the walker; SIPP,
-/// predicting it from the tracker, steps aside in time in both modes.
+/// beside a parked cart. A* on its look-ahead layer meets the walker in
+/// grid mode, and in continuous mode unless the local planner's ramped
+/// escape gets it out of the lane; SIPP, predicting the walker from the
+/// tracker, steps aside in time in both modes.
 #[test]
 fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
     // A TurtleBot3 Burger (0.22 m/s) needs more than the helper's 60 s.
@@ -318,7 +320,14 @@ fn sipp_gets_past_a_head_on_walker_that_a_star_meets() {
             sipp.collisions,
             sipp.sim_time
         );
-        let astar = run_navigation(&s, &r, Algorithm::Astar, mode, 0, &NavConfig::default()).unwrap();
+        let no_escape = NavConfig {
+            dwa: gundamq::control::dwa::DwaConfig {
+                ramped_escape: false,
+                ..Default::default()
+            },
+            ..NavConfig::default()
+        };
+        let astar = run_navigation(&s, &r, Algorithm::Astar, mode, 0, &no_escape).unwrap();
         assert!(astar.collisions > 0, "astar {mode:?} was expected to meet the walker");
     }
 }
@@ -428,8 +437,10 @@ fn the_local_planner_passes_a_forklift_in_an_aisle_beside_its_outline() {
 /// stroller walks the robot's way down the middle at 0.25 m/s, so the
 /// robot meets the walker beside the stroller with nowhere to go but the
 /// wall. No constant arc of the DWA's both stays clear and waits there;
-/// the rollouts that brake to a stand after a side step do. Without them
-/// (`brake_after` off) the robot flees along the walker's lane and is met.
+/// the rollouts that brake to a stand after a side step do, and so does
+/// the ramped escape (speeding up into a turn). Without both (`brake_after`
+/// and `ramped_escape` off) the robot flees along the walker's lane and is
+/// met; either one alone keeps it clean.
 #[test]
 fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
     use gundamq::control::dwa::DwaConfig;
@@ -444,20 +455,29 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
     );
     let s = Scenario::from_toml(&text, std::path::Path::new("hallway.toml")).unwrap();
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
-    let no_brakes = NavConfig {
+    let with = |brake_after: [f64; 2], ramped_escape: bool| NavConfig {
         dwa: DwaConfig {
-            brake_after: [-1.0, -1.0],
+            brake_after,
+            ramped_escape,
             ..DwaConfig::default()
         },
         ..NavConfig::default()
     };
+    let (brakes, no_brakes) = ([0.5, 1.0], [-1.0, -1.0]);
+    assert_eq!(DwaConfig::default().brake_after, brakes);
     for algo in [Algorithm::Dijkstra, Algorithm::DstarLite] {
-        let e = run_navigation(&s, &r, algo, Mode::Continuous, 0, &NavConfig::default()).unwrap();
-        assert_clean(&e, &algo.to_string());
-        let bare = run_navigation(&s, &r, algo, Mode::Continuous, 0, &no_brakes).unwrap();
+        for (cfg, what) in [
+            (NavConfig::default(), "default"),
+            (with(brakes, false), "braking rollouts alone"),
+            (with(no_brakes, true), "ramped escape alone"),
+        ] {
+            let e = run_navigation(&s, &r, algo, Mode::Continuous, 0, &cfg).unwrap();
+            assert_clean(&e, &format!("{algo}, {what}"));
+        }
+        let bare = run_navigation(&s, &r, algo, Mode::Continuous, 0, &with(no_brakes, false)).unwrap();
         assert!(
             bare.collisions > 0,
-            "{algo} without braking rollouts was expected to be met"
+            "{algo} without braking rollouts or the ramped escape was expected to be met"
         );
     }
 }

@@ -28,10 +28,19 @@
 //! only the error over the horizon. A disc turning in place touches no
 //! wall.
 //!
-//! When no rollout is admissible and something is coming, the robot gets
-//! out of the way: it takes the rollout that stays clear longest (then the
-//! one with the most clearance), which may back off or turn aside, instead
-//! of waiting to be hit.
+//! When no rollout from the window is admissible, it also rolls out
+//! targets across the robot's whole velocity range, each reached by
+//! accelerating at the limits from the measured velocity and then held,
+//! and sends the first period's step toward the best one. Held constant,
+//! the window's arcs cannot express a robot that speeds up: standing in a
+//! walker's lane, the only arcs within one period's reach back off at the
+//! reverse limit (0.21 m/s for a Kobuki), which a 0.6 m/s walker catches;
+//! speeding up into a turn gets out of the lane.
+//!
+//! When no rollout of either kind is admissible and something is coming,
+//! the robot gets out of the way: it takes the rollout that stays clear
+//! longest (then the one with the most clearance), which may back off or
+//! turn aside, instead of waiting to be hit.
 //!
 //! ```
 //! use gundamq::control::dwa::{Dwa, DwaConfig, Track};
@@ -191,6 +200,9 @@ pub struct DwaConfig {
     /// error / horizon, so a robot facing away from its path turned round
     /// at a fraction of its turn rate. Above π: never.
     pub rotate_first: f64,
+    /// When no arc of the window stays clear, also roll out turns the
+    /// robot accelerates into at its top speed (see the module doc).
+    pub ramped_escape: bool,
 }
 
 impl Default for DwaConfig {
@@ -211,6 +223,7 @@ impl Default for DwaConfig {
             lookahead: 0.6,
             brake_after: [0.5, 1.0],
             rotate_first: 1.75,
+            ramped_escape: true,
         }
     }
 }
@@ -220,6 +233,18 @@ impl Default for DwaConfig {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Dwa {
     pub config: DwaConfig,
+}
+
+/// A rollout's velocities: from `from`, each step moved toward `target`
+/// by at most `ramp` = (Δv, Δω), until `hold` s; then braked to rest by
+/// `braking` per step.
+#[derive(Clone, Copy, Debug)]
+struct Motion {
+    target: (f64, f64),
+    from: (f64, f64),
+    ramp: (f64, f64),
+    hold: f64,
+    braking: (f64, f64),
 }
 
 /// One rollout's verdict.
@@ -320,7 +345,14 @@ impl Dwa {
                 let v = lerp(v_lo, v_hi, i, c.v_samples);
                 for j in 0..c.w_samples {
                     let w = lerp(w_lo, w_hi, j, c.w_samples);
-                    let r = self.roll_out(s, (v, w, hold, braking), radius, guide, static_clearance, tracks);
+                    let motion = Motion {
+                        target: (v, w),
+                        from: (v, w),
+                        ramp: (0.0, 0.0),
+                        hold,
+                        braking,
+                    };
+                    let r = self.roll_out(s, motion, radius, guide, static_clearance, tracks);
                     if r.clear_for >= c.horizon - 1e-9 {
                         if best_safe.is_none_or(|b| r.score > b.score) {
                             best_safe = Some(r);
@@ -333,7 +365,67 @@ impl Dwa {
                 }
             }
         }
+        if best_safe.is_none() && c.ramped_escape {
+            // Nothing reachable in one period and held stays clear. Arcs
+            // the robot accelerates into may: one backing off at its
+            // reverse limit from a walker that is faster loses, a turn
+            // that speeds up out of the walker's lane gets away.
+            let (safe, escape) = self.ramped(s, robot, period, guide, static_clearance, tracks);
+            best_safe = safe;
+            if escape.is_some_and(|e| {
+                best_escape.is_none_or(|b| (e.clear_for, e.min_clearance) > (b.clear_for, b.min_clearance))
+            }) {
+                best_escape = escape;
+            }
+        }
         best_safe.or(best_escape).map_or((0.0, 0.0), |r| (r.v, r.w))
+    }
+
+    /// Rollouts that ramp from the measured velocity toward targets across
+    /// the robot's whole velocity range at its acceleration limits, then
+    /// hold them: (the best-scored one that stays clear over the horizon,
+    /// the one that stays clear longest). Each comes back with the first
+    /// period's command toward its target.
+    fn ramped(
+        &self,
+        s: &RobotState,
+        robot: &DiffDrive,
+        period: f64,
+        guide: &PathGuide,
+        static_clearance: &dyn Fn([f64; 2]) -> f64,
+        tracks: &[Track],
+    ) -> (Option<Rollout>, Option<Rollout>) {
+        let c = &self.config;
+        let lim = robot.limits;
+        let (a, alpha) = (lim.max_linear_acceleration, lim.max_angular_acceleration);
+        let (mut safe, mut escape): (Option<Rollout>, Option<Rollout>) = (None, None);
+        // Only the top speed forward: a target that slows to a stand or
+        // backs off is the window's braking or reverse rollout again, and
+        // one that stops or creeps back in a faster walker's lane looks
+        // clear over the horizon only because the walker has not arrived.
+        {
+            let v = lim.max_linear_speed;
+            for j in 0..c.w_samples {
+                let w = lerp(-lim.max_angular_speed, lim.max_angular_speed, j, c.w_samples);
+                let motion = Motion {
+                    target: (v, w),
+                    from: (s.v, s.omega),
+                    ramp: (a * c.step, alpha * c.step),
+                    hold: f64::INFINITY,
+                    braking: (0.0, 0.0),
+                };
+                let mut r = self.roll_out(s, motion, robot.footprint_radius, guide, static_clearance, tracks);
+                (r.v, r.w) = (toward(s.v, v, a * period), toward(s.omega, w, alpha * period));
+                if r.clear_for >= c.horizon - 1e-9 {
+                    if safe.is_none_or(|b| r.score > b.score) {
+                        safe = Some(r);
+                    }
+                } else if escape.is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance)) {
+                    escape = Some(r);
+                }
+            }
+        }
+        (safe, escape)
     }
 
     /// The body velocity that keeps the robot at `at` (where it stands
@@ -365,12 +457,17 @@ impl Dwa {
         still.choose_guided(s, robot, period, &guide, static_clearance, tracks)
     }
 
-    /// Rolls (v, ω) out from `s`, held for `hold` s and then braked by
-    /// `braking` = (Δv, Δω) per step, and scores it.
+    /// Rolls `motion` out from `s` and scores it.
     fn roll_out(
         &self,
         s: &RobotState,
-        (v, w, hold, braking): (f64, f64, f64, (f64, f64)),
+        Motion {
+            target: (v, w),
+            from,
+            ramp,
+            hold,
+            braking,
+        }: Motion,
         radius: f64,
         guide: &PathGuide,
         static_clearance: &dyn Fn([f64; 2]) -> f64,
@@ -381,12 +478,15 @@ impl Dwa {
         let (mut x, mut y, mut th) = (s.x, s.y, s.theta);
         let mut min_clearance = f64::INFINITY;
         let mut clear_for = c.horizon;
-        let (mut v_now, mut w_now) = (v, w);
+        let (mut v_now, mut w_now) = from;
         for k in 1..=steps {
             let t = k as f64 * c.step;
             if t > hold + 1e-9 {
                 v_now = toward(v_now, 0.0, braking.0);
                 w_now = toward(w_now, 0.0, braking.1);
+            } else {
+                v_now = toward(v_now, v, ramp.0);
+                w_now = toward(w_now, w, ramp.1);
             }
             (x, y, th) = arc(x, y, th, v_now, w_now, c.step);
             let mut clearance = static_clearance([x, y]) - radius;
@@ -700,6 +800,44 @@ mod tests {
         let path = [[0.0, 0.0], [5.0, 0.0]];
         let (v, _) = Dwa::default().choose(&s, &r, 0.1, &path, &corridor, &[cart]);
         assert!(v < 0.0, "it should back off, got v = {v}");
+    }
+
+    /// A walker comes head-on at 0.6 m/s at a robot standing in its lane,
+    /// in the open: backing off at the reverse limit (0.21 m/s for a
+    /// Kobuki) only delays the contact, and no arc reachable in one period
+    /// gets out of the lane in time. The robot must accelerate into a turn
+    /// out of the walker's way and never touch it.
+    #[test]
+    fn a_walker_faster_than_the_robot_reverses_is_stepped_aside_from() {
+        let r = robot();
+        let dwa = Dwa::default();
+        let path = [[0.0, 0.0], [8.0, 0.0]];
+        let (walker_radius, walker_v) = (0.3, [-0.6, 0.0]);
+        let mut walker = [1.6, 0.0];
+        let mut s = RobotState::default();
+        let period = 0.1;
+        let mut closest = f64::INFINITY;
+        let mut backed = 0.0f64;
+        for _ in 0..60 {
+            let track = Track::disc(walker, walker_v, walker_radius);
+            let (v, w) = dwa.choose(&s, &r, period, &path, &|_| 10.0, &[track]);
+            // The robot and the walker move through the period in small steps.
+            for _ in 0..10 {
+                (s.x, s.y, s.theta) = arc(s.x, s.y, s.theta, v, w, period / 10.0);
+                walker = [
+                    walker[0] + walker_v[0] * period / 10.0,
+                    walker[1] + walker_v[1] * period / 10.0,
+                ];
+                closest = closest.min(dist([s.x, s.y], walker));
+            }
+            (s.v, s.omega) = (v, w);
+            backed = backed.min(s.x);
+        }
+        let contact = walker_radius + r.footprint_radius;
+        assert!(
+            closest > contact,
+            "the walker came within {closest:.3} m of the robot's centre (contact at {contact:.3} m); the robot backed to x = {backed:.2}"
+        );
     }
 
     #[test]
