@@ -259,6 +259,30 @@ struct Rollout {
     score: f64,
 }
 
+/// The best rollouts offered so far: the best-scored of those that stay
+/// clear over the horizon, and the one that stays clear longest (then
+/// with the most clearance) of those that do not.
+#[derive(Default)]
+struct Best {
+    safe: Option<Rollout>,
+    escape: Option<Rollout>,
+}
+
+impl Best {
+    fn offer(&mut self, r: Rollout, horizon: f64) {
+        if r.clear_for >= horizon - 1e-9 {
+            if self.safe.is_none_or(|b| r.score > b.score) {
+                self.safe = Some(r);
+            }
+        } else if self
+            .escape
+            .is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance))
+        {
+            self.escape = Some(r);
+        }
+    }
+}
+
 impl Dwa {
     pub fn new(config: DwaConfig) -> Self {
         Dwa { config }
@@ -312,8 +336,7 @@ impl Dwa {
             lim.max_angular_speed,
         );
         let radius = robot.footprint_radius;
-        let mut best_safe: Option<Rollout> = None;
-        let mut best_escape: Option<Rollout> = None;
+        let mut best = Best::default();
         let braking = (
             lim.max_linear_acceleration * c.step,
             lim.max_angular_acceleration * c.step,
@@ -338,7 +361,7 @@ impl Dwa {
             }
         }
         for hold in holds {
-            if best_safe.is_some() && !threatened && hold.is_finite() {
+            if best.safe.is_some() && !threatened && hold.is_finite() {
                 break;
             }
             for i in 0..c.v_samples {
@@ -352,58 +375,27 @@ impl Dwa {
                         hold,
                         braking,
                     };
-                    let r = self.roll_out(s, motion, radius, guide, static_clearance, tracks);
-                    if r.clear_for >= c.horizon - 1e-9 {
-                        if best_safe.is_none_or(|b| r.score > b.score) {
-                            best_safe = Some(r);
-                        }
-                    } else if best_escape
-                        .is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance))
-                    {
-                        best_escape = Some(r);
-                    }
+                    best.offer(
+                        self.roll_out(s, motion, radius, guide, static_clearance, tracks),
+                        c.horizon,
+                    );
                 }
             }
         }
-        if best_safe.is_none() && c.ramped_escape {
+        if best.safe.is_none() && c.ramped_escape {
             // Nothing reachable in one period and held stays clear. Arcs
             // the robot accelerates into may: one backing off at its
             // reverse limit from a walker that is faster loses, a turn
-            // that speeds up out of the walker's lane gets away.
-            let (safe, escape) = self.ramped(s, robot, period, guide, static_clearance, tracks);
-            best_safe = safe;
-            if escape.is_some_and(|e| {
-                best_escape.is_none_or(|b| (e.clear_for, e.min_clearance) > (b.clear_for, b.min_clearance))
-            }) {
-                best_escape = escape;
-            }
-        }
-        best_safe.or(best_escape).map_or((0.0, 0.0), |r| (r.v, r.w))
-    }
-
-    /// Rollouts that ramp from the measured velocity toward targets across
-    /// the robot's whole velocity range at its acceleration limits, then
-    /// hold them: (the best-scored one that stays clear over the horizon,
-    /// the one that stays clear longest). Each comes back with the first
-    /// period's command toward its target.
-    fn ramped(
-        &self,
-        s: &RobotState,
-        robot: &DiffDrive,
-        period: f64,
-        guide: &PathGuide,
-        static_clearance: &dyn Fn([f64; 2]) -> f64,
-        tracks: &[Track],
-    ) -> (Option<Rollout>, Option<Rollout>) {
-        let c = &self.config;
-        let lim = robot.limits;
-        let (a, alpha) = (lim.max_linear_acceleration, lim.max_angular_acceleration);
-        let (mut safe, mut escape): (Option<Rollout>, Option<Rollout>) = (None, None);
-        // Only the top speed forward: a target that slows to a stand or
-        // backs off is the window's braking or reverse rollout again, and
-        // one that stops or creeps back in a faster walker's lane looks
-        // clear over the horizon only because the walker has not arrived.
-        {
+            // that speeds up out of the walker's lane gets away. So ramp
+            // from the measured velocity toward the top speed forward, at
+            // every sampled turn rate, at the acceleration limits, and
+            // send the first period's step toward the best target. Only
+            // the top speed: a target that slows to a stand or backs off
+            // is the window's braking or reverse rollout again, and one
+            // that stops or creeps back in a faster walker's lane looks
+            // clear over the horizon only because the walker has not
+            // arrived.
+            let (a, alpha) = (lim.max_linear_acceleration, lim.max_angular_acceleration);
             let v = lim.max_linear_speed;
             for j in 0..c.w_samples {
                 let w = lerp(-lim.max_angular_speed, lim.max_angular_speed, j, c.w_samples);
@@ -414,18 +406,12 @@ impl Dwa {
                     hold: f64::INFINITY,
                     braking: (0.0, 0.0),
                 };
-                let mut r = self.roll_out(s, motion, robot.footprint_radius, guide, static_clearance, tracks);
+                let mut r = self.roll_out(s, motion, radius, guide, static_clearance, tracks);
                 (r.v, r.w) = (toward(s.v, v, a * period), toward(s.omega, w, alpha * period));
-                if r.clear_for >= c.horizon - 1e-9 {
-                    if safe.is_none_or(|b| r.score > b.score) {
-                        safe = Some(r);
-                    }
-                } else if escape.is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance)) {
-                    escape = Some(r);
-                }
+                best.offer(r, c.horizon);
             }
         }
-        (safe, escape)
+        best.safe.or(best.escape).map_or((0.0, 0.0), |r| (r.v, r.w))
     }
 
     /// The body velocity that keeps the robot at `at` (where it stands
