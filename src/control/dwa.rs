@@ -29,13 +29,14 @@
 //! wall.
 //!
 //! When no rollout from the window is admissible, it also rolls out
-//! targets across the robot's whole velocity range, each reached by
-//! accelerating at the limits from the measured velocity and then held,
-//! and sends the first period's step toward the best one. Held constant,
-//! the window's arcs cannot express a robot that speeds up: standing in a
-//! walker's lane, the only arcs within one period's reach back off at the
-//! reverse limit (0.21 m/s for a Kobuki), which a 0.6 m/s walker catches;
-//! speeding up into a turn gets out of the lane.
+//! targets at the top speed forward, at each sampled turn rate, each
+//! reached by accelerating at the limits from the measured velocity and
+//! then held, and sends the first period's step toward the best one
+//! (`ramped_escape`). Held constant, the window's arcs cannot express a
+//! robot that speeds up: standing in a walker's lane, the only arcs within
+//! one period's reach back off at the reverse limit (0.21 m/s for a
+//! Kobuki), which a 0.6 m/s walker catches; speeding up into a turn gets
+//! out of the lane.
 //!
 //! When no rollout of either kind is admissible and something is coming,
 //! the robot gets out of the way: it takes the rollout that stays clear
