@@ -122,6 +122,10 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
     );
     fail(&["compare", "maze", "--modes", "quantum"], "unknown mode `quantum`");
     fail(&["compare", "dynamic:0.9"], "density must be in [0, 0.5)");
+    let oracle_only = "--oracle applies to SIPP in grid mode only";
+    fail(&["compare", "maze", "--oracle"], oracle_only);
+    fail(&["compare", "maze", "--oracle", "--algos", "sipp"], oracle_only);
+    fail(&["compare", "maze", "--oracle", "--modes", "grid"], oracle_only);
 }
 
 #[test]

@@ -8,6 +8,7 @@ use gundamq::experiment::outputs::{check_file_names, table, write_outputs};
 use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
 use gundamq::io::OutputSet;
+use gundamq::plan::Algorithm;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -41,6 +42,11 @@ pub struct CompareArgs {
     /// Smooth grid planners' paths by line of sight in continuous mode.
     #[arg(long)]
     pub smooth: bool,
+    /// SIPP in grid mode plans on the moving obstacles' scripted future (30 s ahead) instead of their
+    /// tracked velocities: an upper bound on what prediction can buy, not a method (needs --algos with
+    /// sipp and --modes grid).
+    #[arg(long)]
+    pub oracle: bool,
     /// What drives the robot along the planners' paths in continuous mode: pure-pursuit (with the
     /// emergency stop) or dwa (the Dynamic Window Approach against tracked moving obstacles).
     #[arg(long, default_value = "dwa")]
@@ -99,6 +105,14 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
     cfg.nav.local = args.follower;
+    if args.oracle {
+        if !cfg.algos.contains(&Method::Planner(Algorithm::Sipp)) || cfg.modes != [Mode::Grid] {
+            anyhow::bail!(
+                "--oracle applies to SIPP in grid mode only; pass --algos sipp (other algorithms may join) and --modes grid"
+            );
+        }
+        cfg.nav.sipp_oracle = Some(gundamq::episode::navigate::ORACLE_HORIZON);
+    }
     let keys = run_keys(&specs, &cfg)?;
     check_file_names(&specs)?;
     // Refuses a folder of someone else's files before any work.

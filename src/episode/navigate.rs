@@ -105,6 +105,13 @@ pub struct NavConfig {
     /// such a path and stand there to be struck (measured on the held-out
     /// `crosswalk`).
     pub present_fallback: bool,
+    /// Grid mode: SIPP plans on the moving obstacles' **scripted** future
+    /// over this many seconds instead of their tracked velocities, and
+    /// replans only when its next move is blocked or every 10 s. Not a
+    /// navigation method (no robot knows the scripts): an upper bound on
+    /// what perfect prediction can buy, to tell a world nothing can cross
+    /// from one the trackers' extrapolation fails (`compare --oracle`).
+    pub sipp_oracle: Option<f64>,
 }
 
 impl Default for NavConfig {
@@ -127,6 +134,7 @@ impl Default for NavConfig {
             sipp_horizon: 8.0,
             sipp_speed: 0.8,
             present_fallback: true,
+            sipp_oracle: None,
         }
     }
 }
@@ -556,8 +564,15 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             let previous = schedule.take();
             let t0 = Instant::now();
             let found = if timed {
-                let discs = moving_discs(&tracks, radius);
-                let mut timeline = Timeline::predict(&gw.static_grid, &discs, gw.time(), cfg.sipp_horizon);
+                let mut timeline = match cfg.sipp_oracle {
+                    Some(horizon) => scripted_timeline(&gw, horizon, tick),
+                    None => Timeline::predict(
+                        &gw.static_grid,
+                        &moving_discs(&tracks, radius),
+                        gw.time(),
+                        cfg.sipp_horizon,
+                    ),
+                };
                 timeline.release(here, gw.time(), sipp_cfg.diagonal);
                 let plan = sipp(&gw.static_grid, &timeline, here, goal, gw.time(), &sipp_cfg).ok();
                 let cells = plan.as_ref().map(TimedPlan::cells);
@@ -573,7 +588,12 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             };
             planning += t0.elapsed().as_secs_f64() * 1e3;
             plans += 1;
-            next_plan = gw.time() + cfg.replan_period_of(algo);
+            next_plan = gw.time()
+                + if timed && cfg.sipp_oracle.is_some() {
+                    ORACLE_REPLAN
+                } else {
+                    cfg.replan_period_of(algo)
+                };
             match found {
                 Some(found) => {
                     // Waypoints become the cells between them, one tick each,
@@ -674,6 +694,25 @@ fn evasive_cell(statics: &OccupancyGrid, layers: [&OccupancyGrid; 2], here: Cell
 
 /// Tracks as SIPP's discs: the discs covering each outline, grown by the
 /// robot's radius, moving at the track's velocity.
+/// How far ahead `compare --oracle` lets SIPP see the scripts, s.
+pub const ORACLE_HORIZON: f64 = 30.0;
+
+/// How often the oracle replans when nothing blocks it, s: its plan is
+/// exact up to the sampling, and each plan simulates every script ahead.
+const ORACLE_REPLAN: f64 = 10.0;
+
+/// The cells the moving obstacles' scripts really cover over `horizon` s
+/// (see [`NavConfig::sipp_oracle`]), sampled finely enough that no
+/// obstacle moves more than half a cell between samples or half a
+/// `tick`, each sample blocking its cells for a step either side.
+fn scripted_timeline(gw: &GridWorld, horizon: f64, tick: f64) -> Timeline {
+    let res = gw.scenario.resolution;
+    let step = (0.5 * tick).min(0.5 * res / gw.fastest_obstacle().max(1e-9));
+    let mut timeline = Timeline::new(&gw.static_grid);
+    gw.scripted_future(horizon, step, |c, t| timeline.block(c, t - step, t + step));
+    timeline
+}
+
 fn moving_discs(tracks: &[Track], radius: f64) -> Vec<MovingDisc> {
     tracks
         .iter()

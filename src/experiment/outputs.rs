@@ -193,9 +193,17 @@ pub fn write_outputs(
            cell displacements in grid mode) and std (of the length) are over successful episodes. Continuous paths \
            cut corners, so their ratio can be below 1.\n\n";
     md += &format!(
-        "Continuous mode drives the planners' paths with `--follower {}`.\n\n## Per scenario\n\n",
+        "Continuous mode drives the planners' paths with `--follower {}`.\n\n",
         cfg.nav.local.name()
     );
+    if let Some(horizon) = cfg.nav.sipp_oracle {
+        md += &format!(
+            "**Oracle run** (`--oracle`): grid-mode SIPP planned on the moving obstacles' scripted future, {horizon} s \
+             ahead, not on their tracked velocities. No robot can know it: its row is an upper bound on what \
+             prediction can buy, not a method.\n\n"
+        );
+    }
+    md += "## Per scenario\n\n";
     check_file_names(specs)?;
     for spec in specs {
         let name = spec.name();

@@ -77,6 +77,9 @@ pub struct RunArgs {
     /// GundamQ's evaluation ε and loop escape (when it runs).
     pub epsilon: f64,
     pub revisit_penalty: f32,
+    /// The oracle's horizon when SIPP planned on the scripts (`--oracle`).
+    #[serde(default)]
+    pub sipp_oracle: Option<f64>,
 }
 
 impl RunArgs {
@@ -100,6 +103,7 @@ impl RunArgs {
             follower: cfg.nav.local.name().into(),
             epsilon: cfg.policy.as_ref().map_or(0.0, |p| p.epsilon),
             revisit_penalty: cfg.policy.as_ref().map_or(0.0, |p| p.revisit_penalty),
+            sipp_oracle: cfg.nav.sipp_oracle,
         })
     }
 
@@ -120,6 +124,7 @@ impl RunArgs {
         cfg.nav.replanning = self.replanning;
         cfg.nav.smooth = self.smooth;
         cfg.nav.local = self.follower.parse()?;
+        cfg.nav.sipp_oracle = self.sipp_oracle;
         Ok(cfg)
     }
 }

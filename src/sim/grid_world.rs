@@ -24,6 +24,7 @@ use crate::scenario::{Scenario, ScriptState};
 use crate::{Error, Result};
 use rapier2d::parry::shape::SharedShape;
 
+#[derive(Clone)]
 struct GridObstacle {
     shape: SharedShape,
     angle: f64,
@@ -121,26 +122,43 @@ impl GridWorld {
     /// Advances the clock and the obstacle scripts by `dt` seconds (the
     /// scripts in sub-steps of the physics `dt`, as in continuous mode).
     pub fn advance(&mut self, dt: f64) {
-        let t1 = self.time + dt;
-        let size = self.scenario.size;
-        let res = self.scenario.resolution;
-        let raw = &self.raw_static;
-        let sub = (dt / self.scenario.timing.dt).ceil().max(1.0) as usize;
-        for (o, m) in self.obstacles.iter_mut().zip(&self.scenario.moving) {
-            let r = o.radius;
-            let mut blocked = |p: [f64; 2]| {
-                p[0] - r < 0.0
-                    || p[1] - r < 0.0
-                    || p[0] + r > size[0]
-                    || p[1] + r > size[1]
-                    || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
-            };
-            for _ in 0..sub {
-                o.state.advance(&m.script, dt / sub as f64, &mut blocked);
+        advance_scripts(&mut self.obstacles, &self.scenario, &self.raw_static, dt);
+        self.time += dt;
+        self.rasterize_moving();
+    }
+
+    /// Calls `mark(cell, t)` for every cell an active moving obstacle
+    /// (inflated by the robot's radius) covers at the times `t` = now,
+    /// now + `step`, … up to `horizon` s ahead, with the obstacles moved by
+    /// their **scripts** on copies of their states (random walks included:
+    /// the copy draws what the episode will draw). This is the future no
+    /// tracker can know; it exists for the oracle bound (`compare
+    /// --oracle`), never for a navigation method.
+    pub fn scripted_future(&self, horizon: f64, step: f64, mut mark: impl FnMut(Cell, f64)) {
+        let mut obstacles = self.obstacles.clone();
+        let steps = (horizon.max(0.0) / step).ceil() as usize;
+        for k in 0..=steps {
+            if k > 0 {
+                advance_scripts(&mut obstacles, &self.scenario, &self.raw_static, step);
+            }
+            let t = self.time + k as f64 * step;
+            for (o, m) in obstacles.iter().zip(&self.scenario.moving) {
+                if m.active(t) {
+                    let at = pose(o.state.position, o.angle);
+                    self.raster
+                        .shape_cells(o.shape.as_ref(), &at, self.robot_radius, |c| mark(c, t));
+                }
             }
         }
-        self.time = t1;
-        self.rasterize_moving();
+    }
+
+    /// The fastest any moving obstacle's script goes, m/s.
+    pub fn fastest_obstacle(&self) -> f64 {
+        self.scenario
+            .moving
+            .iter()
+            .map(|m| m.script.max_speed())
+            .fold(0.0, f64::max)
     }
 
     fn rasterize_moving(&mut self) {
@@ -268,5 +286,27 @@ impl GridWorld {
                 angle: o.angle,
             })
             .collect()
+    }
+}
+
+/// Moves every obstacle's script on by `dt` s in sub-steps of the
+/// physics `dt`. Bouncing scripts test the raw static layer and the
+/// world border.
+fn advance_scripts(obstacles: &mut [GridObstacle], scenario: &Scenario, raw: &OccupancyGrid, dt: f64) {
+    let size = scenario.size;
+    let res = scenario.resolution;
+    let sub = (dt / scenario.timing.dt).ceil().max(1.0) as usize;
+    for (o, m) in obstacles.iter_mut().zip(&scenario.moving) {
+        let r = o.radius;
+        let mut blocked = |p: [f64; 2]| {
+            p[0] - r < 0.0
+                || p[1] - r < 0.0
+                || p[0] + r > size[0]
+                || p[1] + r > size[1]
+                || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
+        };
+        for _ in 0..sub {
+            o.state.advance(&m.script, dt / sub as f64, &mut blocked);
+        }
     }
 }
