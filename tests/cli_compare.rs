@@ -225,4 +225,14 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
             "{d}: {err}"
         );
     }
+    // A negative value after a space reaches the range check too, not
+    // clap's "unexpected argument '-0'" that names no flag.
+    for (flag, value, needle) in [
+        ("--min-density", "-0.1", "error: --min-density: must be in [0, 0.25]"),
+        ("--lr", "-0.001", "error: --lr: must be in (0, 1)"),
+    ] {
+        let o = gundamq(&["train", flag, value, "--out", out]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(needle), "{flag} {value}: {err}");
+    }
 }

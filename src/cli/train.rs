@@ -56,10 +56,10 @@ pub struct TrainArgs {
     #[arg(long)]
     pub action_mask: Option<bool>,
     /// The loop escape in the behaviour policy and validation: per-visit penalty (default 0: off, as in the paper).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub escape: Option<f32>,
     /// Validate with the loop escape at this per-visit penalty (default: --escape's, else 0: the network alone).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub validate_escape: Option<f32>,
     /// Also validate on N maze and N complex layouts (default 0: random maps only).
     #[arg(long)]
@@ -68,16 +68,16 @@ pub struct TrainArgs {
     #[arg(long)]
     pub trail: Option<bool>,
     /// Discount γ (default 0.99, the paper's).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gamma: Option<f64>,
     /// Adam's learning rate (default 1e-3).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub lr: Option<f64>,
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
     #[arg(long)]
     pub n_step: Option<usize>,
     /// The lowest obstacle density of the curriculum's random maps (default 0.05; 0 includes empty rooms).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pub min_density: Option<f64>,
     /// Validate the network on held-out maps every N steps and keep the best snapshot (default 5000; 0: keep the last).
     #[arg(long)]
