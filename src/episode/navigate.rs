@@ -692,8 +692,6 @@ fn evasive_cell(statics: &OccupancyGrid, layers: [&OccupancyGrid; 2], here: Cell
     })
 }
 
-/// Tracks as SIPP's discs: the discs covering each outline, grown by the
-/// robot's radius, moving at the track's velocity.
 /// How far ahead `compare --oracle` lets SIPP see the scripts, s.
 pub const ORACLE_HORIZON: f64 = 30.0;
 
@@ -707,12 +705,20 @@ const ORACLE_REPLAN: f64 = 10.0;
 /// `tick`, each sample blocking its cells for a step either side.
 fn scripted_timeline(gw: &GridWorld, horizon: f64, tick: f64) -> Timeline {
     let res = gw.scenario.resolution;
-    let step = (0.5 * tick).min(0.5 * res / gw.fastest_obstacle().max(1e-9));
+    let fastest = gw
+        .scenario
+        .moving
+        .iter()
+        .map(|m| m.script.max_speed())
+        .fold(0.0, f64::max);
+    let step = (0.5 * tick).min(0.5 * res / fastest.max(1e-9));
     let mut timeline = Timeline::new(&gw.static_grid);
     gw.scripted_future(horizon, step, |c, t| timeline.block(c, t - step, t + step));
     timeline
 }
 
+/// Tracks as SIPP's discs: the discs covering each outline, grown by the
+/// robot's radius, moving at the track's velocity.
 fn moving_discs(tracks: &[Track], radius: f64) -> Vec<MovingDisc> {
     tracks
         .iter()

@@ -152,15 +152,6 @@ impl GridWorld {
         }
     }
 
-    /// The fastest any moving obstacle's script goes, m/s.
-    pub fn fastest_obstacle(&self) -> f64 {
-        self.scenario
-            .moving
-            .iter()
-            .map(|m| m.script.max_speed())
-            .fold(0.0, f64::max)
-    }
-
     fn rasterize_moving(&mut self) {
         let (mut moving, mut predicted) = (std::mem::take(&mut self.moving), std::mem::take(&mut self.predicted));
         for layer in [&mut moving, &mut predicted] {
