@@ -5,7 +5,7 @@ mod common;
 
 use gundamq::control::heading::{action_heading, HeadingController};
 use gundamq::env::reward::second_difference;
-use gundamq::env::{ContinuousEnv, Env, GridEnv, ObservationConfig, RewardConfig, ACTIONS, CHANNELS};
+use gundamq::env::{ContinuousEnv, Env, GridEnv, ObservationConfig, ProgressDistance, RewardConfig, ACTIONS, CHANNELS};
 use gundamq::robot::DiffDrive;
 use gundamq::sim::PhysicsWorld;
 
@@ -13,6 +13,10 @@ use gundamq::sim::PhysicsWorld;
 /// C-space grid (inflated by the robot's radius) the cells touching the
 /// wall are blocked too: x = 4..=6 for y = 0..=3.
 fn grid_env() -> GridEnv {
+    grid_env_with(RewardConfig::default())
+}
+
+fn grid_env_with(reward: RewardConfig) -> GridEnv {
     let mut s = common::worlds::scenario(
         "turtlebot3_burger.urdf",
         [2.5, 2.5, 0.0],
@@ -20,7 +24,7 @@ fn grid_env() -> GridEnv {
     );
     s.resolution = 1.0;
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
-    GridEnv::new(&s, &r, ObservationConfig::default(), RewardConfig::default()).unwrap()
+    GridEnv::new(&s, &r, ObservationConfig::default(), reward).unwrap()
 }
 
 #[test]
@@ -72,6 +76,45 @@ fn grid_env_reaches_the_goal_and_truncates() {
     env.reset(0);
     let infos: Vec<_> = [4, 0, 4].into_iter().map(|a| env.step(a).1).collect();
     assert!(infos[2].truncated && !infos[2].terminated, "{:?}", infos[2]);
+}
+
+/// The geodesic progress term pays every move of the shortest way round
+/// the wall; the paper's Manhattan term charges the two moves up, which
+/// lead away from the goal's row.
+#[test]
+fn geodesic_progress_pays_the_way_round_the_wall() {
+    let plan = [2, 2, 0, 0, 0, 0, 0, 0, 6, 6];
+    let progress = |distance| {
+        let reward = RewardConfig {
+            distance,
+            ..Default::default()
+        };
+        let mut env = grid_env_with(reward);
+        let d0 = env.reset(0).1.distance;
+        let steps: Vec<_> = plan.iter().map(|&a| env.step(a).1).collect();
+        assert!(steps.last().unwrap().reached);
+        (d0, steps.iter().map(|i| i.terms.progress).collect::<Vec<_>>())
+    };
+    let r = RewardConfig::default();
+    let unit = r.omega_p * r.eta;
+    // Round the inflated wall (x = 4..=6, y = 0..=3): 2 up, 6 east, 2 down.
+    let (d0, geodesic) = progress(ProgressDistance::Geodesic);
+    assert_eq!(d0, 10.0);
+    assert!(geodesic.iter().all(|&p| (p - unit).abs() < 1e-12), "{geodesic:?}");
+    let (d0, manhattan) = progress(ProgressDistance::Manhattan);
+    assert_eq!(d0, 6.0);
+    assert!(
+        manhattan[..2].iter().all(|&p| (p + unit).abs() < 1e-12),
+        "{manhattan:?}"
+    );
+    assert!(
+        manhattan[2..].iter().all(|&p| (p - unit).abs() < 1e-12),
+        "{manhattan:?}"
+    );
+    // Switching the distance after construction takes effect at the next reset.
+    let mut env = grid_env();
+    env.reward.distance = ProgressDistance::Geodesic;
+    assert_eq!(env.reset(0).1.distance, 10.0);
 }
 
 #[test]

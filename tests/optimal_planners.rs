@@ -135,3 +135,41 @@ fn blocked_or_outside_endpoints_are_reported_not_planned() {
         assert_eq!((trivial.cells.len(), trivial.cost), (1, 0.0), "{algo}");
     }
 }
+
+/// The hop field (the geodesic progress reward's `d`) against `pathfinding`'s
+/// breadth-first search from every cell, over explicitly built edges.
+#[test]
+fn hop_field_matches_the_pathfinding_crates_bfs_from_every_cell() {
+    use rand::{Rng, SeedableRng};
+    for seed in 0..6u64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let n = 24;
+        let blocked: Vec<bool> = (0..n * n).map(|_| rng.random_bool(0.3)).collect();
+        let mut grid = OccupancyGrid::from_blocked(n, n, 1.0, blocked).unwrap();
+        let goal = Cell::new(rng.random_range(0..n), rng.random_range(0..n));
+        grid.set_blocked(goal, false);
+        for conn in [Connectivity::Four, Connectivity::Eight] {
+            let mut adjacency = vec![Vec::new(); grid.len()];
+            for (a, b, _) in common::explicit_edges(&grid, conn) {
+                adjacency[a].push(b);
+            }
+            let field = grid.hop_field(goal, conn);
+            let mut reachable = 0;
+            for (i, &hops) in field.iter().enumerate() {
+                let path = pathfinding::prelude::bfs(&i, |&j| adjacency[j].clone(), |&j| j == grid.index(goal));
+                let reference = match path {
+                    Some(p) if !grid.is_blocked_index(i) => p.len() - 1,
+                    _ => usize::MAX,
+                };
+                assert_eq!(hops, reference, "seed {seed}, {conn:?}, cell {:?}", grid.cell(i));
+                reachable += usize::from(hops != usize::MAX);
+            }
+            assert!(
+                reachable > n,
+                "seed {seed}: a trivial map ({reachable} reachable cells)"
+            );
+            let start = grid.cell(field.iter().rposition(|&h| h != usize::MAX).unwrap());
+            assert_eq!(grid.hops(start, goal, conn), Some(field[grid.index(start)]));
+        }
+    }
+}

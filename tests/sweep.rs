@@ -3,6 +3,7 @@
 //! and `reproduce --models DIR` reads a sweep's models into Table II as
 //! mean ± std over the training seeds.
 
+use gundamq::env::ProgressDistance;
 use gundamq::experiment::sweep::Sweep;
 use std::path::Path;
 use std::process::{Command, Output};
@@ -19,7 +20,8 @@ fn ok(args: &[&str]) -> Output {
 
 const SWEEP: &str = "[defaults]\nsteps = 100\nvalidate_every = 0\ncheckpoint_every = 50\n\n\
                      [[run]]\nvariant = \"full\"\nseed = 1\n\n[[run]]\nvariant = \"full\"\nseed = 2\n\n\
-                     [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\nmin_density = 0.0\n";
+                     [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\nmin_density = 0.0\n\
+                     progress = \"geodesic\"\n";
 
 #[test]
 fn sweep_entries_take_the_defaults_and_their_own_names() {
@@ -39,9 +41,15 @@ fn sweep_entries_take_the_defaults_and_their_own_names() {
         (100, 1, 0, 50)
     );
     assert_eq!(cfg.curriculum.min_density, 0.05, "the default curriculum");
+    assert_eq!(
+        cfg.reward.distance,
+        ProgressDistance::Manhattan,
+        "the paper's progress term"
+    );
     let e = sweep.entry(2, &file).unwrap();
     assert_eq!((e.name(), e.steps), ("custom".to_string(), Some(120)));
     assert_eq!(e.config().curriculum.min_density, 0.0);
+    assert_eq!(e.config().reward.distance, ProgressDistance::Geodesic);
     let err = sweep.entry(3, &file).unwrap_err().to_string();
     assert!(err.contains("s.toml") && err.contains("no entry 3"), "{err}");
     std::fs::write(&file, "[[run]]\nvariant = \"full\"\nsteps = \"many\"\n").unwrap();

@@ -2,7 +2,7 @@
 
 use clap::Args;
 use gundamq::agent::network::Variant;
-use gundamq::env::Mode;
+use gundamq::env::{Mode, ProgressDistance};
 use gundamq::experiment::sweep::{Sweep, TrainSettings};
 use gundamq::experiment::training::{train_until, RunFiles};
 use std::path::PathBuf;
@@ -79,6 +79,10 @@ pub struct TrainArgs {
     /// The lowest obstacle density of the curriculum's random maps (default 0.05; 0 includes empty rooms).
     #[arg(long, allow_hyphen_values = true)]
     pub min_density: Option<f64>,
+    /// The progress term's distance d: manhattan (default, the paper's) or geodesic (4-connected moves around
+    /// the static obstacles; a training signal only, the observation is unchanged).
+    #[arg(long)]
+    pub progress: Option<ProgressDistance>,
     /// Validate the network on held-out maps every N steps and keep the best snapshot (default 5000; 0: keep the last).
     #[arg(long)]
     pub validate_every: Option<usize>,
@@ -124,6 +128,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         learning_rate: args.lr,
         n_step: args.n_step,
         min_density: args.min_density,
+        progress: args.progress,
         validate_every: args.validate_every,
         checkpoint_every: args.checkpoint_every,
     }

@@ -8,7 +8,10 @@
 
 use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector, moves_clear_in};
 use super::trail::{fill_trail, Trail};
-use super::{Env, History, Observation, ObservationConfig, RewardConfig, RewardTerms, StepInfo, Transition};
+use super::{
+    Env, GoalDistance, History, Observation, ObservationConfig, ProgressDistance, RewardConfig, RewardTerms, StepInfo,
+    Transition,
+};
 use crate::control::cell_step::{CellStep, Route};
 use crate::control::heading::{action_heading, HeadingController};
 use crate::control::shield::Shield;
@@ -76,6 +79,8 @@ pub struct ContinuousEnv {
     committed: Option<Cell>,
     /// The state after each control period of the last step.
     periods: Vec<RobotState>,
+    /// The reward's `d` when it is not Manhattan ([`RewardConfig::distance`]).
+    goal_distance: Option<GoalDistance>,
 }
 
 impl ContinuousEnv {
@@ -105,6 +110,7 @@ impl ContinuousEnv {
             route: Route::default(),
             committed: None,
             periods: Vec::with_capacity(2 * MAX_PERIODS_PER_MOVE),
+            goal_distance: None,
         })
     }
 
@@ -203,10 +209,16 @@ impl ContinuousEnv {
         }
     }
 
-    /// Manhattan distance to the goal, in cells.
+    /// The reward's distance `d` to the goal, in cells: Manhattan from the
+    /// robot's position, or the geodesic hops of its cell.
     fn distance(&self, s: &RobotState) -> f64 {
-        let g = self.scenario.goal.position;
-        ((s.x - g[0]).abs() + (s.y - g[1]).abs()) / self.scenario.resolution
+        match &self.goal_distance {
+            Some(d) => d.cells(self.cell_of([s.x, s.y])),
+            None => {
+                let g = self.scenario.goal.position;
+                ((s.x - g[0]).abs() + (s.y - g[1]).abs()) / self.scenario.resolution
+            }
+        }
     }
 
     fn observe(&mut self) {
@@ -282,6 +294,13 @@ impl Env for ContinuousEnv {
         if let Some(shield) = &mut self.shield {
             shield.reset();
         }
+        self.goal_distance = match self.reward.distance {
+            ProgressDistance::Manhattan => None,
+            kind => Some(match self.goal_distance.take() {
+                Some(d) if d.kind == kind => d,
+                _ => GoalDistance::new(kind, self.raster.static_grid(), self.goal_cell()),
+            }),
+        };
         let s = self.world.state();
         let d = self.distance(&s);
         self.history.reset(d);

@@ -5,8 +5,8 @@
 
 use super::observation::{cell_index, fill_coarse, frame_vector, goal_vector, moves_clear_of};
 use super::trail::{fill_trail, Trail};
-use super::{Env, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
-use crate::grid::{manhattan, Cell, Connectivity, MOVES_8};
+use super::{Env, GoalDistance, History, Observation, ObservationConfig, RewardConfig, StepInfo, Transition};
+use crate::grid::{Cell, Connectivity, MOVES_8};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::sim::rasterizer::goal_in_window;
@@ -29,6 +29,8 @@ pub struct GridEnv {
     history: History,
     /// The robot's trail, kept only when the observation has its layers.
     trail: Option<Trail>,
+    /// The reward's `d` ([`RewardConfig::distance`]).
+    goal_distance: GoalDistance,
 }
 
 impl GridEnv {
@@ -45,6 +47,7 @@ impl GridEnv {
             .ok_or_else(|| none("goal.position"))?;
         let tick = world.tick(robot.limits.max_linear_speed)?;
         let trail = obs.trail.then(|| Trail::new(g.width(), g.height()));
+        let goal_distance = GoalDistance::new(reward.distance, g, goal);
         Ok(GridEnv {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -59,6 +62,7 @@ impl GridEnv {
             steps: 0,
             history: History::default(),
             trail,
+            goal_distance,
         })
     }
 
@@ -165,7 +169,10 @@ impl Env for GridEnv {
         if let Some(t) = &mut self.trail {
             t.clear();
         }
-        let d = manhattan(self.here, self.goal);
+        if self.goal_distance.kind != self.reward.distance {
+            self.goal_distance = GoalDistance::new(self.reward.distance, &self.world.static_grid, self.goal);
+        }
+        let d = self.goal_distance.cells(self.here);
         self.history.reset(d);
         self.observe([0.0; 3]);
         self.obs.repeat_latest();
@@ -195,7 +202,7 @@ impl Env for GridEnv {
         collision |= self.world.moving_at(self.here);
         self.steps += 1;
         let reached = !collision && self.here == self.goal;
-        let d = manhattan(self.here, self.goal);
+        let d = self.goal_distance.cells(self.here);
         let info = self.history.finish(
             &self.reward,
             Transition {

@@ -8,6 +8,7 @@
 //! *truncated* at the scenario's time limit or `max_steps`.
 
 pub mod continuous;
+pub mod goal_distance;
 pub mod grid;
 pub mod mode;
 pub mod observation;
@@ -15,10 +16,11 @@ pub mod reward;
 pub mod trail;
 
 pub use continuous::{ActionMeaning, ContinuousEnv};
+pub use goal_distance::GoalDistance;
 pub use grid::GridEnv;
 pub use mode::Mode;
 pub use observation::{Observation, ObservationConfig, CHANNELS, CHANNELS_WITH_TRAIL, VECTOR};
-pub use reward::{RewardConfig, RewardTerms};
+pub use reward::{ProgressDistance, RewardConfig, RewardTerms};
 pub use trail::Trail;
 
 use crate::grid::Cell;
@@ -38,7 +40,8 @@ pub struct StepInfo {
     pub truncated: bool,
     pub reached: bool,
     pub collision: bool,
-    /// Manhattan distance to the goal after the step, cells.
+    /// The reward's distance `d` to the goal after the step, cells
+    /// ([`RewardConfig::distance`]: Manhattan unless set).
     pub distance: f64,
     /// The `a` sample of this step (measured acceleration, or cell displacement).
     pub a: [f64; 2],

@@ -2,7 +2,10 @@
 //!
 //! `R_t = ω_p · η · (d_{t−1} − d_t) + ω_c · R_c − ω_s · β · ‖Δ²a_t‖`
 //!
-//! with `d` the Manhattan distance to the goal in cells, `R_c` the
+//! with `d` the Manhattan distance to the goal in cells (the paper's; or,
+//! with [`ProgressDistance::Geodesic`], the 4-connected path length around
+//! the static obstacles, which is the Manhattan distance wherever nothing
+//! is in the way), `R_c` the
 //! collision penalty (negative on collision, else 0), and
 //! `Δ²a_t = a_t − 2a_{t−1} + a_{t−2}`: in continuous mode `a` is the robot
 //! body's measured acceleration over the control period (m/s²), in grid
@@ -11,6 +14,50 @@
 //! other step (its "goal +200, collision −5, movement +0.2").
 
 use serde::Serialize;
+
+/// What the progress term's `d` measures.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProgressDistance {
+    /// The paper's: Manhattan distance to the goal, through obstacles.
+    #[default]
+    Manhattan,
+    /// The fewest 4-connected moves to the goal on the static C-space grid:
+    /// the Manhattan distance measured around the static obstacles (equal
+    /// to it in open space). Why: with the straight-line measure a step
+    /// back towards the goal pays even when the goal lies behind a wall, so
+    /// a policy learns to shuttle in front of concave obstacles, and a
+    /// detour that starts by moving away is paid for only by the goal
+    /// reward far ahead. A training signal only: the observation is
+    /// unchanged, so no search result reaches the policy (DESIGN.md).
+    Geodesic,
+}
+
+impl ProgressDistance {
+    pub const ALL: [ProgressDistance; 2] = [ProgressDistance::Manhattan, ProgressDistance::Geodesic];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            ProgressDistance::Manhattan => "manhattan",
+            ProgressDistance::Geodesic => "geodesic",
+        }
+    }
+}
+
+impl std::str::FromStr for ProgressDistance {
+    type Err = crate::Error;
+    fn from_str(s: &str) -> crate::Result<Self> {
+        ProgressDistance::ALL
+            .into_iter()
+            .find(|d| d.name() == s)
+            .ok_or_else(|| {
+                crate::Error::invalid(
+                    "progress",
+                    format!("unknown distance `{s}`; expected manhattan or geodesic"),
+                )
+            })
+    }
+}
 
 /// Reward weights and terms; the paper's values as defaults.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
@@ -31,6 +78,9 @@ pub struct RewardConfig {
     pub goal: f64,
     /// Added on every step that neither reaches the goal nor collides.
     pub movement: f64,
+    /// What `d` measures (default the paper's Manhattan distance).
+    #[serde(default)]
+    pub distance: ProgressDistance,
 }
 
 impl Default for RewardConfig {
@@ -46,6 +96,7 @@ impl Default for RewardConfig {
             collision: -5.0,
             goal: 200.0,
             movement: 0.2,
+            distance: ProgressDistance::Manhattan,
         }
     }
 }
@@ -75,7 +126,7 @@ pub fn second_difference(a: [[f64; 2]; 3]) -> f64 {
 }
 
 impl RewardConfig {
-    /// The reward of a step that moved the Manhattan distance from
+    /// The reward of a step that moved the distance `d` from
     /// `d_before` to `d_after` (cells), with the last three `a` samples.
     pub fn step(&self, d_before: f64, d_after: f64, a: [[f64; 2]; 3], collided: bool, reached: bool) -> RewardTerms {
         RewardTerms {

@@ -14,7 +14,7 @@
 
 use super::training::TrainConfig;
 use crate::agent::network::Variant;
-use crate::env::Mode;
+use crate::env::{Mode, ProgressDistance};
 use crate::{Error, Result};
 use serde::Deserialize;
 use std::path::Path;
@@ -44,6 +44,8 @@ pub struct TrainSettings {
     pub n_step: Option<usize>,
     /// The curriculum's lowest random-map density (default 0.05).
     pub min_density: Option<f64>,
+    /// The progress term's distance (default manhattan, the paper's).
+    pub progress: Option<ProgressDistance>,
     pub validate_every: Option<usize>,
     pub checkpoint_every: Option<usize>,
 }
@@ -78,6 +80,7 @@ impl TrainSettings {
             learning_rate,
             n_step,
             min_density,
+            progress,
             validate_every,
             checkpoint_every
         )
@@ -117,6 +120,7 @@ impl TrainSettings {
         let c = &mut cfg.curriculum;
         c.min_density = self.min_density.unwrap_or(c.min_density);
         cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);
+        cfg.reward.distance = self.progress.unwrap_or(cfg.reward.distance);
         cfg.collision_ends_episode = self.collision_ends.unwrap_or(cfg.collision_ends_episode);
         if let Some(c) = self.escape {
             (cfg.escape, cfg.validation.escape) = (c, c);

@@ -12,13 +12,32 @@ impl OccupancyGrid {
         if self.is_blocked(from) || self.is_blocked(to) {
             return None;
         }
-        let (source, target) = (self.index(from), self.index(to));
+        let target = self.index(to);
+        let depth = self.flood(from, connectivity, Some(target));
+        (depth[target] != usize::MAX).then_some(depth[target])
+    }
+
+    /// The fewest moves from every cell to `to` under `connectivity`
+    /// (`usize::MAX` where no path exists, and everywhere when `to` is
+    /// blocked or outside the grid), indexed like the grid. Moves are
+    /// symmetric, so this is also the field from `to`.
+    pub fn hop_field(&self, to: Cell, connectivity: Connectivity) -> Vec<usize> {
+        if !self.contains(to) || self.is_blocked(to) {
+            return vec![usize::MAX; self.len()];
+        }
+        self.flood(to, connectivity, None)
+    }
+
+    /// Breadth-first depths from the free cell `from`, stopping once `stop`
+    /// is reached.
+    fn flood(&self, from: Cell, connectivity: Connectivity, stop: Option<usize>) -> Vec<usize> {
+        let source = self.index(from);
         let mut depth = vec![usize::MAX; self.len()];
         let mut queue = VecDeque::from([source]);
         depth[source] = 0;
         while let Some(i) = queue.pop_front() {
-            if i == target {
-                return Some(depth[i]);
+            if Some(i) == stop {
+                break;
             }
             let d = depth[i] + 1;
             self.for_each_neighbour(i, connectivity, |j, _| {
@@ -28,7 +47,7 @@ impl OccupancyGrid {
                 }
             });
         }
-        None
+        depth
     }
 
     /// The free cell nearest to `cell` in 4-connected steps (through blocked
