@@ -230,6 +230,21 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
     for (flag, value, needle) in [
         ("--min-density", "-0.1", "error: --min-density: must be in [0, 0.25]"),
         ("--lr", "-0.001", "error: --lr: must be in (0, 1)"),
+        (
+            "--validate-maps",
+            "0",
+            "error: --validate-maps: validation needs 1 to 10000 maps",
+        ),
+        (
+            "--validate-maps",
+            "100000000",
+            "error: --validate-maps: validation needs 1 to 10000 maps",
+        ),
+        (
+            "--progress",
+            "euclid",
+            "unknown distance `euclid`; expected manhattan or geodesic",
+        ),
     ] {
         let o = gundamq(&["train", flag, value, "--out", out]);
         let err = String::from_utf8_lossy(&o.stderr);

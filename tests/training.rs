@@ -168,6 +168,39 @@ fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
     }
     assert_eq!(wins as f64 / 4.0, best.success_rate);
     assert!((sr / 4.0 - best.paper_sr).abs() < 1e-12);
+    // The card keeps the whole curve the snapshot was picked from: one
+    // point per validation, the selected one the best of them.
+    let curve = &summary.card.validations;
+    assert_eq!(curve.len(), 3, "{curve:?}");
+    assert!(curve.windows(2).all(|w| w[0].step < w[1].step) && curve.last().unwrap().step == 900);
+    assert!(curve.iter().all(|v| v.success_rate <= best.success_rate), "{curve:?}");
+    assert!(curve
+        .iter()
+        .any(|v| (v.step, v.success_rate, v.paper_sr) == (best.step, best.success_rate, best.paper_sr)));
+    assert_eq!(&policy.card.validations, curve, "the card on disk has it too");
+}
+
+/// Validation drives its own maps with its own seeds: a run validated on
+/// more maps trains exactly the same episodes (only the selection can
+/// differ), so validation settings can be compared on one trajectory.
+#[test]
+fn validation_does_not_change_what_training_does() {
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let logs: Vec<_> = [1, 3]
+        .into_iter()
+        .map(|maps| {
+            let mut cfg = config(600);
+            cfg.validation.every = 200;
+            cfg.validation.maps = maps;
+            let files = RunFiles::new(dir.path(), &format!("maps{maps}"));
+            let summary = train(&cfg, &files, false, "test", &mut |_| {}).unwrap();
+            assert_eq!(summary.card.selected.unwrap().episodes, maps);
+            log_without_wall_time(&files.episodes)
+        })
+        .collect();
+    assert!(logs[0].len() > 2);
+    assert_eq!(logs[0], logs[1]);
 }
 
 #[test]
@@ -248,6 +281,10 @@ fn a_run_stopped_and_resumed_learns_exactly_what_an_uninterrupted_one_learns() {
         (a.state.step, a.state.episode, a.state.learn_steps)
     );
     assert_eq!(b.state.best, a.state.best);
+    assert_eq!(
+        b.card.validations, a.card.validations,
+        "the resumed run keeps the curve"
+    );
     assert_eq!(
         log_without_wall_time(&parts.episodes),
         log_without_wall_time(&whole.episodes)

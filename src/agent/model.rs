@@ -57,6 +57,18 @@ pub struct ModelCard {
     /// When training validated its snapshots: the one these weights are.
     #[serde(default)]
     pub selected: Option<Selection>,
+    /// Every validation of the run, in order: the curve `selected` was
+    /// picked from (cards from before the field: empty).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub validations: Vec<ValidationPoint>,
+}
+
+/// One validation's score (the maps are `selected`'s).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ValidationPoint {
+    pub step: usize,
+    pub success_rate: f64,
+    pub paper_sr: f64,
 }
 
 fn generated_resolution() -> f64 {

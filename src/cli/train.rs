@@ -61,6 +61,9 @@ pub struct TrainArgs {
     /// Validate with the loop escape at this per-visit penalty (default: --escape's, else 0: the network alone).
     #[arg(long, allow_hyphen_values = true)]
     pub validate_escape: Option<f32>,
+    /// Validate on N random maps (default 20; seeds from 1000).
+    #[arg(long)]
+    pub validate_maps: Option<usize>,
     /// Also validate on N maze and N complex layouts (default 0: random maps only).
     #[arg(long)]
     pub validate_structured: Option<usize>,
@@ -92,7 +95,7 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 9] = [
+const FLAGS: [(&str, &str); 10] = [
     ("total_steps", "--steps"),
     ("learning_rate", "--lr"),
     ("n_step", "--n-step"),
@@ -100,6 +103,7 @@ const FLAGS: [(&str, &str); 9] = [
     ("gamma", "--gamma"),
     ("escape", "--escape"),
     ("validation.escape", "--validate-escape"),
+    ("validation.maps", "--validate-maps"),
     ("checkpoint_every", "--checkpoint-every"),
     (
         "batch_size / train_every / target_every",
@@ -122,6 +126,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         action_mask: args.action_mask,
         escape: args.escape,
         validate_escape: args.validate_escape,
+        validate_maps: args.validate_maps,
         validate_structured: args.validate_structured,
         trail: args.trail,
         gamma: args.gamma,

@@ -36,6 +36,8 @@ pub struct TrainSettings {
     pub action_mask: Option<bool>,
     pub escape: Option<f32>,
     pub validate_escape: Option<f32>,
+    /// Random validation maps (default 20).
+    pub validate_maps: Option<usize>,
     pub validate_structured: Option<usize>,
     pub trail: Option<bool>,
     pub gamma: Option<f64>,
@@ -74,6 +76,7 @@ impl TrainSettings {
             action_mask,
             escape,
             validate_escape,
+            validate_maps,
             validate_structured,
             trail,
             gamma,
@@ -127,6 +130,7 @@ impl TrainSettings {
         }
         let v = &mut cfg.validation;
         v.escape = self.validate_escape.unwrap_or(v.escape);
+        v.maps = self.validate_maps.unwrap_or(v.maps);
         v.structured = self.validate_structured.unwrap_or(v.structured);
         v.every = self.validate_every.unwrap_or(v.every);
         cfg.checkpoint_every = self.checkpoint_every.unwrap_or(cfg.checkpoint_every);

@@ -16,7 +16,7 @@ use crate::agent::checkpoint;
 use crate::agent::curriculum::{Curriculum, Draw};
 use crate::agent::dqn::{DqnConfig, Learner};
 use crate::agent::escape::LoopEscape;
-use crate::agent::model::{save_card, save_model, ModelCard, Selection, MODEL_FORMAT};
+use crate::agent::model::{save_card, save_model, ModelCard, Selection, ValidationPoint, MODEL_FORMAT};
 use crate::agent::network::Variant;
 use crate::env::{AnyEnv, Env, Mode, RewardConfig, StepInfo};
 use crate::io::write_file_atomic;
@@ -100,6 +100,15 @@ impl TrainConfig {
                 format!("must be in [0, {}] (the curriculum's highest density)", c.max_density),
             ));
         }
+        let v = &self.validation;
+        if v.every > 0 && !(1..=MAX_VALIDATION_MAPS).contains(&(v.maps + 2 * v.structured)) {
+            return Err(Error::invalid(
+                "validation.maps",
+                format!(
+                    "validation needs 1 to {MAX_VALIDATION_MAPS} maps in all (or no validation: --validate-every 0)"
+                ),
+            ));
+        }
         for (field, c) in [("escape", self.escape), ("validation.escape", self.validation.escape)] {
             if !(c >= 0.0 && c.is_finite()) {
                 return Err(Error::invalid(field, "must be a finite number ≥ 0"));
@@ -128,6 +137,15 @@ impl TrainConfig {
             machine: machine(),
             action_mask: self.dqn.action_mask,
             selected: None,
+            validations: state
+                .validations
+                .iter()
+                .map(|s| ValidationPoint {
+                    step: s.step,
+                    success_rate: s.success_rate,
+                    paper_sr: s.paper_sr,
+                })
+                .collect(),
         }
     }
 }
@@ -143,6 +161,10 @@ pub struct TrainState {
     pub recent: VecDeque<u8>,
     /// The best validated snapshot so far (its weights are the model file).
     pub best: Option<Selection>,
+    /// Every validation's score, in order (checkpoints from before the
+    /// field: the ones since the resume).
+    #[serde(default)]
+    pub validations: Vec<Selection>,
     /// Step of the next validation.
     pub next_validation: usize,
     /// The episode-draw generator where the run continues (checkpoints
@@ -225,6 +247,10 @@ impl RunFiles {
         }
     }
 }
+
+/// The most validation episodes one validation may run (a bound against
+/// absurd input: each takes up to a second).
+pub const MAX_VALIDATION_MAPS: usize = 10_000;
 
 const EPISODE_HEADER: &str =
     "episode,step,family,density,steps,return,reached,collision,success,epsilon,temperature,loss,wall_s\n";
@@ -457,19 +483,19 @@ impl Run<'_> {
     /// Scores the current network on the validation maps; when it beats
     /// the best so far, writes it as the run's model and records it.
     fn validate(&mut self) -> Result<()> {
-        let card = self.cfg.card(&self.state, self.command);
         let net = self.learner.snapshot();
         let snapshot = Snapshot {
             net: net.clone(),
-            card: card.clone(),
+            card: self.cfg.card(&self.state, self.command),
             step: self.state.step,
         };
         let cfg = self.cfg;
         let score = cfg.validation.score(snapshot, cfg.mode, &cfg.curriculum, &self.robot)?;
+        self.state.validations.push(score.clone());
         if self.state.best.as_ref().is_none_or(|b| score.beats(b)) {
             let card = ModelCard {
                 selected: Some(score.clone()),
-                ..card
+                ..self.cfg.card(&self.state, self.command)
             };
             save_model(&net, &card, &self.files.model)?;
             self.state.best = Some(score);
