@@ -115,6 +115,16 @@ fn geodesic_progress_pays_the_way_round_the_wall() {
     let mut env = grid_env();
     env.reward.distance = ProgressDistance::Geodesic;
     assert_eq!(env.reset(0).1.distance, 10.0);
+    // Continuous mode counts the same hops from the robot's cell.
+    let s = env.scenario.clone();
+    let reward = RewardConfig {
+        distance: ProgressDistance::Geodesic,
+        ..Default::default()
+    };
+    let mut env = ContinuousEnv::new(&s, &env.robot, ObservationConfig::default(), reward).unwrap();
+    assert_eq!(env.reset(0).1.distance, 10.0);
+    env.reward.distance = ProgressDistance::Manhattan;
+    assert!((env.reset(0).1.distance - 6.0).abs() < 1e-9);
 }
 
 #[test]

@@ -79,8 +79,9 @@ pub struct ContinuousEnv {
     committed: Option<Cell>,
     /// The state after each control period of the last step.
     periods: Vec<RobotState>,
-    /// The reward's `d` when it is not Manhattan ([`RewardConfig::distance`]).
-    goal_distance: Option<GoalDistance>,
+    /// The reward's `d` ([`RewardConfig::distance`]; Manhattan is taken
+    /// from the robot's position, not its cell).
+    goal_distance: GoalDistance,
 }
 
 impl ContinuousEnv {
@@ -89,6 +90,7 @@ impl ContinuousEnv {
         let raster = Rasterizer::new(scenario, robot.footprint_radius)?;
         let g = raster.static_grid();
         let trail = obs.trail.then(|| Trail::new(g.width(), g.height()));
+        let goal_distance = GoalDistance::new(reward.distance, g, g.clamped_cell(scenario.goal.position));
         Ok(ContinuousEnv {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -110,7 +112,7 @@ impl ContinuousEnv {
             route: Route::default(),
             committed: None,
             periods: Vec::with_capacity(2 * MAX_PERIODS_PER_MOVE),
-            goal_distance: None,
+            goal_distance,
         })
     }
 
@@ -212,9 +214,9 @@ impl ContinuousEnv {
     /// The reward's distance `d` to the goal, in cells: Manhattan from the
     /// robot's position, or the geodesic hops of its cell.
     fn distance(&self, s: &RobotState) -> f64 {
-        match &self.goal_distance {
-            Some(d) => d.cells(self.cell_of([s.x, s.y])),
-            None => {
+        match self.goal_distance.kind {
+            ProgressDistance::Geodesic => self.goal_distance.cells(self.cell_of([s.x, s.y])),
+            ProgressDistance::Manhattan => {
                 let g = self.scenario.goal.position;
                 ((s.x - g[0]).abs() + (s.y - g[1]).abs()) / self.scenario.resolution
             }
@@ -294,13 +296,8 @@ impl Env for ContinuousEnv {
         if let Some(shield) = &mut self.shield {
             shield.reset();
         }
-        self.goal_distance = match self.reward.distance {
-            ProgressDistance::Manhattan => None,
-            kind => Some(match self.goal_distance.take() {
-                Some(d) if d.kind == kind => d,
-                _ => GoalDistance::new(kind, self.raster.static_grid(), self.goal_cell()),
-            }),
-        };
+        self.goal_distance
+            .follow(self.reward.distance, self.raster.static_grid());
         let s = self.world.state();
         let d = self.distance(&s);
         self.history.reset(d);

@@ -31,6 +31,14 @@ impl GoalDistance {
         }
     }
 
+    /// Rebuilds for `kind` when it is not this one's (the environments'
+    /// `reward` is public, so it may change between episodes).
+    pub fn follow(&mut self, kind: ProgressDistance, grid: &OccupancyGrid) {
+        if self.kind != kind {
+            *self = GoalDistance::new(kind, grid, self.goal);
+        }
+    }
+
     /// `d` at `cell`, in cells. Where the goal cannot be reached from
     /// `cell` (a blocked cell the continuous robot's centre grazes, or
     /// another component) the Manhattan distance stands in.

@@ -169,9 +169,7 @@ impl Env for GridEnv {
         if let Some(t) = &mut self.trail {
             t.clear();
         }
-        if self.goal_distance.kind != self.reward.distance {
-            self.goal_distance = GoalDistance::new(self.reward.distance, &self.world.static_grid, self.goal);
-        }
+        self.goal_distance.follow(self.reward.distance, &self.world.static_grid);
         let d = self.goal_distance.cells(self.here);
         self.history.reset(d);
         self.observe([0.0; 3]);

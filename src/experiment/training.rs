@@ -137,15 +137,7 @@ impl TrainConfig {
             machine: machine(),
             action_mask: self.dqn.action_mask,
             selected: None,
-            validations: state
-                .validations
-                .iter()
-                .map(|s| ValidationPoint {
-                    step: s.step,
-                    success_rate: s.success_rate,
-                    paper_sr: s.paper_sr,
-                })
-                .collect(),
+            validations: state.validations.clone(),
         }
     }
 }
@@ -164,7 +156,7 @@ pub struct TrainState {
     /// Every validation's score, in order (checkpoints from before the
     /// field: the ones since the resume).
     #[serde(default)]
-    pub validations: Vec<Selection>,
+    pub validations: Vec<ValidationPoint>,
     /// Step of the next validation.
     pub next_validation: usize,
     /// The episode-draw generator where the run continues (checkpoints
@@ -483,19 +475,26 @@ impl Run<'_> {
     /// Scores the current network on the validation maps; when it beats
     /// the best so far, writes it as the run's model and records it.
     fn validate(&mut self) -> Result<()> {
+        let mut card = self.cfg.card(&self.state, self.command);
         let net = self.learner.snapshot();
         let snapshot = Snapshot {
             net: net.clone(),
-            card: self.cfg.card(&self.state, self.command),
+            card: card.clone(),
             step: self.state.step,
         };
         let cfg = self.cfg;
         let score = cfg.validation.score(snapshot, cfg.mode, &cfg.curriculum, &self.robot)?;
-        self.state.validations.push(score.clone());
+        let point = ValidationPoint {
+            step: score.step,
+            success_rate: score.success_rate,
+            paper_sr: score.paper_sr,
+        };
+        self.state.validations.push(point);
+        card.validations.push(point);
         if self.state.best.as_ref().is_none_or(|b| score.beats(b)) {
             let card = ModelCard {
                 selected: Some(score.clone()),
-                ..self.cfg.card(&self.state, self.command)
+                ..card
             };
             save_model(&net, &card, &self.files.model)?;
             self.state.best = Some(score);
