@@ -183,24 +183,42 @@ fn validation_keeps_the_best_snapshot_and_its_card_says_which() {
 /// Validation drives its own maps with its own seeds: a run validated on
 /// more maps trains exactly the same episodes (only the selection can
 /// differ), so validation settings can be compared on one trajectory.
+/// Validation runs its own episodes and the Polyak average is only read,
+/// so neither changes a training run: the same episodes and losses with
+/// 1 or 3 validation maps, averaged or not. The average is not the online
+/// network, though: its model acts differently.
 #[test]
-fn validation_does_not_change_what_training_does() {
+fn validation_and_weight_averaging_do_not_change_what_training_does() {
     let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let dir = tempfile::tempdir().unwrap();
-    let logs: Vec<_> = [1, 3]
+    let runs: Vec<_> = [(1, 0.0), (3, 0.0), (1, 0.05)]
         .into_iter()
-        .map(|maps| {
+        .map(|(maps, tau)| {
             let mut cfg = config(600);
             cfg.validation.every = 200;
             cfg.validation.maps = maps;
-            let files = RunFiles::new(dir.path(), &format!("maps{maps}"));
+            cfg.dqn.polyak_tau = tau;
+            let files = RunFiles::new(dir.path(), &format!("maps{maps}-tau{tau}"));
             let summary = train(&cfg, &files, false, "test", &mut |_| {}).unwrap();
             assert_eq!(summary.card.selected.unwrap().episodes, maps);
-            log_without_wall_time(&files.episodes)
+            assert_eq!(summary.card.polyak_tau, tau);
+            (
+                log_without_wall_time(&files.episodes),
+                Policy::load(&files.model).unwrap(),
+            )
         })
         .collect();
-    assert!(logs[0].len() > 2);
-    assert_eq!(logs[0], logs[1]);
+    assert!(runs[0].0.len() > 2);
+    assert_eq!(runs[0].0, runs[1].0);
+    assert_eq!(runs[0].0, runs[2].0);
+    let s = tiny();
+    let mut env = GridEnv::new(&s, &robot(&s), runs[0].1.card.observation, RewardConfig::default()).unwrap();
+    let obs = env.reset(0).0.clone();
+    let (online, averaged) = (runs[0].1.q_values(&obs), runs[2].1.q_values(&obs));
+    assert!(
+        online.iter().zip(&averaged).any(|(a, b)| (a - b).abs() > 1e-4),
+        "{online:?} vs {averaged:?}"
+    );
 }
 
 #[test]
@@ -245,13 +263,16 @@ fn log_without_wall_time(path: &Path) -> Vec<String> {
 /// A run stopped between checkpoints (as by Ctrl-C) and resumed learns
 /// exactly what the same run learns uninterrupted: the checkpoint holds the
 /// replay memory and the episode-draw generator as well as the networks and
-/// the optimizer, so the episodes, losses and final weights are identical.
+/// the optimizer and the Polyak average, so the episodes, losses and final
+/// (averaged) weights are identical.
 #[test]
 fn a_run_stopped_and_resumed_learns_exactly_what_an_uninterrupted_one_learns() {
     use gundamq::experiment::training::train_until;
     use std::sync::atomic::{AtomicBool, Ordering};
     let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let mut cfg = config(900);
+    // Small enough that the average remembers weights from before the stop.
+    cfg.dqn.polyak_tau = 0.002;
     cfg.checkpoint_every = 300;
     cfg.validation.every = 300;
     cfg.validation.maps = 1;
@@ -289,13 +310,28 @@ fn a_run_stopped_and_resumed_learns_exactly_what_an_uninterrupted_one_learns() {
         log_without_wall_time(&parts.episodes),
         log_without_wall_time(&whole.episodes)
     );
-    // The same weights: the same Q-values, to the bit, along an episode.
+    // The same weights: the same Q-values, to the bit, along an episode;
+    // the models (selected snapshots) and the last checkpoints' networks,
+    // the average included.
     let (pa, pb) = (Policy::load(&whole.model).unwrap(), Policy::load(&parts.model).unwrap());
+    assert_same_q_values(&pa, &pb);
+    let card = std::fs::read_to_string(gundamq::agent::model::card_path(&whole.model)).unwrap();
+    for file in ["online.bpk", "averaged.bpk"] {
+        let net = |f: &RunFiles| {
+            let path = f.checkpoint.join(file);
+            Policy::from_parts(&card, std::fs::read(&path).unwrap(), &path).unwrap()
+        };
+        assert_same_q_values(&net(&whole), &net(&parts));
+    }
+}
+
+/// `a` and `b` give the same Q-values, to the bit, along an episode.
+fn assert_same_q_values(a: &Policy, b: &Policy) {
     let s = tiny();
-    let mut env = GridEnv::new(&s, &robot(&s), pa.card.observation, RewardConfig::default()).unwrap();
+    let mut env = GridEnv::new(&s, &robot(&s), a.card.observation, RewardConfig::default()).unwrap();
     let mut obs = env.reset(0).0.clone();
     for k in 0..20 {
-        let (qa, qb) = (pa.q_values(&obs), pb.q_values(&obs));
+        let (qa, qb) = (a.q_values(&obs), b.q_values(&obs));
         assert!(
             qa.iter().zip(&qb).all(|(a, b)| a.to_bits() == b.to_bits()),
             "step {k}: {qa:?} vs {qb:?}"

@@ -1,4 +1,5 @@
-//! Checkpoints of a [`Learner`]: the online and target networks, the
+//! Checkpoints of a [`Learner`]: the online and target networks (and the
+//! Polyak average, when the learner keeps one), the
 //! optimizer state, the replay memory (`replay.bin`: frames, transitions
 //! and priorities) and the caller's run state (JSON), in one folder that
 //! is written whole and swapped in, so an interruption leaves either the
@@ -16,6 +17,7 @@ use std::path::{Path, PathBuf};
 struct Files {
     online: PathBuf,
     target: PathBuf,
+    averaged: PathBuf,
     adam: PathBuf,
     replay: PathBuf,
     state: PathBuf,
@@ -26,6 +28,7 @@ impl Files {
         Files {
             online: dir.join("online.bpk"),
             target: dir.join("target.bpk"),
+            averaged: dir.join("averaged.bpk"),
             adam: dir.join("adam.bpk"),
             replay: dir.join("replay.bin"),
             state: dir.join("state.json"),
@@ -50,6 +53,10 @@ pub fn save(dir: &Path, learner: &Learner, state: &serde_json::Value) -> Result<
     online.save(&f.online).map_err(|e| write(&f.online, e))?;
     let target = learner.target.clone().into_record();
     target.save(&f.target).map_err(|e| write(&f.target, e))?;
+    if let Some(avg) = &learner.averaged {
+        let avg = avg.clone().into_record();
+        avg.save(&f.averaged).map_err(|e| write(&f.averaged, e))?;
+    }
     let adam = learner.optimizer.to_record();
     adam.save(&f.adam).map_err(|e| write(&f.adam, e))?;
     learner.save_replay(&f.replay)?;
@@ -100,9 +107,13 @@ pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<
     };
     let online = load(learner.online().clone(), &f.online)?;
     let target = load(learner.target.clone(), &f.target)?;
+    let averaged = match &learner.averaged {
+        Some(avg) if f.averaged.exists() => Some(load(avg.clone(), &f.averaged)?),
+        _ => None,
+    };
     let rec = burn::optim::OptimizerRecord::load(&f.adam).map_err(|e| model_error(&f.adam, e))?;
     let optimizer = learner.optimizer.clone().load_record(rec);
-    learner.restore(online, target, optimizer, learn_steps);
+    learner.restore((online, target, averaged), optimizer, learn_steps);
     let has_replay = f.replay.exists();
     if has_replay {
         learner.load_replay(&f.replay)?;

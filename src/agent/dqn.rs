@@ -14,6 +14,7 @@
 //!          loss = mean_i w_i · Huber(Q(s_i, a_i) − y_i) → Adam
 //!          p_i ← |δ_i| + α · cos(h_t, h_{t+1})
 //!          every `target_every` learning steps: target ← online
+//!          with `polyak_tau` > 0: θ̄ ← (1 − τ) θ̄ + τ θ, the weights validated and saved
 //! ```
 //!
 //! Every hyperparameter is a field of [`DqnConfig`], with the paper's
@@ -23,6 +24,7 @@ use super::escape::LoopEscape;
 use super::explore::{argmax, masked, select_action, Epsilon, Exploration};
 use super::frames::FrameRing;
 use super::network::{sequence_tensors, Architecture, GundamQNet, NetworkConfig, Variant};
+use super::polyak::polyak_update;
 use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
 use super::replay_file::{Reader, Writer};
 use crate::env::observation::{free_moves, free_moves_in};
@@ -75,6 +77,13 @@ pub struct DqnConfig {
     /// Recorded in the model card; the policy then acts masked in `eval`
     /// and `compare` too.
     pub action_mask: bool,
+    /// Polyak averaging ([`super::polyak`]): after each learning step the
+    /// averaged weights move this fraction of the way to the online ones,
+    /// and snapshots (validation, the saved model) are the average. 0, the
+    /// paper's: snapshots are the online weights. Acting in training and
+    /// the targets always use the online network.
+    #[serde(default)]
+    pub polyak_tau: f64,
     pub replay: ReplayConfig,
     /// Whether a step explores.
     pub epsilon: Epsilon,
@@ -113,6 +122,7 @@ impl DqnConfig {
             train_every: 4,
             target_every: 250,
             action_mask: true,
+            polyak_tau: 0.0,
             replay: ReplayConfig {
                 capacity: 50_000,
                 beta_steps: total_steps / 4,
@@ -144,6 +154,9 @@ impl DqnConfig {
         }
         if !(self.learning_rate.is_finite() && self.learning_rate > 0.0 && self.learning_rate < 1.0) {
             return bad("learning_rate", "must be in (0, 1)");
+        }
+        if !(0.0..=1.0).contains(&self.polyak_tau) {
+            return bad("polyak_tau", "must be in [0, 1] (0: off)");
         }
         if self.replay.capacity < self.batch_size {
             return bad("replay.capacity", "must hold at least one batch");
@@ -285,6 +298,8 @@ pub struct Learner {
     pub target: GundamQNet,
     /// The online network without autodiff, for acting.
     acting: GundamQNet,
+    /// The Polyak average of the online weights, when `polyak_tau` > 0.
+    pub averaged: Option<GundamQNet>,
     pub optimizer: ModuleOptimizer,
     pub replay: PrioritizedReplay<StoredStep>,
     frames: FrameRing,
@@ -314,6 +329,7 @@ impl Learner {
         Ok(Learner {
             target: online.valid(),
             acting: online.valid(),
+            averaged: (cfg.polyak_tau > 0.0).then(|| online.valid()),
             online: Some(online),
             optimizer: adam.init(),
             replay: PrioritizedReplay::new(cfg.replay),
@@ -332,9 +348,18 @@ impl Learner {
         self.online.as_ref().expect("present outside learn")
     }
 
-    /// Replaces both networks and the optimizer state (a checkpoint).
-    pub fn restore(&mut self, online: GundamQNet, target: GundamQNet, optimizer: ModuleOptimizer, learn_steps: usize) {
+    /// Replaces the networks and the optimizer state (a checkpoint); the
+    /// average restarts from `online` when the checkpoint has none.
+    pub fn restore(
+        &mut self,
+        (online, target, averaged): (GundamQNet, GundamQNet, Option<GundamQNet>),
+        optimizer: ModuleOptimizer,
+        learn_steps: usize,
+    ) {
         self.acting = online.valid();
+        if self.averaged.is_some() {
+            self.averaged = Some(averaged.unwrap_or_else(|| online.valid()));
+        }
         self.online = Some(online);
         self.target = target;
         self.optimizer = optimizer;
@@ -381,9 +406,10 @@ impl Learner {
         r.finish()
     }
 
-    /// The online network's weights as they are now, without autodiff.
+    /// The weights a snapshot keeps, without autodiff: the Polyak average
+    /// when there is one, else the online network as it is now.
     pub fn snapshot(&self) -> GundamQNet {
-        self.acting.clone()
+        self.averaged.as_ref().unwrap_or(&self.acting).clone()
     }
 
     /// Starts an episode at its first observation.
@@ -440,6 +466,9 @@ impl Learner {
         let (net, loss) = self.update(net, rng);
         self.acting = net.valid();
         self.online = Some(net);
+        if let Some(avg) = self.averaged.take() {
+            self.averaged = Some(polyak_update(avg, &self.acting, self.cfg.polyak_tau));
+        }
         self.learn_steps += 1;
         if self.learn_steps.is_multiple_of(self.cfg.target_every) {
             self.target = self.acting.clone();

@@ -1,7 +1,8 @@
 //! The learning agent: the GundamQ network ([`network`], and its
 //! plain-array copy for decisions, [`fast`]), prioritized replay
 //! ([`replay`]) over frames stored once ([`frames`]), adaptive exploration
-//! ([`explore`]), the learner ([`dqn`]) and its [`checkpoint`]s, the
+//! ([`explore`]), the learner ([`dqn`]) with its weight average
+//! ([`polyak`]) and its [`checkpoint`]s, the
 //! training maps ([`curriculum`]), trained models and the policy that runs
 //! them ([`model`]) with its loop escape at decision time ([`escape`]), and
 //! the greedy baseline on the same observations ([`greedy`]).
@@ -18,6 +19,7 @@ pub mod frames;
 pub mod greedy;
 pub mod model;
 pub mod network;
+pub mod polyak;
 pub mod replay;
 mod replay_file;
 

@@ -57,6 +57,11 @@ pub struct ModelCard {
     /// When training validated its snapshots: the one these weights are.
     #[serde(default)]
     pub selected: Option<Selection>,
+    /// The weights are the Polyak average of the online network with this
+    /// τ ([`super::polyak`]); 0 (and cards from before the field): the
+    /// online weights.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub polyak_tau: f64,
     /// Every validation of the run, in order: the curve `selected` was
     /// picked from (cards from before the field: empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -69,6 +74,10 @@ pub struct ValidationPoint {
     pub step: usize,
     pub success_rate: f64,
     pub paper_sr: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn generated_resolution() -> f64 {

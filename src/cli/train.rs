@@ -79,6 +79,10 @@ pub struct TrainArgs {
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
     #[arg(long)]
     pub n_step: Option<usize>,
+    /// Validate and save the Polyak average of the weights, θ̄ ← (1 − τ) θ̄ + τ θ after each learning step
+    /// (default 0: the online weights, the paper's; training acts with the online network either way).
+    #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
+    pub polyak: Option<f64>,
     /// The lowest obstacle density of the curriculum's random maps (default 0.05; 0 includes empty rooms).
     #[arg(long, allow_hyphen_values = true)]
     pub min_density: Option<f64>,
@@ -95,10 +99,11 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 10] = [
+const FLAGS: [(&str, &str); 11] = [
     ("total_steps", "--steps"),
     ("learning_rate", "--lr"),
     ("n_step", "--n-step"),
+    ("polyak_tau", "--polyak"),
     ("curriculum.min_density", "--min-density"),
     ("gamma", "--gamma"),
     ("escape", "--escape"),
@@ -132,6 +137,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         gamma: args.gamma,
         learning_rate: args.lr,
         n_step: args.n_step,
+        polyak: args.polyak,
         min_density: args.min_density,
         progress: args.progress,
         validate_every: args.validate_every,

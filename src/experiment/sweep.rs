@@ -44,6 +44,8 @@ pub struct TrainSettings {
     /// Adam's learning rate (default 1e-3).
     pub learning_rate: Option<f64>,
     pub n_step: Option<usize>,
+    /// Polyak averaging of the snapshot weights (default 0: off).
+    pub polyak: Option<f64>,
     /// The curriculum's lowest random-map density (default 0.05).
     pub min_density: Option<f64>,
     /// The progress term's distance (default manhattan, the paper's).
@@ -82,6 +84,7 @@ impl TrainSettings {
             gamma,
             learning_rate,
             n_step,
+            polyak,
             min_density,
             progress,
             validate_every,
@@ -120,6 +123,7 @@ impl TrainSettings {
         d.observation.trail = self.trail.unwrap_or(d.observation.trail);
         (d.gamma, d.n_step) = (self.gamma.unwrap_or(d.gamma), self.n_step.unwrap_or(d.n_step));
         d.learning_rate = self.learning_rate.unwrap_or(d.learning_rate);
+        d.polyak_tau = self.polyak.unwrap_or(d.polyak_tau);
         let c = &mut cfg.curriculum;
         c.min_density = self.min_density.unwrap_or(c.min_density);
         cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);

@@ -137,6 +137,7 @@ impl TrainConfig {
             machine: machine(),
             action_mask: self.dqn.action_mask,
             selected: None,
+            polyak_tau: self.dqn.polyak_tau,
             validations: state.validations.clone(),
         }
     }
