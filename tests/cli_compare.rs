@@ -240,6 +240,8 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
             "100000000",
             "error: --validate-maps: validation needs 1 to 10000 maps",
         ),
+        ("--polyak", "-0.5", "error: --polyak: must be in [0, 1] (0: off)"),
+        ("--polyak", "NaN", "error: --polyak: must be in [0, 1] (0: off)"),
         (
             "--progress",
             "euclid",
