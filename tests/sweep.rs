@@ -51,7 +51,11 @@ fn sweep_entries_take_the_defaults_and_their_own_names() {
     assert_eq!(e.config().curriculum.min_density, 0.0);
     assert_eq!(e.config().reward.distance, ProgressDistance::Geodesic);
     assert_eq!(e.config().dqn.polyak_tau, 0.001);
-    assert_eq!(sweep.entry(0, &file).unwrap().config().dqn.polyak_tau, 0.0, "the paper's online weights");
+    assert_eq!(
+        sweep.entry(0, &file).unwrap().config().dqn.polyak_tau,
+        0.0,
+        "the paper's online weights"
+    );
     let err = sweep.entry(3, &file).unwrap_err().to_string();
     assert!(err.contains("s.toml") && err.contains("no entry 3"), "{err}");
     std::fs::write(&file, "[[run]]\nvariant = \"full\"\nsteps = \"many\"\n").unwrap();
