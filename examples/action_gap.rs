@@ -10,8 +10,8 @@
 //! cargo run --release --example action_gap -- models/gundamq-default.bpk 30
 //! ```
 
+use gundamq::agent::explore::argmax;
 use gundamq::agent::model::Policy;
-use gundamq::env::observation::free_moves;
 use gundamq::env::{Env, GridEnv, RewardConfig};
 use gundamq::experiment::suite::SHIPPED_ROBOT;
 use gundamq::scenario::builder::generated;
@@ -41,18 +41,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let mut obs = env.reset(seed).0.clone();
         let (mut gaps, mut success) = (Vec::new(), false);
         for _ in 0..MAX_DECISIONS {
-            let q = policy.q_values(&obs);
-            let mut free: Vec<f32> = q
-                .iter()
-                .zip(free_moves(&obs))
-                .filter(|(_, f)| *f)
-                .map(|(q, _)| *q)
-                .collect();
+            // One forward pass: the gap and the move come from the same values.
+            let q = policy.greedy_q_values(&obs)?;
+            let mut free: Vec<f32> = q.iter().copied().filter(|v| v.is_finite()).collect();
             free.sort_by(|a, b| b.total_cmp(a));
             if free.len() >= 2 {
                 gaps.push(((free[0] - free[1]) / free[0].abs().max(1e-6)) as f64);
             }
-            let (next, info) = env.step(policy.greedy_action(&obs)?);
+            let (next, info) = env.step(argmax(&q));
             obs = next.clone();
             if info.terminated || info.truncated {
                 success = info.reached;

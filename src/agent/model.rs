@@ -296,8 +296,15 @@ impl Policy {
     /// The greedy action of the network alone (over the free moves when the
     /// model is masked): no ε, no loop escape.
     pub fn greedy_action(&self, obs: &Observation) -> Result<usize> {
+        Ok(argmax(&self.greedy_q_values(obs)?))
+    }
+
+    /// The Q-values [`greedy_action`](Self::greedy_action) takes the
+    /// argmax of: checked finite, and −∞ on the moves the mask rules out
+    /// when the model was trained with it.
+    pub fn greedy_q_values(&self, obs: &Observation) -> Result<Vec<f32>> {
         let q = self.finite(self.q_values(obs))?;
-        Ok(argmax(&self.allowed(q, obs)))
+        Ok(self.allowed(q, obs))
     }
 
     /// `q`, or an error naming the model when a Q-value is NaN or ∞: the
