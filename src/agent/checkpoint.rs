@@ -113,7 +113,7 @@ pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<
     };
     let rec = burn::optim::OptimizerRecord::load(&f.adam).map_err(|e| model_error(&f.adam, e))?;
     let optimizer = learner.optimizer.clone().load_record(rec);
-    learner.restore((online, target, averaged), optimizer, learn_steps);
+    learner.restore(online, target, averaged, optimizer, learn_steps);
     let has_replay = f.replay.exists();
     if has_replay {
         learner.load_replay(&f.replay)?;

@@ -352,7 +352,9 @@ impl Learner {
     /// average restarts from `online` when the checkpoint has none.
     pub fn restore(
         &mut self,
-        (online, target, averaged): (GundamQNet, GundamQNet, Option<GundamQNet>),
+        online: GundamQNet,
+        target: GundamQNet,
+        averaged: Option<GundamQNet>,
         optimizer: ModuleOptimizer,
         learn_steps: usize,
     ) {
