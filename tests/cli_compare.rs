@@ -243,6 +243,16 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
         ("--polyak", "-0.5", "error: --polyak: must be in [0, 1] (0: off)"),
         ("--polyak", "NaN", "error: --polyak: must be in [0, 1] (0: off)"),
         (
+            "--advantage-alpha",
+            "1",
+            "error: --advantage-alpha: must be in [0, 1) (0: off)",
+        ),
+        (
+            "--advantage-alpha",
+            "-0.9",
+            "error: --advantage-alpha: must be in [0, 1) (0: off)",
+        ),
+        (
             "--progress",
             "euclid",
             "unknown distance `euclid`; expected manhattan or geodesic",

@@ -21,7 +21,7 @@ fn ok(args: &[&str]) -> Output {
 const SWEEP: &str = "[defaults]\nsteps = 100\nvalidate_every = 0\ncheckpoint_every = 50\n\n\
                      [[run]]\nvariant = \"full\"\nseed = 1\n\n[[run]]\nvariant = \"full\"\nseed = 2\n\n\
                      [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\nmin_density = 0.0\n\
-                     progress = \"geodesic\"\npolyak = 0.001\n";
+                     progress = \"geodesic\"\npolyak = 0.001\nadvantage_alpha = 0.9\n";
 
 #[test]
 fn sweep_entries_take_the_defaults_and_their_own_names() {
@@ -51,10 +51,16 @@ fn sweep_entries_take_the_defaults_and_their_own_names() {
     assert_eq!(e.config().curriculum.min_density, 0.0);
     assert_eq!(e.config().reward.distance, ProgressDistance::Geodesic);
     assert_eq!(e.config().dqn.polyak_tau, 0.001);
+    assert_eq!(e.config().dqn.advantage_alpha, 0.9);
     assert_eq!(
         sweep.entry(0, &file).unwrap().config().dqn.polyak_tau,
         0.0,
         "the paper's online weights"
+    );
+    assert_eq!(
+        sweep.entry(0, &file).unwrap().config().dqn.advantage_alpha,
+        0.0,
+        "the paper's Bellman target"
     );
     let err = sweep.entry(3, &file).unwrap_err().to_string();
     assert!(err.contains("s.toml") && err.contains("no entry 3"), "{err}");

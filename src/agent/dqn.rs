@@ -11,6 +11,7 @@
 //! learn:   every `train_every` steps: sample B sequences of T+1 frames (s_t, s_{t+1})
 //!            and the T frames of s_{t+n}
 //!          y = R^(n) + γ^n (1 − terminated) Q_target(s_{t+n}, argmax_a Q(s_{t+n}, a))
+//!          with `advantage_alpha` α > 0: y −= α (max_b Q_target(s_t, b) − Q_target(s_t, a_t))
 //!          loss = mean_i w_i · Huber(Q(s_i, a_i) − y_i) → Adam
 //!          p_i ← |δ_i| + α · cos(h_t, h_{t+1})
 //!          every `target_every` learning steps: target ← online
@@ -84,6 +85,16 @@ pub struct DqnConfig {
     /// the targets always use the online network.
     #[serde(default)]
     pub polyak_tau: f64,
+    /// Advantage learning (Bellemare, Ostrovski, Guez, Thomas & Munos,
+    /// "Increasing the Action Gap: New Operators for Reinforcement
+    /// Learning", AAAI 2016): the target is lowered by α times the target
+    /// network's gap between the state's best free move and the move taken,
+    /// `y − α (V̄(s_t) − Q̄(s_t, a_t))`. The optimal policy is unchanged
+    /// and the gap between the best and the other moves grows by about
+    /// 1 / (1 − α), so small weight changes flip fewer greedy choices. 0,
+    /// the paper's Bellman target (Bellemare et al. use 0.9 on Atari).
+    #[serde(default)]
+    pub advantage_alpha: f64,
     pub replay: ReplayConfig,
     /// Whether a step explores.
     pub epsilon: Epsilon,
@@ -123,6 +134,7 @@ impl DqnConfig {
             target_every: 250,
             action_mask: true,
             polyak_tau: 0.0,
+            advantage_alpha: 0.0,
             replay: ReplayConfig {
                 capacity: 50_000,
                 beta_steps: total_steps / 4,
@@ -157,6 +169,9 @@ impl DqnConfig {
         }
         if !(0.0..=1.0).contains(&self.polyak_tau) {
             return bad("polyak_tau", "must be in [0, 1] (0: off)");
+        }
+        if !(0.0..1.0).contains(&self.advantage_alpha) {
+            return bad("advantage_alpha", "must be in [0, 1) (0: off)");
         }
         if self.replay.capacity < self.batch_size {
             return bad("replay.capacity", "must hold at least one batch");
@@ -271,6 +286,14 @@ impl LearnBuffers {
     fn boot_newest(&self, k: usize) -> &[f32] {
         let (fl, t) = (self.frame_len, self.t);
         &self.boot.0[(k * t + t - 1) * fl..(k * t + t) * fl]
+    }
+
+    /// The newest frame of row `k`'s state `s_t` (the pair window's
+    /// second newest).
+    fn state_newest(&self, k: usize) -> &[f32] {
+        let (fl, t) = (self.frame_len, self.t);
+        let row = k * (t + 1);
+        &self.pair.0[(row + t - 1) * fl..(row + t) * fl]
     }
 }
 
@@ -486,9 +509,11 @@ impl Learner {
         let mut mask = vec![0.0f32; b * ACTIONS];
         let mut rewards = vec![0.0f32; b];
         let mut discount = vec![0.0f32; b];
+        let mut actions = vec![0usize; b];
         for (k, &i) in sample.indices.iter().enumerate() {
             let s = *self.replay.get(i);
             self.buffers.fill(k, &s, &self.frames);
+            actions[k] = s.action as usize;
             mask[k * ACTIONS + s.action as usize] = 1.0;
             rewards[k] = s.reward;
             discount[k] = if s.terminated {
@@ -512,6 +537,7 @@ impl Learner {
         let (bf, bv) = sequence_tensors(bf, bv, [b, t, w], &inner);
         let online = host(net.valid().forward(bf.clone(), bv.clone()));
         let values = host(self.target.forward(bf, bv));
+        let gaps = self.action_gaps(&actions, &inner);
         let y: Vec<f32> = (0..b)
             .map(|k| {
                 let q = &online[k * ACTIONS..(k + 1) * ACTIONS];
@@ -521,7 +547,8 @@ impl Learner {
                 } else {
                     argmax(q)
                 };
-                rewards[k] + discount[k] * values[k * ACTIONS + a]
+                let correction = gaps.as_ref().map_or(0.0, |g| self.cfg.advantage_alpha as f32 * g[k]);
+                rewards[k] + discount[k] * values[k * ACTIONS + a] - correction
             })
             .collect();
         let y = tensor(y, [b, 1], &train_device);
@@ -546,6 +573,28 @@ impl Learner {
             self.replay.update(i, td[k] as f64, sim);
         }
         (net, loss_value)
+    }
+
+    /// Advantage learning's gaps `V̄(s_t) − Q̄(s_t, a_t)` of the filled
+    /// batch, from the target network, the maximum over the moves free in
+    /// `s_t` under the action mask; `None` when `advantage_alpha` is 0.
+    fn action_gaps(&self, actions: &[usize], device: &Device) -> Option<Vec<f32>> {
+        if self.cfg.advantage_alpha == 0.0 {
+            return None;
+        }
+        let (b, t, w) = (actions.len(), self.buffers.t, self.cfg.observation.window);
+        let (pf, pv) = self.buffers.pair.clone();
+        let (frames, vector) = sequence_tensors(pf, pv, [b, t + 1, w], device);
+        let q = host(self.target.forward(frames.narrow(1, 0, t), vector.narrow(1, 0, t)));
+        let gaps = (0..b).map(|k| {
+            let mut qk = q[k * ACTIONS..(k + 1) * ACTIONS].to_vec();
+            if self.cfg.action_mask {
+                qk = masked(&qk, &free_moves_in(self.buffers.state_newest(k), w));
+            }
+            let best = qk.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            best - q[k * ACTIONS + actions[k]]
+        });
+        Some(gaps.collect())
     }
 }
 
@@ -581,6 +630,85 @@ mod tests {
             ]
         );
         assert!(n.pending.is_empty());
+    }
+
+    /// Advantage learning's gap must be read in the transition's own state
+    /// `s_t` (not `s_{t+1}`, the pair window's newest frame), over the
+    /// moves free there: checked against the target network's Q-values of
+    /// the observations the environment gave, one at a time.
+    #[test]
+    fn action_gaps_are_the_target_networks_gaps_in_the_state_acted_in() {
+        use crate::env::{Env, GridEnv, RewardConfig};
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let text = format!(
+            "name = \"room\"\n[world]\nsize = [6.0, 6.0]\nresolution = 0.5\n[timing]\ntime_limit = 60.0\n\
+             [robot]\nurdf = {:?}\nstart = [0.75, 0.75, 0.0]\n[goal]\nposition = [5.25, 5.25]\ntolerance = 0.3\n\
+             [[obstacles]]\nkind = \"box\"\ncenter = [2.0, 1.0]\nsize = [1.0, 1.0]\n",
+            root.join("robots/kobuki.urdf").display().to_string()
+        );
+        let scenario = crate::scenario::Scenario::from_toml(&text, std::path::Path::new("room.toml")).unwrap();
+        let robot = crate::robot::DiffDrive::from_urdf(&scenario.robot.urdf).unwrap();
+        let mut cfg = DqnConfig::new(Variant::Full, 1_000);
+        cfg.observation = ObservationConfig {
+            window: 8,
+            history: 4,
+            coarse: 2,
+            ..Default::default()
+        };
+        cfg.architecture = Architecture {
+            conv1: 4,
+            conv2: 8,
+            embed: 16,
+            hidden: 16,
+            heads: 2,
+            ..Default::default()
+        };
+        cfg.advantage_alpha = 0.9;
+        let steps = 12;
+        cfg.batch_size = steps;
+        cfg.replay.capacity = 64;
+        let device = Device::flex();
+        let mut learner = Learner::new(cfg.clone(), &device).unwrap();
+        let mut env = GridEnv::new(&scenario, &robot, cfg.observation, RewardConfig::default()).unwrap();
+        let (obs, _) = env.reset(0);
+        learner.begin_episode(obs);
+        let mut seen = vec![obs.clone()];
+        // A fixed walk of free moves, so no step ends the episode.
+        for k in 0..steps {
+            let free = free_moves(seen.last().unwrap());
+            let a = (0..ACTIONS).cycle().skip(k * 3).find(|&a| free[a]).unwrap();
+            let (obs, info) = env.step(a);
+            assert!(!info.terminated, "the walk stays in the room");
+            learner.observe(a, 0.0, obs, false, false);
+            seen.push(obs.clone());
+        }
+        assert_eq!(learner.replay.len(), steps);
+        let mut actions = Vec::new();
+        for k in 0..steps {
+            let s = *learner.replay.get(k);
+            learner.buffers.fill(k, &s, &learner.frames);
+            actions.push(s.action as usize);
+        }
+        let gaps = learner.action_gaps(&actions, &device).unwrap();
+        for k in 0..steps {
+            let s = *learner.replay.get(k);
+            let state = &seen[s.frame as usize];
+            let q = learner.target.q_values(state);
+            let free = masked(&q, &free_moves(state));
+            let best = free.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+            let want = best - q[s.action as usize];
+            assert!(want >= 0.0, "the move taken was free");
+            assert!((gaps[k] - want).abs() < 1e-4, "step {k}: {} against {want}", gaps[k]);
+        }
+        assert!(
+            gaps.iter().any(|&g| g > 1e-3),
+            "some moves taken were not the best: {gaps:?}"
+        );
+        learner.cfg.advantage_alpha = 0.0;
+        assert!(
+            learner.action_gaps(&actions, &device).is_none(),
+            "off: the paper's target"
+        );
     }
 
     #[test]

@@ -83,6 +83,10 @@ pub struct TrainArgs {
     /// (default 0: the online weights, the paper's; training acts with the online network either way).
     #[arg(long, value_name = "TAU", allow_hyphen_values = true)]
     pub polyak: Option<f64>,
+    /// Advantage learning (Bellemare et al. 2016): lower each target by α × the target network's gap between the
+    /// state's best free move and the move taken (default 0: the paper's Bellman target; their Atari value: 0.9).
+    #[arg(long, value_name = "ALPHA", allow_hyphen_values = true)]
+    pub advantage_alpha: Option<f64>,
     /// The lowest obstacle density of the curriculum's random maps (default 0.05; 0 includes empty rooms).
     #[arg(long, allow_hyphen_values = true)]
     pub min_density: Option<f64>,
@@ -99,11 +103,12 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 11] = [
+const FLAGS: [(&str, &str); 12] = [
     ("total_steps", "--steps"),
     ("learning_rate", "--lr"),
     ("n_step", "--n-step"),
     ("polyak_tau", "--polyak"),
+    ("advantage_alpha", "--advantage-alpha"),
     ("curriculum.min_density", "--min-density"),
     ("gamma", "--gamma"),
     ("escape", "--escape"),
@@ -138,6 +143,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         learning_rate: args.lr,
         n_step: args.n_step,
         polyak: args.polyak,
+        advantage_alpha: args.advantage_alpha,
         min_density: args.min_density,
         progress: args.progress,
         validate_every: args.validate_every,

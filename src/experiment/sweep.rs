@@ -46,6 +46,8 @@ pub struct TrainSettings {
     pub n_step: Option<usize>,
     /// Polyak averaging of the snapshot weights (default 0: off).
     pub polyak: Option<f64>,
+    /// Advantage learning's α (default 0: the paper's Bellman target).
+    pub advantage_alpha: Option<f64>,
     /// The curriculum's lowest random-map density (default 0.05).
     pub min_density: Option<f64>,
     /// The progress term's distance (default manhattan, the paper's).
@@ -85,6 +87,7 @@ impl TrainSettings {
             learning_rate,
             n_step,
             polyak,
+            advantage_alpha,
             min_density,
             progress,
             validate_every,
@@ -124,6 +127,7 @@ impl TrainSettings {
         (d.gamma, d.n_step) = (self.gamma.unwrap_or(d.gamma), self.n_step.unwrap_or(d.n_step));
         d.learning_rate = self.learning_rate.unwrap_or(d.learning_rate);
         d.polyak_tau = self.polyak.unwrap_or(d.polyak_tau);
+        d.advantage_alpha = self.advantage_alpha.unwrap_or(d.advantage_alpha);
         let c = &mut cfg.curriculum;
         c.min_density = self.min_density.unwrap_or(c.min_density);
         cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);
