@@ -690,7 +690,7 @@ mod tests {
             actions.push(s.action as usize);
         }
         let gaps = learner.action_gaps(&actions, &device).unwrap();
-        for k in 0..steps {
+        for (k, &gap) in gaps.iter().enumerate() {
             let s = *learner.replay.get(k);
             let state = &seen[s.frame as usize];
             let q = learner.target.q_values(state);
@@ -698,7 +698,7 @@ mod tests {
             let best = free.iter().copied().fold(f32::NEG_INFINITY, f32::max);
             let want = best - q[s.action as usize];
             assert!(want >= 0.0, "the move taken was free");
-            assert!((gaps[k] - want).abs() < 1e-4, "step {k}: {} against {want}", gaps[k]);
+            assert!((gap - want).abs() < 1e-4, "step {k}: {gap} against {want}");
         }
         assert!(
             gaps.iter().any(|&g| g > 1e-3),
