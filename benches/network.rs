@@ -106,15 +106,23 @@ fn network(c: &mut Criterion) {
     // 128 steps of the default recipe, learning from step 64.
     let mut slow = c.benchmark_group("gundamq training");
     slow.sample_size(10);
-    slow.bench_function("128 env steps, 1 learning step each after 64", |b| {
-        b.iter(|| {
-            let dir = tempfile::tempdir().unwrap();
-            let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, 128, 0);
-            cfg.dqn.train_every = 1;
-            cfg.dqn.learning_starts = 64;
-            training::train(&cfg, &RunFiles::new(dir.path(), "bench"), false, "bench", &mut |_| {}).unwrap()
-        })
-    });
+    // The same with advantage learning, whose targets take one more
+    // target-network pass over s_t: the ratio of the two is its cost.
+    for (name, alpha) in [
+        ("128 env steps, 1 learning step each after 64", 0.0),
+        ("128 env steps, 1 learning step each after 64, advantage learning", 0.9),
+    ] {
+        slow.bench_function(name, |b| {
+            b.iter(|| {
+                let dir = tempfile::tempdir().unwrap();
+                let mut cfg = TrainConfig::new(Mode::Grid, Variant::Full, 128, 0);
+                cfg.dqn.train_every = 1;
+                cfg.dqn.learning_starts = 64;
+                cfg.dqn.advantage_alpha = alpha;
+                training::train(&cfg, &RunFiles::new(dir.path(), "bench"), false, "bench", &mut |_| {}).unwrap()
+            })
+        });
+    }
     slow.finish();
 }
 
