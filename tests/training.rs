@@ -250,6 +250,23 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
     other.seed = 99;
     let err = train(&other, &files, true, "test", &mut |_| {}).unwrap_err();
     assert!(err.to_string().contains("same"), "{err}");
+    // Nor can other learning settings: the run would silently become
+    // another one under the first one's name.
+    let mut other = config(1_200);
+    other.dqn.advantage_alpha = 0.9;
+    let err = train(&other, &files, true, "test", &mut |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("advantage_alpha 0 (--advantage-alpha), this run has 0.9") && err.contains("state.json"),
+        "{err}"
+    );
+    let mut other = config(1_200);
+    other.dqn.learning_rate = 5e-4;
+    let err = train(&other, &files, true, "test", &mut |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("--lr"), "{err}");
 }
 
 /// The episode log without its wall-time column.
