@@ -591,8 +591,7 @@ impl Learner {
             if self.cfg.action_mask {
                 qk = masked(&qk, &free_moves_in(self.buffers.state_newest(k), w));
             }
-            let best = qk.iter().copied().fold(f32::NEG_INFINITY, f32::max);
-            best - q[k * ACTIONS + actions[k]]
+            qk[argmax(&qk)] - q[k * ACTIONS + actions[k]]
         });
         Some(gaps.collect())
     }
