@@ -263,3 +263,28 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
         assert!(!o.status.success() && err.contains(needle), "{flag} {value}: {err}");
     }
 }
+
+#[test]
+fn resuming_with_another_learning_setting_names_its_flag() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let run = [
+        "train",
+        "--validate-every",
+        "0",
+        "--checkpoint-every",
+        "10",
+        "--out",
+        out,
+    ];
+    let o = gundamq(&[&run[..], &["--steps", "70"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = gundamq(&[&run[..], &["--steps", "100", "--resume", "--advantage-alpha", "0.9"]].concat());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success()
+            && err.contains("error: --advantage-alpha: the checkpoint")
+            && err.contains("was made with 0, this run has 0.9; resume with the same settings"),
+        "{err}"
+    );
+}

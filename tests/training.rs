@@ -258,7 +258,8 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("advantage_alpha 0 (--advantage-alpha), this run has 0.9") && err.contains("state.json"),
+        err.starts_with("advantage_alpha: the checkpoint")
+            && err.contains("state.json was made with 0, this run has 0.9"),
         "{err}"
     );
     let mut other = config(1_200);
@@ -266,7 +267,10 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
     let err = train(&other, &files, true, "test", &mut |_| {})
         .unwrap_err()
         .to_string();
-    assert!(err.contains("--lr"), "{err}");
+    assert!(
+        err.starts_with("learning_rate:") && err.contains("made with 0.001, this run has 0.0005"),
+        "{err}"
+    );
 }
 
 /// The episode log without its wall-time column.

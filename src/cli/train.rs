@@ -103,8 +103,14 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 12] = [
+const FLAGS: [(&str, &str); 18] = [
     ("total_steps", "--steps"),
+    ("train_every", "--train-every"),
+    ("target_every", "--target-every"),
+    ("action_mask", "--action-mask"),
+    ("reward.collision", "--collision"),
+    ("reward.distance", "--progress"),
+    ("collision_ends_episode", "--collision-ends"),
     ("learning_rate", "--lr"),
     ("n_step", "--n-step"),
     ("polyak_tau", "--polyak"),
@@ -193,7 +199,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
             progress.set(p.step, &message(p))
         });
         progress.finish();
-        summary?
+        summary.map_err(|e| super::with_flag(e, &FLAGS))?
     };
     if summary.interrupted {
         errln!(

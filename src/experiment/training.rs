@@ -565,11 +565,14 @@ fn resume_from(cfg: &TrainConfig, files: &RunFiles, learner: &mut Learner) -> Re
     let changed = learning_settings(&saved)
         .into_iter()
         .zip(learning_settings(cfg))
-        .find(|(a, b)| a.2 != b.2);
-    if let Some(((field, flag, was), (_, _, now))) = changed {
-        return Err(Error::model_file(
-            &file,
-            format!("the checkpoint was made with {field} {was} ({flag}), this run has {now}; resume with the same settings"),
+        .find(|(a, b)| a.1 != b.1);
+    if let Some(((field, was), (_, now))) = changed {
+        return Err(Error::invalid(
+            field,
+            format!(
+                "the checkpoint {} was made with {was}, this run has {now}; resume with the same settings",
+                file.display()
+            ),
         ));
     }
     let state: TrainState =
@@ -580,32 +583,24 @@ fn resume_from(cfg: &TrainConfig, files: &RunFiles, learner: &mut Learner) -> Re
 
 /// What a resumed run must share with its checkpoint, beyond the mode,
 /// network and seed: the settings that change what is learned (field,
-/// flag, value). The schedules derived from `--steps` may change with it,
-/// so a run can be resumed for longer.
-fn learning_settings(c: &TrainConfig) -> Vec<(&'static str, &'static str, String)> {
+/// value). The schedules derived from `--steps` may change with it, so a
+/// run can be resumed for longer.
+fn learning_settings(c: &TrainConfig) -> Vec<(&'static str, String)> {
     let d = &c.dqn;
     vec![
-        ("learning_rate", "--lr", d.learning_rate.to_string()),
-        ("gamma", "--gamma", d.gamma.to_string()),
-        ("n_step", "--n-step", d.n_step.to_string()),
-        ("train_every", "--train-every", d.train_every.to_string()),
-        ("target_every", "--target-every", d.target_every.to_string()),
-        ("action_mask", "--action-mask", d.action_mask.to_string()),
-        ("polyak_tau", "--polyak", d.polyak_tau.to_string()),
-        ("advantage_alpha", "--advantage-alpha", d.advantage_alpha.to_string()),
-        ("escape", "--escape", c.escape.to_string()),
-        ("reward.collision", "--collision", c.reward.collision.to_string()),
-        ("reward.distance", "--progress", format!("{:?}", c.reward.distance)),
-        (
-            "collision_ends_episode",
-            "--collision-ends",
-            c.collision_ends_episode.to_string(),
-        ),
-        (
-            "curriculum.min_density",
-            "--min-density",
-            c.curriculum.min_density.to_string(),
-        ),
+        ("learning_rate", d.learning_rate.to_string()),
+        ("gamma", d.gamma.to_string()),
+        ("n_step", d.n_step.to_string()),
+        ("train_every", d.train_every.to_string()),
+        ("target_every", d.target_every.to_string()),
+        ("action_mask", d.action_mask.to_string()),
+        ("polyak_tau", d.polyak_tau.to_string()),
+        ("advantage_alpha", d.advantage_alpha.to_string()),
+        ("escape", c.escape.to_string()),
+        ("reward.collision", c.reward.collision.to_string()),
+        ("reward.distance", format!("{:?}", c.reward.distance)),
+        ("collision_ends_episode", c.collision_ends_episode.to_string()),
+        ("curriculum.min_density", c.curriculum.min_density.to_string()),
     ]
 }
 
