@@ -598,7 +598,7 @@ fn learning_settings(c: &TrainConfig) -> Vec<(&'static str, String)> {
         ("advantage_alpha", d.advantage_alpha.to_string()),
         ("escape", c.escape.to_string()),
         ("reward.collision", c.reward.collision.to_string()),
-        ("reward.distance", format!("{:?}", c.reward.distance)),
+        ("reward.distance", c.reward.distance.name().to_string()),
         ("collision_ends_episode", c.collision_ends_episode.to_string()),
         ("curriculum.min_density", c.curriculum.min_density.to_string()),
     ]
