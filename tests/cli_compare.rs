@@ -166,12 +166,101 @@ fn eval_reports_the_compare_metrics_as_one_json_object() {
         &["eval", "--map", "random", "--seeds", "1099511627776..1099511627780"],
         "training maps",
     );
-    fail(&["eval", "--map", "cave"], "[possible values: random]");
+    fail(&["eval", "--map", "cave"], "[possible values: random, maze, complex]");
     fail(&["eval", "--seeds", "a..b"], "expected A..B");
     fail(
         &["compare", "maze", "--algos", "gundamq", "--model", "nowhere.bpk"],
         "nowhere.json",
     );
+}
+
+/// `tune-escape` scores each constant on the tuning maps, writes the best
+/// into a copy's card (and nothing else), and `eval` then uses it unless
+/// told otherwise; `--dry-run` leaves the card as it was; bad values and
+/// seeds are refused before anything runs.
+#[test]
+fn tune_escape_writes_the_best_constant_into_the_card_and_eval_uses_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("models");
+    let model = dir.path().join("m.bpk");
+    std::fs::copy(models.join("gundamq-default.bpk"), &model).unwrap();
+    let mut card: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(models.join("gundamq-default.json")).unwrap()).unwrap();
+    card.as_object_mut().unwrap().remove("loop_escape");
+    let card_file = dir.path().join("m.json");
+    std::fs::write(&card_file, serde_json::to_string(&card).unwrap()).unwrap();
+    let m = model.to_str().unwrap();
+    let small = [
+        "--layout-seeds",
+        "2000..2002",
+        "--random-seeds",
+        "2000..2004",
+        "--values",
+        "0,1,15",
+    ];
+    let before = std::fs::read(&card_file).unwrap();
+    let o = gundamq(&[&["tune-escape", "--model", m, "--dry-run"][..], &small].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(std::fs::read(&card_file).unwrap(), before, "--dry-run wrote the card");
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(table.lines().filter(|l| l.contains(" / 8 |")).count(), 3, "{table}");
+
+    let o = gundamq(&[&["tune-escape", "--model", m][..], &small].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(String::from_utf8_lossy(&o.stdout), table, "the same scores twice");
+    let tuned: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&card_file).unwrap()).unwrap();
+    let escape = &tuned["loop_escape"];
+    let scores = escape["scores"].as_array().unwrap();
+    let best = scores.iter().map(|s| s["successes"].as_u64().unwrap()).max().unwrap();
+    let chosen = scores.iter().find(|s| s["successes"].as_u64() == Some(best)).unwrap()["penalty"].clone();
+    assert_eq!(
+        escape["penalty"], chosen,
+        "the first (smallest) constant with the most successes"
+    );
+    assert!(escape["command"]
+        .as_str()
+        .unwrap()
+        .starts_with("gundamq tune-escape --model"));
+    let mut rest = tuned.clone();
+    rest.as_object_mut().unwrap().remove("loop_escape");
+    assert_eq!(rest, card, "only the loop escape changed");
+
+    let eval = |extra: &[&str]| {
+        let o = gundamq(
+            &[
+                &["eval", "--model", m, "--map", "maze", "--seeds", "2000..2001", "--json"][..],
+                extra,
+            ]
+            .concat(),
+        );
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
+        v["revisit_penalty"].as_f64().unwrap()
+    };
+    assert_eq!(eval(&[]), chosen.as_f64().unwrap());
+    assert_eq!(eval(&["--revisit-penalty", "0"]), 0.0);
+
+    let fail = |args: &[&str], needle: &str| {
+        let o = gundamq(args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
+    };
+    fail(
+        &["tune-escape", "--model", m, "--values=-1"],
+        "--values: -1 is not a finite number ≥ 0",
+    );
+    fail(
+        &[
+            "tune-escape",
+            "--model",
+            m,
+            "--random-seeds",
+            "1099511627770..1099511627780",
+        ],
+        "--random-seeds: seeds from",
+    );
+    fail(&["tune-escape", "--model", "nowhere.bpk"], "nowhere.json");
+    fail(&["tune-escape"], "--model");
 }
 
 #[test]

@@ -254,3 +254,34 @@ fn every_held_out_world_loads_and_is_solvable_without_its_traffic() {
         assert!(e.success, "{}: unsolvable without traffic", path.display());
     }
 }
+
+/// `layout:maze` / `layout:complex` draw the paper map's generator per
+/// seed: seed 0 is the shipped world's layout, cell for cell, other seeds
+/// differ; the fixed maps are refused by name.
+#[test]
+fn seeded_layouts_start_from_the_paper_maps() {
+    use gundamq::experiment::suite::ScenarioSpec;
+    for name in ["maze", "complex"] {
+        let spec = ScenarioSpec::parse(&format!("layout:{name}")).unwrap();
+        let paper = ScenarioSpec::parse(name).unwrap().scenario(0).unwrap();
+        let blocked = |s: &Scenario| -> Vec<bool> {
+            let side = s.size[0] as usize;
+            (0..side * side)
+                .map(|i| s.in_static_obstacle([(i % side) as f64 + 0.5, (i / side) as f64 + 0.5]))
+                .collect()
+        };
+        let zero = spec.scenario(0).unwrap();
+        assert_eq!(zero.size, paper.size, "{name}");
+        assert_eq!(blocked(&zero), blocked(&paper), "{name}: seed 0 is the paper's layout");
+        assert_eq!(zero.goal.position, paper.goal.position, "{name}");
+        let other = spec.scenario(2000).unwrap();
+        assert_ne!(blocked(&other), blocked(&paper), "{name}: seed 2000 is another layout");
+    }
+    for name in ["simple", "spiral", "cave"] {
+        let e = ScenarioSpec::parse(&format!("layout:{name}"))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("layout: takes maze or complex"), "{e}");
+    }
+}

@@ -585,6 +585,71 @@ fn the_shipped_model_solves_the_maze_in_both_modes() {
     assert!(without <= 1, "without the loop escape: {without} of 5 seeds");
 }
 
+/// `tune_escape` scores each constant by exactly the episodes a plain loop
+/// of `run_learned` gives on the same maps and keeps the most successful
+/// one (the smaller on a tie); a card carrying the result gives its
+/// policies that constant, a card without it the default.
+#[test]
+fn escape_tuning_counts_the_episodes_and_the_card_carries_the_choice() {
+    use gundamq::agent::model::REVISIT_PENALTY;
+    use gundamq::experiment::escape_tuning::{tune_escape, TuningMaps};
+    use gundamq::experiment::suite::ScenarioSpec;
+    let policy = Policy::shipped().unwrap();
+    let maps = TuningMaps {
+        layout_seeds: 2000..2003,
+        random_seeds: 2000..2006,
+        density: 0.15,
+    };
+    let candidates = [0.0, 1.0, 15.0];
+    let tuning = tune_escape(&policy, &candidates, &maps, &|| {}).unwrap();
+    let sets = [
+        ("layout:maze", 2000..2003),
+        ("layout:complex", 2000..2003),
+        ("random:0.15", 2000..2006),
+    ];
+    let mut expected = Vec::new();
+    for c in candidates {
+        let mut p = policy.clone();
+        p.revisit_penalty = c;
+        let (mut wins, mut n) = (0, 0);
+        for (name, seeds) in sets.clone() {
+            let spec = ScenarioSpec::parse(name).unwrap();
+            for seed in seeds {
+                let s = spec.scenario(seed).unwrap();
+                let e = run_learned(&s, &robot(&s), &p, (Mode::Grid, seed), &NavConfig::default()).unwrap();
+                wins += e.success as usize;
+                n += 1;
+            }
+        }
+        expected.push((c, wins, n));
+    }
+    let got: Vec<_> = tuning
+        .scores
+        .iter()
+        .map(|s| (s.penalty, s.successes, s.episodes))
+        .collect();
+    assert_eq!(got, expected);
+    let most = expected.iter().map(|e| e.1).max().unwrap();
+    let best = expected.iter().find(|e| e.1 == most).unwrap().0;
+    assert_eq!(tuning.penalty, best);
+    assert_ne!(
+        expected[0].1, most,
+        "the escape helps: the test tells the constants apart"
+    );
+
+    let weights = std::fs::read(Path::new(env!("CARGO_MANIFEST_DIR")).join("models/gundamq-default.bpk")).unwrap();
+    let with = |escape| {
+        let card = gundamq::agent::model::ModelCard {
+            loop_escape: escape,
+            ..policy.card.clone()
+        };
+        let json = serde_json::to_string(&card).unwrap();
+        Policy::from_parts(&json, weights.clone(), Path::new("tuned.bpk")).unwrap()
+    };
+    assert_eq!(with(Some(tuning.clone())).revisit_penalty, tuning.penalty);
+    assert_eq!(with(None).revisit_penalty, REVISIT_PENALTY);
+}
+
 /// A model whose weights hold NaN (a diverged run) is refused on load,
 /// naming the file, instead of panicking or scoring 0 % silently.
 #[test]

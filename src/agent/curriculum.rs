@@ -87,11 +87,12 @@ impl Curriculum {
         let seed = TRAIN_SEED_BASE + rng.random_range(0..TRAIN_SEED_BASE);
         let structured = progress >= self.ramp / 2.0 && rng.random_bool(self.structured.clamp(0.0, 1.0));
         let (family, size, density) = if structured {
-            if rng.random_bool(0.5) {
-                (MapFamily::Layout(StaticMap::Maze), 15, 0.0)
+            let layout = if rng.random_bool(0.5) {
+                StaticMap::Maze
             } else {
-                (MapFamily::Layout(StaticMap::Complex), 20, 0.0)
-            }
+                StaticMap::Complex
+            };
+            (MapFamily::Layout(layout), layout.side(), 0.0)
         } else {
             let cap = self.min_density + (self.max_density - self.min_density) * ramp;
             (

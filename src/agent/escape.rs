@@ -26,10 +26,13 @@
 use crate::env::{Env, Trail, ACTIONS};
 use crate::grid::{Cell, MOVES_8};
 
-/// Q-value subtracted per earlier entry into the target cell, the default
-/// of [`Policy::load`](super::model::Policy::load) and `--revisit-penalty`.
-/// Chosen on tuning maps that no report uses, before any test seed was
-/// scored (`models/README.md` has the tuning sets and their numbers).
+/// Q-value subtracted per earlier entry into the target cell, for a model
+/// whose card has no tuned constant of its own
+/// ([`ModelCard::loop_escape`](super::model::ModelCard::loop_escape),
+/// written by `gundamq tune-escape`), and for the greedy baseline (whose
+/// values are cells of distance). Chosen on tuning maps that no report
+/// uses, before any test seed was scored (`models/README.md` has the
+/// tuning sets and their numbers).
 pub const REVISIT_PENALTY: f32 = 1.0;
 
 /// Weight of the neighbourhood's mean entries against the cell's own

@@ -66,6 +66,34 @@ pub struct ModelCard {
     /// picked from (cards from before the field: empty).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub validations: Vec<ValidationPoint>,
+    /// The loop escape's constant tuned for these weights (`gundamq
+    /// tune-escape`): the default [`Policy::revisit_penalty`]. The escape
+    /// subtracts it in Q units, and how far apart a network's Q-values lie
+    /// depends on how it was trained; cards without it use
+    /// [`REVISIT_PENALTY`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub loop_escape: Option<EscapeTuning>,
+}
+
+/// How the loop escape's constant was tuned for a model: every candidate's
+/// score on tuning maps that no test or validation uses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EscapeTuning {
+    /// The chosen constant: the most successes, the smaller on a tie.
+    pub penalty: f32,
+    /// The tuning maps and mode, e.g. `grid: maze 2000..2020, …`.
+    pub maps: String,
+    /// The command that tuned it.
+    pub command: String,
+    pub scores: Vec<EscapeScore>,
+}
+
+/// One candidate constant's successes on the tuning maps.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EscapeScore {
+    pub penalty: f32,
+    pub successes: usize,
+    pub episodes: usize,
 }
 
 /// One validation's score (the maps are `selected`'s).
@@ -156,8 +184,9 @@ pub use super::escape::REVISIT_PENALTY;
 /// [`epsilon`](Self::epsilon) uniformly among the allowed moves.
 ///
 /// Every constructor gives the evaluation defaults: ε = [`EVAL_EPSILON`]
-/// (DQN's evaluation protocol) and the loop escape at [`REVISIT_PENALTY`];
-/// set the fields for others (0 and 0: the network alone, greedy).
+/// (DQN's evaluation protocol) and the loop escape at the card's tuned
+/// constant ([`ModelCard::loop_escape`]), else [`REVISIT_PENALTY`]; set the
+/// fields for others (0 and 0: the network alone, greedy).
 #[derive(Clone, Debug)]
 pub struct Policy {
     pub card: ModelCard,
@@ -255,10 +284,10 @@ impl Policy {
     pub fn from_net(card: ModelCard, net: GundamQNet) -> Policy {
         Policy {
             fast: FastNet::of(&net, &card.network),
+            revisit_penalty: card.loop_escape.as_ref().map_or(REVISIT_PENALTY, |t| t.penalty),
             card,
             net,
             epsilon: EVAL_EPSILON,
-            revisit_penalty: REVISIT_PENALTY,
             fingerprint: "in-memory".into(),
             origin: PathBuf::from("in-memory"),
         }

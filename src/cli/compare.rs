@@ -55,9 +55,10 @@ pub struct CompareArgs {
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
     /// GundamQ's loop escape: Q-value subtracted per earlier entry into the cell a move leads to
-    /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone.
-    #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
-    pub revisit_penalty: f32,
+    /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone
+    /// [default: the constant tuned into the model's card by `gundamq tune-escape`, else 1].
+    #[arg(long)]
+    pub revisit_penalty: Option<f32>,
     /// Run only slice K of N of the episode list (K in 0..N), for a cluster job array; the output folder
     /// gets shard.json and episodes.json beside the usual files, for `gundamq merge`.
     #[arg(long, value_name = "K/N")]

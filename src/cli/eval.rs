@@ -11,6 +11,7 @@ use gundamq::experiment::reproduce::MAPS;
 use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
 use gundamq::experiment::suite::ScenarioSpec;
 use gundamq::io::OutputSet;
+use gundamq::scenario::StaticMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -22,7 +23,8 @@ pub struct EvalArgs {
     /// Shipped world names, scenario files, dynamic:DENSITY or dynamic:WORLD; default: the paper's four
     /// maps, unless --map is given.
     pub scenarios: Vec<String>,
-    /// `random`: static random maps of the training size (20×20 m of 1 m cells, corner to corner), one per seed.
+    /// `random`: static random maps of the training size (20×20 m of 1 m cells, corner to corner), one per seed;
+    /// `maze`, `complex`: the paper map's generator, one layout per seed (seed 0 is the paper's map).
     #[arg(long, value_enum)]
     pub map: Option<MapSource>,
     /// Obstacle density of --map random.
@@ -38,9 +40,10 @@ pub struct EvalArgs {
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
     /// GundamQ's loop escape: Q-value subtracted per earlier entry into the cell a move leads to
-    /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone.
-    #[arg(long, default_value_t = gundamq::agent::model::REVISIT_PENALTY)]
-    pub revisit_penalty: f32,
+    /// (and per weighted mean entry around it, σ = 1.5 m, weight 8); 0 = the network alone
+    /// [default: the constant tuned into the model's card by `gundamq tune-escape`, else 1].
+    #[arg(long)]
+    pub revisit_penalty: Option<f32>,
     /// Run only slice K of N of the episodes (K in 0..N), for a cluster job array; needs --out.
     #[arg(long, value_name = "K/N", requires = "out")]
     pub shard: Option<Shard>,
@@ -68,6 +71,8 @@ fn specs_args(args: &EvalArgs) -> Vec<String> {
     let mut out = args.scenarios.clone();
     match args.map {
         Some(MapSource::Random) => out.push(format!("random:{}", args.density)),
+        Some(MapSource::Maze) => out.push("layout:maze".into()),
+        Some(MapSource::Complex) => out.push("layout:complex".into()),
         None if out.is_empty() => out.extend(MAPS.iter().map(|m| m.to_string())),
         None => {}
     }
@@ -78,6 +83,8 @@ fn specs_args(args: &EvalArgs) -> Vec<String> {
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum MapSource {
     Random,
+    Maze,
+    Complex,
 }
 
 /// The scenarios to evaluate on: those named, then `--map`'s, else the
@@ -98,6 +105,8 @@ fn scenarios(args: &EvalArgs) -> anyhow::Result<Vec<ScenarioSpec>> {
                 size: 20,
             })
         }
+        Some(MapSource::Maze) => specs.push(ScenarioSpec::Layout(StaticMap::Maze)),
+        Some(MapSource::Complex) => specs.push(ScenarioSpec::Layout(StaticMap::Complex)),
         None if specs.is_empty() => {
             for name in MAPS {
                 specs.push(ScenarioSpec::parse(name)?);

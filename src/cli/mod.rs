@@ -37,6 +37,7 @@ mod robot;
 mod run;
 mod scen;
 mod train;
+mod tune_escape;
 
 use clap::{Parser, Subcommand};
 
@@ -69,6 +70,8 @@ pub enum Command {
     Eval(eval::EvalArgs),
     /// Train GundamQ (or an ablation or baseline) on generated maps.
     Train(train::TrainArgs),
+    /// Tune a model's loop-escape constant on tuning maps and write it into its card.
+    TuneEscape(tune_escape::TuneEscapeArgs),
     /// Merge the shard folders of a sharded `compare` or `eval` into what one run would have written.
     Merge(merge::MergeArgs),
     /// Print the RL environment's observation after each of a list of actions (JSON lines).
@@ -84,6 +87,15 @@ pub fn with_flag(e: gundamq::Error, flags: &[(&str, &str)]) -> anyhow::Error {
         }
     }
     e.into()
+}
+
+/// This program's command line as a card records it (`gundamq …`).
+pub fn command_line() -> String {
+    std::env::args()
+        .enumerate()
+        .map(|(i, a)| if i == 0 { "gundamq".to_string() } else { a })
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Parses a finite number above 0 (clap's value parser).
@@ -117,6 +129,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Robot(args) => robot::run(args),
         Command::Run(args) => run::run(args),
         Command::Train(args) => train::run(args),
+        Command::TuneEscape(args) => tune_escape::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Reproduce(args) => reproduce::run(args),
         Command::Merge(args) => merge::run(args),
@@ -194,23 +207,26 @@ impl Progress {
     }
 }
 
-/// The model `--model` names, or the shipped default compiled into the binary.
+/// The model `--model` names, or the shipped default compiled into the binary;
+/// `revisit_penalty` overrides its card's loop-escape constant.
 pub fn load_policy(
     model: Option<&std::path::Path>,
     epsilon: f64,
-    revisit_penalty: f32,
+    revisit_penalty: Option<f32>,
 ) -> anyhow::Result<gundamq::agent::model::Policy> {
     if !(0.0..=1.0).contains(&epsilon) {
         anyhow::bail!("--epsilon must be in [0, 1], got {epsilon}");
     }
-    if !(revisit_penalty >= 0.0 && revisit_penalty.is_finite()) {
-        anyhow::bail!("--revisit-penalty must be a finite number ≥ 0, got {revisit_penalty}");
+    if let Some(c) = revisit_penalty.filter(|c| !(*c >= 0.0 && c.is_finite())) {
+        anyhow::bail!("--revisit-penalty must be a finite number ≥ 0, got {c}");
     }
     let mut policy = match model {
         Some(path) => gundamq::agent::model::Policy::load(path)?,
         None => gundamq::agent::model::Policy::shipped()?,
     };
     policy.epsilon = epsilon;
-    policy.revisit_penalty = revisit_penalty;
+    if let Some(c) = revisit_penalty {
+        policy.revisit_penalty = c;
+    }
     Ok(policy)
 }

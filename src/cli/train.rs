@@ -179,11 +179,7 @@ pub fn run(args: TrainArgs) -> anyhow::Result<()> {
             files.checkpoint.display()
         );
     }
-    let command = std::env::args()
-        .enumerate()
-        .map(|(i, a)| if i == 0 { "gundamq".to_string() } else { a })
-        .collect::<Vec<_>>()
-        .join(" ");
+    let command = super::command_line();
     let summary = {
         let progress = super::Progress::new(cfg.total_steps, "steps");
         // SIGINT / SIGTERM: checkpoint at the next episode end and exit; a

@@ -3,10 +3,12 @@
 //! and the queries every table makes of its [`records`], the run's
 //! [`memory`] budget,
 //! the MovingAI harness ([`scen`]), GundamQ's [`training`] run with its
-//! model selection ([`validation`]), and the paper's tables
+//! model selection ([`validation`]) and its loop escape's tuning
+//! ([`escape_tuning`]), and the paper's tables
 //! ([`reproduce`]).
 
 pub mod compare;
+pub mod escape_tuning;
 pub mod memory;
 pub mod outputs;
 pub mod pictures;

@@ -243,6 +243,7 @@ pub fn eval_summary(specs: &[ScenarioSpec], all: &[EpisodeRecord], cfg: &Compare
         "mean_ratio": (!ratios.is_empty()).then(|| ratios.iter().sum::<f64>() / ratios.len() as f64),
         "mean_decision_ms": records.iter().map(|r| r.planning_ms).sum::<f64>() / n,
         "collisions": records.iter().filter(|r| r.collisions > 0).count(),
+        "revisit_penalty": cfg.policy.as_ref().map(|p| p.revisit_penalty),
         "rows": summarize(all, cfg),
         "scenarios": scenarios,
     })

@@ -3,7 +3,7 @@
 //! scenario argument may name a shipped world instead of a path. Also the
 //! paper's dynamic protocol as generated scenarios.
 
-use crate::scenario::{generated, MapFamily, MovingObstacle, Scenario, Script, Shape};
+use crate::scenario::{generated, MapFamily, MovingObstacle, Scenario, Script, Shape, StaticMap};
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -39,6 +39,9 @@ pub enum ScenarioSpec {
     /// A static random map of 1 m cells (`size`×`size` m, start and goal in
     /// opposite corners), redrawn per seed: GundamQ's held-out test maps.
     RandomMap { density: f64, size: usize },
+    /// A seeded `maze` or `complex` layout (the generator the paper's map
+    /// comes from), redrawn per seed; seed 0 is the shipped paper map.
+    Layout(StaticMap),
 }
 
 impl ScenarioSpec {
@@ -46,8 +49,20 @@ impl ScenarioSpec {
     /// `dynamic:0.25`), `dynamic:NAME` / `dynamic:PATH.toml` (that world
     /// with obstacles appearing during the run) or `random:DENSITY` (a
     /// static 20 m random map per seed, GundamQ's held-out test maps;
-    /// `random:DENSITY:SIDE` for a SIDE m one).
+    /// `random:DENSITY:SIDE` for a SIDE m one) or `layout:maze` /
+    /// `layout:complex` (the paper map's generator, one layout per seed).
     pub fn parse(arg: &str) -> Result<Self> {
+        if let Some(kind) = arg.strip_prefix("layout:") {
+            return match kind.parse::<StaticMap>() {
+                Ok(m) if m.seeded() => Ok(ScenarioSpec::Layout(m)),
+                _ => Err(Error::invalid(
+                    "scenario",
+                    format!(
+                        "`{arg}`: layout: takes maze or complex (simple and spiral are one fixed map each: name them)"
+                    ),
+                )),
+            };
+        }
         if let Some(rest) = arg.strip_prefix("random:") {
             let (d, size) = match rest.split_once(':') {
                 Some((d, side)) => (d, side_of(arg, side)?),
@@ -94,6 +109,7 @@ impl ScenarioSpec {
             ScenarioSpec::Dynamic { density } => format!("dynamic-{:02.0}%", density * 100.0),
             ScenarioSpec::DynamicWorld(s) => format!("{}+appearing", s.name),
             ScenarioSpec::RandomMap { density, size } => format!("random{size}-{:02.0}%", density * 100.0),
+            ScenarioSpec::Layout(m) => format!("{m}-layouts"),
         }
     }
 
@@ -110,6 +126,7 @@ impl ScenarioSpec {
             ScenarioSpec::RandomMap { density, size } => {
                 generated(MapFamily::Random, *size, *density, seed, SHIPPED_ROBOT)
             }
+            ScenarioSpec::Layout(m) => generated(MapFamily::Layout(*m), m.side(), 0.0, seed, SHIPPED_ROBOT),
         }
     }
 }

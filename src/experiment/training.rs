@@ -138,6 +138,7 @@ impl TrainConfig {
             action_mask: self.dqn.action_mask,
             selected: None,
             polyak_tau: self.dqn.polyak_tau,
+            loop_escape: None,
             validations: state.validations.clone(),
         }
     }

@@ -82,9 +82,12 @@ impl Validation {
         for seed in seeds(self.maps) {
             out.push((generated(MapFamily::Random, size, self.density, seed, urdf)?, seed));
         }
-        for (layout, side) in [(StaticMap::Maze, 15), (StaticMap::Complex, 20)] {
+        for layout in [StaticMap::Maze, StaticMap::Complex] {
             for seed in seeds(self.structured) {
-                out.push((generated(MapFamily::Layout(layout), side, 0.0, seed, urdf)?, seed));
+                out.push((
+                    generated(MapFamily::Layout(layout), layout.side(), 0.0, seed, urdf)?,
+                    seed,
+                ));
             }
         }
         Ok(out)

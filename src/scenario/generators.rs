@@ -72,6 +72,21 @@ impl StaticMap {
             StaticMap::Spiral => "spiral",
         }
     }
+
+    /// The map's side in 1 m cells (every static map is square).
+    pub fn side(self) -> usize {
+        match self {
+            StaticMap::Maze => 15,
+            StaticMap::Simple | StaticMap::Complex => 20,
+            StaticMap::Spiral => 13,
+        }
+    }
+
+    /// Whether the seed draws the layout (`maze`, `complex`); `simple`
+    /// and `spiral` are one fixed map.
+    pub fn seeded(self) -> bool {
+        matches!(self, StaticMap::Maze | StaticMap::Complex)
+    }
 }
 
 impl std::fmt::Display for StaticMap {

@@ -6,7 +6,7 @@
 use super::paper;
 use super::{fmt, holds, paper_cell, pct, Run, Seeds};
 use crate::agent::curriculum::Curriculum;
-use crate::agent::model::{Policy, REVISIT_PENALTY};
+use crate::agent::model::Policy;
 use crate::agent::network::Variant;
 use crate::env::Mode;
 use crate::episode::{EpisodeRecord, Method};
@@ -251,11 +251,10 @@ impl Table2 {
             "\n{} episodes: each variant on the 4 maps (seed 0) and on random 20×20 maps at 15 % \
              density, seeds 0–{} (held out: training maps use seeds from 2^40), both modes. Steps: decisions per successful \
              episode (0.25 m moves in grid mode, cell moves in continuous mode); time: per decision. Every variant \
-             decides with the loop escape (revisit penalty {}); the last snapshot of a {}-step run is a lottery{lottery}, \
+             decides with the loop escape (at its model's constant, listed with the models); the last snapshot of a {}-step run is a lottery{lottery}, \
              so these rows cannot rank variants that close. Models: {}.\n",
             self.episodes,
             self.seeds.random - 1,
-            REVISIT_PENALTY,
             self.budget,
             self.models.join(", ")
         );
@@ -345,10 +344,11 @@ fn describe(v: Variant, p: &Policy) -> String {
         format!("snapshot of step {} (validation {} %)", s.step, pct(s.success_rate))
     });
     format!(
-        "{} ({} steps, {:.0} s, {chosen})",
+        "{} ({} steps, {:.0} s, {chosen}, loop escape {})",
         v.name(),
         p.card.steps,
-        p.card.wall_s
+        p.card.wall_s,
+        p.revisit_penalty
     )
 }
 
