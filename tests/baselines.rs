@@ -19,7 +19,7 @@ fn greedy_takes_the_free_move_nearest_the_goal() {
         let scenario = spec.scenario(seed).unwrap();
         let robot = scenario.robot.load().unwrap();
         let mut env = GridEnv::new(&scenario, &robot, ObservationConfig::default(), RewardConfig::default()).unwrap();
-        let mut greedy = Greedy::for_env(&env, false);
+        let mut greedy = Greedy::for_env(&env, None);
         let goal = env.goal_cell();
         let (obs, _) = env.reset(seed);
         let mut obs = obs.clone();
@@ -181,4 +181,41 @@ fn a_world_too_narrow_for_the_learned_cells_is_a_failed_episode_not_an_error() {
             assert!(r.success, "A* drives the strip");
         }
     }
+}
+
+/// The greedy baseline's escape is tuned as a model's is: each constant's
+/// successes are exactly those of a plain loop of `run_greedy` on the
+/// same tuning maps, and `compare` runs greedy-escape at the constant its
+/// config carries.
+#[test]
+fn greedy_escape_tuning_counts_the_episodes_run_greedy_gives() {
+    use gundamq::episode::learned::run_greedy;
+    use gundamq::episode::navigate::NavConfig;
+    use gundamq::experiment::escape_tuning::{best, score_candidates, Tuned, TuningMaps};
+    let maps = TuningMaps {
+        layout_seeds: 2000..2004,
+        random_seeds: 2000..2004,
+        density: 0.15,
+    };
+    let candidates = [0.3, 15.0];
+    let scores = score_candidates(Tuned::Greedy, &candidates, &maps, &|| {}).unwrap();
+    for (c, score) in candidates.into_iter().zip(&scores) {
+        let mut wins = 0;
+        for name in ["layout:maze", "layout:complex", "random:0.15"] {
+            let spec = ScenarioSpec::parse(name).unwrap();
+            for seed in 2000..2004 {
+                let s = spec.scenario(seed).unwrap();
+                let r = s.robot.load().unwrap();
+                let e = run_greedy(&s, &r, Some(c), (Mode::Grid, seed), &NavConfig::default()).unwrap();
+                wins += e.success as usize;
+            }
+        }
+        assert_eq!((score.penalty, score.successes, score.episodes), (c, wins, 12));
+    }
+    assert!(
+        scores[0].successes != scores[1].successes,
+        "{scores:?}: the maps tell the constants apart"
+    );
+    let chosen = best(&scores).unwrap();
+    assert_eq!(chosen.successes, scores.iter().map(|s| s.successes).max().unwrap());
 }

@@ -261,6 +261,21 @@ fn tune_escape_writes_the_best_constant_into_the_card_and_eval_uses_it() {
     );
     fail(&["tune-escape", "--model", "nowhere.bpk"], "nowhere.json");
     fail(&["tune-escape"], "--model");
+    fail(&["tune-escape", "--greedy", "--model", m], "cannot be used with");
+    let o = gundamq(&[
+        "tune-escape",
+        "--greedy",
+        "--layout-seeds",
+        "2000..2001",
+        "--random-seeds",
+        "2000..2001",
+        "--values",
+        "1,15",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let table = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert_eq!(table.lines().filter(|l| l.contains(" / 3 |")).count(), 2, "{table}");
+    assert!(String::from_utf8_lossy(&o.stderr).contains("GREEDY_REVISIT_PENALTY"));
 }
 
 #[test]

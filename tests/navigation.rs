@@ -351,7 +351,13 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
         local: Follower::PurePursuit,
         ..NavConfig::default()
     };
-    greedy_is_met_without_and_arrives_with(&s, &r, (true, Mode::Continuous), &stop_only, "the shield");
+    greedy_is_met_without_and_arrives_with(
+        &s,
+        &r,
+        (None, Mode::Continuous),
+        &stop_only,
+        "the shield",
+    );
 }
 
 /// At seeds 0–2 the greedy rule (`escape`, in `mode`) is met under `bare`
@@ -360,7 +366,7 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
 fn greedy_is_met_without_and_arrives_with(
     s: &Scenario,
     r: &DiffDrive,
-    (escape, mode): (bool, Mode),
+    (escape, mode): (Option<f32>, Mode),
     bare: &NavConfig,
     what: &str,
 ) {
@@ -394,7 +400,7 @@ fn a_policys_moves_stay_out_of_the_predicted_sweep_in_grid_mode() {
         prediction: 0.0,
         ..NavConfig::default()
     };
-    greedy_is_met_without_and_arrives_with(&s, &r, (false, Mode::Grid), &present_only, "the sweep mask");
+    greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Grid), &present_only, "the sweep mask");
 }
 
 /// Where nothing moves, the sweep is the static map the frame already
@@ -408,8 +414,22 @@ fn the_sweep_mask_changes_nothing_on_a_static_map() {
         ..NavConfig::default()
     };
     for mode in [Mode::Grid, Mode::Continuous] {
-        let with = run_greedy(&s, &r, true, (mode, 0), &NavConfig::default()).unwrap();
-        let without = run_greedy(&s, &r, true, (mode, 0), &present_only).unwrap();
+        let with = run_greedy(
+            &s,
+            &r,
+            Some(gundamq::agent::greedy::GREEDY_REVISIT_PENALTY),
+            (mode, 0),
+            &NavConfig::default(),
+        )
+        .unwrap();
+        let without = run_greedy(
+            &s,
+            &r,
+            Some(gundamq::agent::greedy::GREEDY_REVISIT_PENALTY),
+            (mode, 0),
+            &present_only,
+        )
+        .unwrap();
         assert_eq!(with.trajectory, without.trajectory, "{mode:?}");
         assert_eq!(with.success, without.success, "{mode:?}");
     }

@@ -557,7 +557,8 @@ fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
     assert_eq!(policy.act_epsilon_greedy(&mut memory, &obs, here).unwrap(), expected);
 }
 
-/// The shipped model with its defaults (evaluation ε 0.05, loop escape on)
+/// The shipped model with its defaults (evaluation ε 0.05, loop escape on
+/// at its card's tuned constant)
 /// drives the paper's maze map to the goal without a collision: in grid
 /// mode at every one of seeds 0–4, in continuous mode (each move a cell
 /// move) at four of them or more. Without the escape the same network
@@ -565,7 +566,12 @@ fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
 #[test]
 fn the_shipped_model_solves_the_maze_in_both_modes() {
     let policy = Policy::shipped().unwrap();
-    assert_eq!(policy.revisit_penalty, gundamq::agent::model::REVISIT_PENALTY);
+    let tuned = policy
+        .card
+        .loop_escape
+        .as_ref()
+        .expect("the shipped card carries its tuned escape");
+    assert_eq!(policy.revisit_penalty, tuned.penalty);
     let spec = gundamq::experiment::suite::ScenarioSpec::parse("maze").unwrap();
     let s = spec.scenario(0).unwrap();
     let r = s.robot.load().unwrap();

@@ -2,7 +2,7 @@
 //! (GundamQ's action mask: what the newest frame shows), the one that ends
 //! nearest the goal in straight-line distance; optionally lowered by the
 //! same loop escape GundamQ's policy uses ([`LoopEscape`], at
-//! [`REVISIT_PENALTY`] per earlier entry), in distance units (cells).
+//! [`GREEDY_REVISIT_PENALTY`] per earlier entry), in distance units (cells).
 //!
 //! Why it is here: an RL navigation result means little without the
 //! one-line rule beside it; this is that rule, on the same observations,
@@ -12,11 +12,19 @@
 //! free one exists; with every move blocked it stays with the first
 //! nearest move as the network's argmax would.
 
-use super::escape::{LoopEscape, REVISIT_PENALTY};
+use super::escape::LoopEscape;
 use super::explore::{argmax, masked};
 use crate::env::observation::free_moves;
 use crate::env::{Env, Observation, ACTIONS};
 use crate::grid::{Cell, MOVES_8};
+
+/// The loop escape's constant for the greedy baseline, tuned as a model's
+/// is (`gundamq tune-escape --baseline greedy`: the same candidates and
+/// tuning maps, the most successes, the smaller on a tie). Successes of
+/// 140 (maze and complex layouts 2000–2019, random 15 % maps 2000–2099,
+/// grid mode): 0.3 → 113, 1 → 127, 2 → 134, 3 → 133, 5 → 135, 7 → 135,
+/// 10 → 134, **15 → 136**, 20 → 135, 30 → 134.
+pub const GREEDY_REVISIT_PENALTY: f32 = 15.0;
 
 /// The greedy rule for one episode.
 #[derive(Clone, Debug)]
@@ -27,11 +35,11 @@ pub struct Greedy {
 }
 
 impl Greedy {
-    /// For an episode of `env`, with or without the loop escape.
-    pub fn for_env(env: &impl Env, escape: bool) -> Self {
+    /// For an episode of `env`, with the loop escape at this constant or without it.
+    pub fn for_env(env: &impl Env, escape: Option<f32>) -> Self {
         Greedy {
             goal: env.goal_cell(),
-            escape: escape.then(|| LoopEscape::for_env(env, REVISIT_PENALTY)),
+            escape: escape.map(|c| LoopEscape::for_env(env, c)),
         }
     }
 

@@ -3,16 +3,21 @@
 
 use clap::Args;
 use gundamq::agent::curriculum::TRAIN_SEED_BASE;
+use gundamq::agent::model::EscapeScore;
 use gundamq::agent::model::{save_card, Policy};
 use gundamq::experiment::compare::SeedRange;
-use gundamq::experiment::escape_tuning::{tune_escape, TuningMaps, CANDIDATES};
+use gundamq::experiment::escape_tuning::{best, score_candidates, tune_escape, Tuned, TuningMaps, CANDIDATES};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct TuneEscapeArgs {
     /// The model (FILE.bpk beside FILE.json); its card is rewritten with the result.
+    #[arg(long, required_unless_present = "greedy", conflicts_with = "greedy")]
+    pub model: Option<PathBuf>,
+    /// Score the greedy-escape baseline instead (prints only: its constant is
+    /// `GREEDY_REVISIT_PENALTY` in src/agent/greedy.rs).
     #[arg(long)]
-    pub model: PathBuf,
+    pub greedy: bool,
     /// Comma-separated candidate constants [default: 0.3,1,2,3,5,7,10,15,20,30].
     #[arg(long, value_delimiter = ',')]
     pub values: Vec<f32>,
@@ -56,29 +61,29 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
     if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
         anyhow::bail!("--values: {v} is not a finite number ≥ 0");
     }
-    let mut policy = Policy::load(&args.model)?;
-    policy.epsilon = args.epsilon;
     let maps = TuningMaps {
         layout_seeds: args.layout_seeds.first..args.layout_seeds.end(),
         random_seeds: args.random_seeds.first..args.random_seeds.end(),
         density: args.density,
     };
     let bar = super::Progress::new(values.len() * maps.episodes(), "episodes");
+    let Some(model) = args.model.as_deref() else {
+        let scores = score_candidates(Tuned::Greedy, &values, &maps, &|| bar.inc())?;
+        bar.finish();
+        let chosen = best(&scores).expect("at least one candidate").penalty;
+        print_scores(&maps, &scores, chosen)?;
+        errln!(
+            "best for greedy-escape: {chosen} (in use: {}, GREEDY_REVISIT_PENALTY in src/agent/greedy.rs)",
+            gundamq::agent::greedy::GREEDY_REVISIT_PENALTY
+        );
+        return Ok(());
+    };
+    let mut policy = Policy::load(model)?;
+    policy.epsilon = args.epsilon;
     let mut tuning = tune_escape(&policy, &values, &maps, &|| bar.inc())?;
     bar.finish();
     tuning.command = super::command_line();
-    outln!("{}", maps.describe())?;
-    outln!("| constant | successes | success |\n|---:|---:|---:|")?;
-    for s in &tuning.scores {
-        let mark = if s.penalty == tuning.penalty { " ←" } else { "" };
-        outln!(
-            "| {} | {} / {} | {:.1} %{mark} |",
-            s.penalty,
-            s.successes,
-            s.episodes,
-            100.0 * s.successes as f64 / s.episodes as f64
-        )?;
-    }
+    print_scores(&maps, &tuning.scores, tuning.penalty)?;
     let was = policy.card.loop_escape.as_ref().map(|t| t.penalty);
     if args.dry_run {
         errln!("best: {} (--dry-run: the card is unchanged)", tuning.penalty);
@@ -87,14 +92,31 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
     let mut card = policy.card;
     let chosen = tuning.penalty;
     card.loop_escape = Some(tuning);
-    save_card(&card, &args.model)?;
+    save_card(&card, model)?;
     let before = was.map_or(
         format!("{} (the default)", gundamq::agent::model::REVISIT_PENALTY),
         |c| c.to_string(),
     );
     errln!(
-        "wrote loop escape {chosen} into {} (was {before}); eval, compare, reproduce and run use it unless --revisit-penalty says otherwise",
-        gundamq::agent::model::card_path(&args.model).display()
+        "wrote loop escape {chosen} into {} (was {before}); eval, compare and reproduce use it unless --revisit-penalty says otherwise",
+        gundamq::agent::model::card_path(model).display()
     );
+    Ok(())
+}
+
+/// The scores as a Markdown table, the chosen constant marked.
+fn print_scores(maps: &TuningMaps, scores: &[EscapeScore], chosen: f32) -> anyhow::Result<()> {
+    outln!("{}", maps.describe())?;
+    outln!("| constant | successes | success |\n|---:|---:|---:|")?;
+    for s in scores {
+        let mark = if s.penalty == chosen { " ←" } else { "" };
+        outln!(
+            "| {} | {} / {} | {:.1} %{mark} |",
+            s.penalty,
+            s.successes,
+            s.episodes,
+            100.0 * s.successes as f64 / s.episodes as f64
+        )?;
+    }
     Ok(())
 }

@@ -36,15 +36,18 @@ use std::time::Instant;
 /// What decides an episode's moves: a policy, or the greedy baseline.
 enum Decider<'a> {
     Policy(&'a Policy),
-    Greedy { escape: bool },
+    /// The loop escape's constant, or none.
+    Greedy {
+        escape: Option<f32>,
+    },
 }
 
 impl Decider<'_> {
     fn method(&self) -> Method {
         match self {
             Decider::Policy(_) => Method::GundamQ,
-            Decider::Greedy { escape: false } => Method::Greedy,
-            Decider::Greedy { escape: true } => Method::GreedyEscape,
+            Decider::Greedy { escape: None } => Method::Greedy,
+            Decider::Greedy { escape: Some(_) } => Method::GreedyEscape,
         }
     }
 
@@ -105,11 +108,12 @@ pub fn run_learned(
     run_decided(scenario, robot, Decider::Policy(policy), (mode, seed), nav)
 }
 
-/// Runs one episode of the greedy baseline, with or without the loop escape.
+/// Runs one episode of the greedy baseline, with the loop escape at this
+/// constant or without it.
 pub fn run_greedy(
     scenario: &Scenario,
     robot: &DiffDrive,
-    escape: bool,
+    escape: Option<f32>,
     (mode, seed): (Mode, u64),
     nav: &NavConfig,
 ) -> Result<EpisodeRecord> {

@@ -103,6 +103,8 @@ pub struct CompareConfig {
     /// Keep every episode's trajectory; by default only `first_seed`'s,
     /// the ones the pictures draw, so memory does not grow with seeds.
     pub all_trajectories: bool,
+    /// The loop escape's constant of [`Method::GreedyEscape`].
+    pub greedy_revisit_penalty: f32,
 }
 
 impl Default for CompareConfig {
@@ -117,6 +119,7 @@ impl Default for CompareConfig {
             shard: None,
             memory_budget_gib: super::memory::DEFAULT_BUDGET_GIB,
             all_trajectories: false,
+            greedy_revisit_penalty: crate::agent::greedy::GREEDY_REVISIT_PENALTY,
         }
     }
 }
@@ -161,8 +164,11 @@ pub fn run_compare(
                     let policy = cfg.policy.as_ref().expect("checked above");
                     run_learned(&scenario, &robots[si], policy, (mode, seed), &cfg.nav)?
                 }
-                Method::Greedy => run_greedy(&scenario, &robots[si], false, (mode, seed), &cfg.nav)?,
-                Method::GreedyEscape => run_greedy(&scenario, &robots[si], true, (mode, seed), &cfg.nav)?,
+                Method::Greedy => run_greedy(&scenario, &robots[si], None, (mode, seed), &cfg.nav)?,
+                Method::GreedyEscape => {
+                    let escape = Some(cfg.greedy_revisit_penalty);
+                    run_greedy(&scenario, &robots[si], escape, (mode, seed), &cfg.nav)?
+                }
             };
             record.scenario = spec.name();
             if seed != cfg.first_seed && !cfg.all_trajectories {

@@ -80,17 +80,22 @@ impl TuningMaps {
     }
 }
 
-/// Scores `policy` (its ε as it is) with the escape at each of
-/// `candidates` on `maps`, grid mode, and picks the constant with the most
-/// successes (the smaller on a tie). `progress` is called once per episode.
-///
-/// The result's `command` is empty; the caller says what ran it.
-pub fn tune_escape(
-    policy: &Policy,
+/// What a tuning run scores: a model's policy (its ε as it is), or the
+/// greedy-escape baseline.
+#[derive(Clone, Copy, Debug)]
+pub enum Tuned<'a> {
+    Model(&'a Policy),
+    Greedy,
+}
+
+/// Each of `candidates`' successes on `maps`, grid mode, for `tuned` with
+/// the loop escape at that constant. `progress` is called once per episode.
+pub fn score_candidates(
+    tuned: Tuned,
     candidates: &[f32],
     maps: &TuningMaps,
     progress: &(dyn Fn() + Sync),
-) -> Result<EscapeTuning> {
+) -> Result<Vec<EscapeScore>> {
     if candidates.is_empty() {
         return Err(Error::invalid("candidates", "give at least one constant"));
     }
@@ -102,17 +107,23 @@ pub fn tune_escape(
     }
     let mut scores = Vec::with_capacity(candidates.len());
     for &penalty in candidates {
-        let mut p = policy.clone();
-        p.revisit_penalty = penalty;
-        let policy = Arc::new(p);
+        let (algos, policy, greedy) = match tuned {
+            Tuned::Model(p) => {
+                let mut p = p.clone();
+                p.revisit_penalty = penalty;
+                (vec![Method::GundamQ], Some(Arc::new(p)), 0.0)
+            }
+            Tuned::Greedy => (vec![Method::GreedyEscape], None, penalty),
+        };
         let (mut successes, mut episodes) = (0, 0);
         for (spec, seeds) in maps.sets().into_iter().filter(|(_, s)| !s.is_empty()) {
             let cfg = CompareConfig {
-                algos: vec![Method::GundamQ],
+                algos: algos.clone(),
                 modes: vec![Mode::Grid],
                 seeds: seeds.end - seeds.start,
                 first_seed: seeds.start,
-                policy: Some(policy.clone()),
+                policy: policy.clone(),
+                greedy_revisit_penalty: greedy,
                 ..Default::default()
             };
             let records = run_compare(&[spec], &cfg, progress)?;
@@ -125,20 +136,32 @@ pub fn tune_escape(
             episodes,
         });
     }
-    let best = scores
-        .iter()
-        .copied()
-        .reduce(|best, s| {
-            let better = s.successes > best.successes || (s.successes == best.successes && s.penalty < best.penalty);
-            if better {
-                s
-            } else {
-                best
-            }
-        })
-        .expect("at least one candidate");
+    Ok(scores)
+}
+
+/// The score with the most successes, the smaller constant on a tie.
+pub fn best(scores: &[EscapeScore]) -> Option<EscapeScore> {
+    scores.iter().copied().reduce(|best, s| {
+        let better = s.successes > best.successes || (s.successes == best.successes && s.penalty < best.penalty);
+        if better {
+            s
+        } else {
+            best
+        }
+    })
+}
+
+/// Tunes `policy`'s constant: [`score_candidates`], then [`best`]. The
+/// result's `command` is empty; the caller says what ran it.
+pub fn tune_escape(
+    policy: &Policy,
+    candidates: &[f32],
+    maps: &TuningMaps,
+    progress: &(dyn Fn() + Sync),
+) -> Result<EscapeTuning> {
+    let scores = score_candidates(Tuned::Model(policy), candidates, maps, progress)?;
     Ok(EscapeTuning {
-        penalty: best.penalty,
+        penalty: best(&scores).expect("at least one candidate").penalty,
         maps: maps.describe(),
         command: String::new(),
         scores,

@@ -77,6 +77,10 @@ pub struct RunArgs {
     /// GundamQ's evaluation ε and loop escape (when it runs).
     pub epsilon: f64,
     pub revisit_penalty: f32,
+    /// The greedy-escape baseline's constant (shards written before the
+    /// field: 1, the constant they ran with).
+    #[serde(default = "greedy_before_tuning")]
+    pub greedy_revisit_penalty: f32,
     /// The oracle's horizon when SIPP planned on the scripts (`--oracle`).
     #[serde(default)]
     pub sipp_oracle: Option<f64>,
@@ -103,6 +107,7 @@ impl RunArgs {
             follower: cfg.nav.local.name().into(),
             epsilon: cfg.policy.as_ref().map_or(0.0, |p| p.epsilon),
             revisit_penalty: cfg.policy.as_ref().map_or(0.0, |p| p.revisit_penalty),
+            greedy_revisit_penalty: cfg.greedy_revisit_penalty,
             sipp_oracle: cfg.nav.sipp_oracle,
         })
     }
@@ -125,8 +130,13 @@ impl RunArgs {
         cfg.nav.smooth = self.smooth;
         cfg.nav.local = self.follower.parse()?;
         cfg.nav.sipp_oracle = self.sipp_oracle;
+        cfg.greedy_revisit_penalty = self.greedy_revisit_penalty;
         Ok(cfg)
     }
+}
+
+fn greedy_before_tuning() -> f32 {
+    1.0
 }
 
 fn pure_pursuit() -> String {
