@@ -351,13 +351,7 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
         local: Follower::PurePursuit,
         ..NavConfig::default()
     };
-    greedy_is_met_without_and_arrives_with(
-        &s,
-        &r,
-        (None, Mode::Continuous),
-        &stop_only,
-        "the shield",
-    );
+    greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Continuous), &stop_only, "the shield");
 }
 
 /// At seeds 0–2 the greedy rule (`escape`, in `mode`) is met under `bare`
