@@ -261,6 +261,20 @@ fn tune_escape_writes_the_best_constant_into_the_card_and_eval_uses_it() {
     );
     fail(&["tune-escape", "--model", "nowhere.bpk"], "nowhere.json");
     fail(&["tune-escape"], "--model");
+    let o = gundamq(&[
+        "tune-escape",
+        "--model",
+        m,
+        "--dry-run",
+        "--values",
+        "1",
+        "--layout-seeds",
+        "0..1",
+        "--random-seeds",
+        "2000..2001",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("not a held-out result"));
     fail(&["tune-escape", "--greedy", "--model", m], "cannot be used with");
     let o = gundamq(&[
         "tune-escape",

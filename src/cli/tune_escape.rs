@@ -6,7 +6,9 @@ use gundamq::agent::curriculum::TRAIN_SEED_BASE;
 use gundamq::agent::model::EscapeScore;
 use gundamq::agent::model::{save_card, Policy};
 use gundamq::experiment::compare::SeedRange;
-use gundamq::experiment::escape_tuning::{best, score_candidates, tune_escape, Tuned, TuningMaps, CANDIDATES};
+use gundamq::experiment::escape_tuning::{
+    best, score_candidates, tune_escape, Tuned, TuningMaps, CANDIDATES, TUNING_SEED_BASE,
+};
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
@@ -60,6 +62,12 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
     };
     if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
         anyhow::bail!("--values: {v} is not a finite number ≥ 0");
+    }
+    if args.layout_seeds.first < TUNING_SEED_BASE || args.random_seeds.first < TUNING_SEED_BASE {
+        errln!(
+            "warning: seeds below {TUNING_SEED_BASE} are the test (0–999) and validation (1000–1999) seeds; \
+             a constant tuned on them is not a held-out result"
+        );
     }
     let maps = TuningMaps {
         layout_seeds: args.layout_seeds.first..args.layout_seeds.end(),

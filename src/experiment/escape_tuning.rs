@@ -23,6 +23,10 @@ use std::sync::Arc;
 /// The candidate constants `gundamq tune-escape` tries by default.
 pub const CANDIDATES: [f32; 10] = [0.3, 1.0, 2.0, 3.0, 5.0, 7.0, 10.0, 15.0, 20.0, 30.0];
 
+/// The first tuning seed: below it lie the test seeds (0–999) and the
+/// validation seeds (1000–1999).
+pub const TUNING_SEED_BASE: u64 = 2000;
+
 /// The tuning maps: seeded maze and complex layouts, and random 20 m maps.
 #[derive(Clone, Debug, PartialEq)]
 pub struct TuningMaps {
@@ -40,8 +44,8 @@ impl Default for TuningMaps {
     /// (1000–1999), below the training seeds (2^40 up).
     fn default() -> Self {
         TuningMaps {
-            layout_seeds: 2000..2020,
-            random_seeds: 2000..2100,
+            layout_seeds: TUNING_SEED_BASE..TUNING_SEED_BASE + 20,
+            random_seeds: TUNING_SEED_BASE..TUNING_SEED_BASE + 100,
             density: 0.15,
         }
     }
