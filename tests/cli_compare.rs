@@ -9,6 +9,13 @@ fn gundamq(args: &[&str]) -> Output {
         .expect("the binary runs")
 }
 
+/// `args` fail with `needle` in standard error.
+fn fail(args: &[&str], needle: &str) {
+    let o = gundamq(args);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
+}
+
 const ROW_KEYS: [&str; 13] = [
     "algo",
     "collisions",
@@ -110,11 +117,6 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
     assert_eq!(v["rows"].as_array().unwrap().len(), 4);
-    let fail = |args: &[&str], needle: &str| {
-        let o = gundamq(args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
-    };
     fail(&["compare", "atlantis"], "neither a file nor a shipped world");
     fail(
         &["compare", "maze", "--algos", "astar,warp"],
@@ -155,11 +157,6 @@ fn eval_reports_the_compare_metrics_as_one_json_object() {
     let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
     assert_eq!(v["episodes"], 8);
     assert_eq!(v["scenarios"].as_array().unwrap().len(), 8);
-    let fail = |args: &[&str], needle: &str| {
-        let o = gundamq(args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
-    };
     fail(&["eval", "--model", "nowhere.bpk"], "nowhere.json");
     fail(&["eval", "--seeds", "5..2"], "B must exceed A");
     fail(
@@ -240,11 +237,6 @@ fn tune_escape_writes_the_best_constant_into_the_card_and_eval_uses_it() {
     assert_eq!(eval(&[]), chosen.as_f64().unwrap());
     assert_eq!(eval(&["--revisit-penalty", "0"]), 0.0);
 
-    let fail = |args: &[&str], needle: &str| {
-        let o = gundamq(args);
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
-    };
     fail(
         &["tune-escape", "--model", m, "--values=-1"],
         "--values: -1 is not a finite number ≥ 0",

@@ -60,9 +60,6 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
     } else {
         args.values.clone()
     };
-    if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
-        anyhow::bail!("--values: {v} is not a finite number ≥ 0");
-    }
     if args.layout_seeds.first < TUNING_SEED_BASE || args.random_seeds.first < TUNING_SEED_BASE {
         errln!(
             "warning: seeds below {TUNING_SEED_BASE} are the test (0–999) and validation (1000–1999) seeds; \
@@ -76,7 +73,7 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
     };
     let bar = super::Progress::new(values.len() * maps.episodes(), "episodes");
     let Some(model) = args.model.as_deref() else {
-        let scores = score_candidates(Tuned::Greedy, &values, &maps, &|| bar.inc())?;
+        let scores = score_candidates(Tuned::Greedy, &values, &maps, &|| bar.inc()).map_err(flag)?;
         bar.finish();
         let chosen = best(&scores).expect("at least one candidate").penalty;
         print_scores(&maps, &scores, chosen)?;
@@ -88,7 +85,7 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
     };
     let mut policy = Policy::load(model)?;
     policy.epsilon = args.epsilon;
-    let mut tuning = tune_escape(&policy, &values, &maps, &|| bar.inc())?;
+    let mut tuning = tune_escape(&policy, &values, &maps, &|| bar.inc()).map_err(flag)?;
     bar.finish();
     tuning.command = super::command_line();
     print_scores(&maps, &tuning.scores, tuning.penalty)?;
@@ -110,6 +107,11 @@ pub fn run(args: TuneEscapeArgs) -> anyhow::Result<()> {
         gundamq::agent::model::card_path(model).display()
     );
     Ok(())
+}
+
+/// A tuning error with the flag of the setting it names.
+fn flag(e: gundamq::Error) -> anyhow::Error {
+    super::with_flag(e, &[("candidates", "--values")])
 }
 
 /// The scores as a Markdown table, the chosen constant marked.
