@@ -363,6 +363,17 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
             "error: --advantage-alpha: must be in [0, 1) (0: off)",
         ),
         (
+            "--lr-anneal",
+            "70000:1e-4",
+            "error: --lr-anneal: starts at step 70000 but training ends at 60000",
+        ),
+        (
+            "--lr-anneal",
+            "0:0",
+            "error: --lr-anneal: the final rate must be in (0, 1)",
+        ),
+        ("--lr-anneal", "1e-4", "is not START:FINAL"),
+        (
             "--progress",
             "euclid",
             "unknown distance `euclid`; expected manhattan or geodesic",
@@ -397,4 +408,14 @@ fn resuming_with_another_learning_setting_names_its_flag() {
             && err.contains("was made with 0, this run has 0.9; resume with the same settings"),
         "{err}"
     );
+    let o = gundamq(&[&run[..], &["--steps", "100", "--resume", "--lr-anneal", "50:1e-4"]].concat());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success()
+            && err.contains("error: --lr-anneal: the checkpoint")
+            && err.contains("at step 70 was made with a constant rate, this run has an anneal from step 50"),
+        "{err}"
+    );
+    let o = gundamq(&[&run[..], &["--steps", "100", "--resume", "--lr-anneal", "70:1e-4"]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
 }

@@ -21,7 +21,8 @@ fn ok(args: &[&str]) -> Output {
 const SWEEP: &str = "[defaults]\nsteps = 100\nvalidate_every = 0\ncheckpoint_every = 50\n\n\
                      [[run]]\nvariant = \"full\"\nseed = 1\n\n[[run]]\nvariant = \"full\"\nseed = 2\n\n\
                      [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\nmin_density = 0.0\n\
-                     progress = \"geodesic\"\npolyak = 0.001\nadvantage_alpha = 0.9\n";
+                     progress = \"geodesic\"\npolyak = 0.001\nadvantage_alpha = 0.9\n\
+                     lr_anneal = \"60:1e-4\"\n";
 
 #[test]
 fn sweep_entries_take_the_defaults_and_their_own_names() {
@@ -52,6 +53,17 @@ fn sweep_entries_take_the_defaults_and_their_own_names() {
     assert_eq!(e.config().reward.distance, ProgressDistance::Geodesic);
     assert_eq!(e.config().dqn.polyak_tau, 0.001);
     assert_eq!(e.config().dqn.advantage_alpha, 0.9);
+    let a = e.config().dqn.lr_anneal.expect("the entry's anneal");
+    assert_eq!(
+        (a.start, a.end, a.final_rate),
+        (60, 120, 1e-4),
+        "ends at the entry's steps"
+    );
+    assert_eq!(
+        sweep.entry(0, &file).unwrap().config().dqn.lr_anneal,
+        None,
+        "the paper's constant rate"
+    );
     assert_eq!(
         sweep.entry(0, &file).unwrap().config().dqn.polyak_tau,
         0.0,
@@ -69,6 +81,9 @@ fn sweep_entries_take_the_defaults_and_their_own_names() {
     assert!(err.contains("s.toml:3"), "{err}");
     std::fs::write(&file, "[[run]]\nvarient = \"full\"\n").unwrap();
     assert!(Sweep::load(&file).unwrap_err().to_string().contains("varient"));
+    std::fs::write(&file, "[[run]]\nlr_anneal = \"1e-4\"\n").unwrap();
+    let err = Sweep::load(&file).unwrap_err().to_string();
+    assert!(err.contains("s.toml:2") && err.contains("START:FINAL"), "{err}");
 }
 
 #[test]

@@ -273,6 +273,72 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
     );
 }
 
+/// The learning-rate anneal changes nothing before its start and the
+/// learning after it; a checkpoint resumes with an anneal only when the
+/// anneal starts at or after the checkpoint's step (the run is then the
+/// same one up to there), and otherwise the error says why.
+#[test]
+fn an_lr_anneal_acts_only_from_its_start_and_resumes_only_from_there() {
+    use gundamq::agent::lr_anneal::LrAnneal;
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let (plain, annealed) = (
+        RunFiles::new(dir.path(), "plain"),
+        RunFiles::new(dir.path(), "annealed"),
+    );
+    let mut cfg = config(600);
+    cfg.checkpoint_every = 300;
+    train(&cfg, &plain, false, "test", &mut |_| {}).unwrap();
+    let mut with = cfg.clone();
+    with.dqn.lr_anneal = Some(LrAnneal {
+        start: 400,
+        end: 600,
+        final_rate: 1e-6,
+    });
+    train(&with, &annealed, false, "test", &mut |_| {}).unwrap();
+    let rows = |f: &RunFiles| -> Vec<(usize, String)> {
+        log_without_wall_time(&f.episodes)
+            .into_iter()
+            .skip(1)
+            .map(|l| (l.split(',').nth(1).unwrap().parse().unwrap(), l))
+            .collect()
+    };
+    let (a, b) = (rows(&plain), rows(&annealed));
+    let before = |r: &[(usize, String)]| r.iter().filter(|(step, _)| *step <= 400).cloned().collect::<Vec<_>>();
+    assert_eq!(before(&a), before(&b), "identical up to the anneal's start");
+    assert!(
+        before(&a).len() < a.len().min(b.len()),
+        "some episodes end after step 400"
+    );
+    assert_ne!(a, b, "the anneal changes the learning after its start");
+
+    // The plain run's checkpoint (step ~600) resumes with an anneal from 600 on, not from 400.
+    let mut longer = config(900);
+    longer.checkpoint_every = 300;
+    let step = train(&longer, &plain, true, "test", &mut |_| {}).unwrap().state.step;
+    let mut late = config(1_200);
+    late.dqn.lr_anneal = Some(LrAnneal {
+        start: step,
+        end: 1_200,
+        final_rate: 1e-4,
+    });
+    let mut early = late.clone();
+    early.dqn.lr_anneal.as_mut().unwrap().start = 400;
+    let err = train(&early, &plain, true, "test", &mut |_| {})
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("lr_anneal: the checkpoint")
+            && err.contains("made with a constant rate, this run has an anneal from step 400")
+            && err.contains("only from the checkpoint's step on"),
+        "{err}"
+    );
+    assert_eq!(
+        train(&late, &plain, true, "test", &mut |_| {}).unwrap().state.step,
+        1_200
+    );
+}
+
 /// The episode log without its wall-time column.
 fn log_without_wall_time(path: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(path).unwrap();

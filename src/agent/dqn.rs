@@ -24,6 +24,7 @@
 use super::escape::LoopEscape;
 use super::explore::{argmax, masked, select_action, Epsilon, Exploration};
 use super::frames::FrameRing;
+use super::lr_anneal::LrAnneal;
 use super::network::{sequence_tensors, Architecture, GundamQNet, NetworkConfig, Variant};
 use super::polyak::polyak_update;
 use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
@@ -50,6 +51,10 @@ pub struct DqnConfig {
     pub observation: ObservationConfig,
     /// Adam learning rate (paper: 1e-3).
     pub learning_rate: f64,
+    /// Anneal the rate linearly to a final one over the end of training
+    /// ([`LrAnneal`]); `None`, the paper's: constant.
+    #[serde(default)]
+    pub lr_anneal: Option<LrAnneal>,
     /// Discount γ (paper: 0.99).
     pub gamma: f64,
     /// Steps of the return before bootstrapping: 1, the paper's one-step
@@ -123,6 +128,7 @@ impl DqnConfig {
             architecture: Architecture::default(),
             observation: ObservationConfig::default(),
             learning_rate: 1e-3,
+            lr_anneal: None,
             gamma: 0.99,
             n_step: 1,
             batch_size: 64,
@@ -166,6 +172,9 @@ impl DqnConfig {
         }
         if !(self.learning_rate.is_finite() && self.learning_rate > 0.0 && self.learning_rate < 1.0) {
             return bad("learning_rate", "must be in (0, 1)");
+        }
+        if let Some(a) = &self.lr_anneal {
+            a.validate()?;
         }
         if !(0.0..=1.0).contains(&self.polyak_tau) {
             return bad("polyak_tau", "must be in [0, 1] (0: off)");
@@ -487,8 +496,9 @@ impl Learner {
         if step < c.learning_starts || !step.is_multiple_of(c.train_every) || self.replay.len() < c.batch_size {
             return None;
         }
+        let rate = c.lr_anneal.map_or(c.learning_rate, |a| a.rate(c.learning_rate, step));
         let net = self.online.take().expect("present outside learn");
-        let (net, loss) = self.update(net, rng);
+        let (net, loss) = self.update(net, rate, rng);
         self.acting = net.valid();
         self.online = Some(net);
         if let Some(avg) = self.averaged.take() {
@@ -503,7 +513,7 @@ impl Learner {
 
     /// One Double-DQN update on a prioritized batch; returns the new
     /// network and the batch's mean loss.
-    fn update(&mut self, net: GundamQNet, rng: &mut ChaCha8Rng) -> (GundamQNet, f64) {
+    fn update(&mut self, net: GundamQNet, rate: f64, rng: &mut ChaCha8Rng) -> (GundamQNet, f64) {
         let (b, t, w) = (self.cfg.batch_size, self.buffers.t, self.cfg.observation.window);
         let sample = self.replay.sample(b, self.learn_steps, rng);
         let mut mask = vec![0.0f32; b * ACTIONS];
@@ -562,7 +572,7 @@ impl Learner {
         let loss = (huber(td.clone(), self.cfg.huber_delta) * weights).mean();
         let loss_value = loss.clone().into_data().try_to_vec::<f32>().expect("f32")[0] as f64;
         let grads = GradientsParams::from_grads(loss.backward(), &net);
-        let net = self.optimizer.step(self.cfg.learning_rate, net, grads);
+        let net = self.optimizer.step(rate, net, grads);
 
         // New priorities: |δ| + α · cos(h_t, h_{t+1}).
         let td: Vec<f32> = td.detach().into_data().try_to_vec().expect("f32");

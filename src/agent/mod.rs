@@ -2,7 +2,8 @@
 //! plain-array copy for decisions, [`fast`]), prioritized replay
 //! ([`replay`]) over frames stored once ([`frames`]), adaptive exploration
 //! ([`explore`]), the learner ([`dqn`]) with its weight average
-//! ([`polyak`]) and its [`checkpoint`]s, the
+//! ([`polyak`]), its learning-rate anneal ([`lr_anneal`]) and its
+//! [`checkpoint`]s, the
 //! training maps ([`curriculum`]), trained models and the policy that runs
 //! them ([`model`]) with its loop escape at decision time ([`escape`]), and
 //! the greedy baseline on the same observations ([`greedy`]).
@@ -17,6 +18,7 @@ pub mod explore;
 pub mod fast;
 pub mod frames;
 pub mod greedy;
+pub mod lr_anneal;
 pub mod model;
 pub mod network;
 pub mod polyak;

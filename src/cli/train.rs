@@ -76,6 +76,10 @@ pub struct TrainArgs {
     /// Adam's learning rate (default 1e-3).
     #[arg(long, allow_hyphen_values = true)]
     pub lr: Option<f64>,
+    /// Anneal Adam's rate linearly from --lr at step START to FINAL at --steps (e.g. 160000:1e-4; default: constant,
+    /// the paper's). A checkpoint taken before START resumes with it: the run is the same up to there.
+    #[arg(long, value_name = "START:FINAL")]
+    pub lr_anneal: Option<gundamq::agent::lr_anneal::LrAnnealSpec>,
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
     #[arg(long)]
     pub n_step: Option<usize>,
@@ -103,7 +107,7 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 18] = [
+const FLAGS: [(&str, &str); 19] = [
     ("total_steps", "--steps"),
     ("train_every", "--train-every"),
     ("target_every", "--target-every"),
@@ -112,6 +116,7 @@ const FLAGS: [(&str, &str); 18] = [
     ("reward.distance", "--progress"),
     ("collision_ends_episode", "--collision-ends"),
     ("learning_rate", "--lr"),
+    ("lr_anneal", "--lr-anneal"),
     ("n_step", "--n-step"),
     ("polyak_tau", "--polyak"),
     ("advantage_alpha", "--advantage-alpha"),
@@ -147,6 +152,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         trail: args.trail,
         gamma: args.gamma,
         learning_rate: args.lr,
+        lr_anneal: args.lr_anneal,
         n_step: args.n_step,
         polyak: args.polyak,
         advantage_alpha: args.advantage_alpha,

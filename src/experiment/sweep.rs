@@ -13,6 +13,7 @@
 //! ```
 
 use super::training::TrainConfig;
+use crate::agent::lr_anneal::{LrAnneal, LrAnnealSpec};
 use crate::agent::network::Variant;
 use crate::env::{Mode, ProgressDistance};
 use crate::{Error, Result};
@@ -43,6 +44,8 @@ pub struct TrainSettings {
     pub gamma: Option<f64>,
     /// Adam's learning rate (default 1e-3).
     pub learning_rate: Option<f64>,
+    /// `"START:FINAL"`: anneal the rate linearly from step START to FINAL at `steps` (default: constant).
+    pub lr_anneal: Option<LrAnnealSpec>,
     pub n_step: Option<usize>,
     /// Polyak averaging of the snapshot weights (default 0: off).
     pub polyak: Option<f64>,
@@ -85,6 +88,7 @@ impl TrainSettings {
             trail,
             gamma,
             learning_rate,
+            lr_anneal,
             n_step,
             polyak,
             advantage_alpha,
@@ -126,6 +130,11 @@ impl TrainSettings {
         d.observation.trail = self.trail.unwrap_or(d.observation.trail);
         (d.gamma, d.n_step) = (self.gamma.unwrap_or(d.gamma), self.n_step.unwrap_or(d.n_step));
         d.learning_rate = self.learning_rate.unwrap_or(d.learning_rate);
+        d.lr_anneal = self.lr_anneal.map(|a| LrAnneal {
+            start: a.start,
+            end: cfg.total_steps,
+            final_rate: a.final_rate,
+        });
         d.polyak_tau = self.polyak.unwrap_or(d.polyak_tau);
         d.advantage_alpha = self.advantage_alpha.unwrap_or(d.advantage_alpha);
         let c = &mut cfg.curriculum;

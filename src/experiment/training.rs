@@ -16,6 +16,7 @@ use crate::agent::checkpoint;
 use crate::agent::curriculum::{Curriculum, Draw};
 use crate::agent::dqn::{DqnConfig, Learner};
 use crate::agent::escape::LoopEscape;
+use crate::agent::lr_anneal::LrAnneal;
 use crate::agent::model::{save_card, save_model, ModelCard, Selection, ValidationPoint, MODEL_FORMAT};
 use crate::agent::network::Variant;
 use crate::env::{AnyEnv, Env, Mode, RewardConfig, StepInfo};
@@ -563,6 +564,23 @@ fn resume_from(cfg: &TrainConfig, files: &RunFiles, learner: &mut Learner) -> Re
             "the checkpoint was made with another mode, network or seed; resume with the same ones",
         ));
     }
+    let state: TrainState =
+        serde_json::from_value(json["state"].clone()).map_err(|e| Error::model_file(&file, format!("state: {e}")))?;
+    let (was, now) = (saved.dqn.lr_anneal.as_ref(), cfg.dqn.lr_anneal.as_ref());
+    if !LrAnneal::agree_before(was, now, state.step) {
+        return Err(Error::invalid(
+            "lr_anneal",
+            format!(
+                "the checkpoint {} at step {} was made with {}, this run has {}: the rates before step {} differ; \
+                 an anneal may be added only from the checkpoint's step on",
+                file.display(),
+                state.step,
+                anneal_words(was),
+                anneal_words(now),
+                state.step
+            ),
+        ));
+    }
     let changed = learning_settings(&saved)
         .into_iter()
         .zip(learning_settings(cfg))
@@ -576,10 +594,15 @@ fn resume_from(cfg: &TrainConfig, files: &RunFiles, learner: &mut Learner) -> Re
             ),
         ));
     }
-    let state: TrainState =
-        serde_json::from_value(json["state"].clone()).map_err(|e| Error::model_file(&file, format!("state: {e}")))?;
     checkpoint::restore(&files.checkpoint, learner, state.learn_steps)?;
     Ok(state)
+}
+
+/// An anneal in words, for the resume error.
+fn anneal_words(a: Option<&LrAnneal>) -> String {
+    a.map_or("a constant rate".into(), |a| {
+        format!("an anneal from step {} to {} at step {}", a.start, a.final_rate, a.end)
+    })
 }
 
 /// What a resumed run must share with its checkpoint, beyond the mode,
