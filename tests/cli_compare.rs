@@ -373,6 +373,8 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
             "error: --lr-anneal: the final rate must be in (0, 1)",
         ),
         ("--lr-anneal", "1e-4", "is not START:FINAL"),
+        ("--layout-share", "1.5", "error: --layout-share: must be in [0, 1]"),
+        ("--layout-share", "NaN", "error: --layout-share: must be in [0, 1]"),
         (
             "--progress",
             "euclid",
@@ -383,6 +385,21 @@ fn train_refuses_to_overwrite_a_run_and_to_resume_nothing() {
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(!o.status.success() && err.contains(needle), "{flag} {value}: {err}");
     }
+    // A branch from a checkpoint that is not there names it and leaves no run behind.
+    let fresh = tempfile::tempdir().unwrap();
+    let o = gundamq(&[
+        "train",
+        "--init-from",
+        "/nonexistent/run.checkpoint",
+        "--out",
+        fresh.path().to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        !o.status.success() && err.contains("/nonexistent/run.checkpoint"),
+        "{err}"
+    );
+    assert!(!fresh.path().join("gundamq-full.checkpoint").exists());
 }
 
 #[test]

@@ -22,7 +22,7 @@ const SWEEP: &str = "[defaults]\nsteps = 100\nvalidate_every = 0\ncheckpoint_eve
                      [[run]]\nvariant = \"full\"\nseed = 1\n\n[[run]]\nvariant = \"full\"\nseed = 2\n\n\
                      [[run]]\nvariant = \"a1\"\nseed = 7\nname = \"custom\"\nsteps = 120\nmin_density = 0.0\n\
                      progress = \"geodesic\"\npolyak = 0.001\nadvantage_alpha = 0.9\n\
-                     lr_anneal = \"60:1e-4\"\n";
+                     lr_anneal = \"60:1e-4\"\nlayout_share = 0.6\n";
 
 #[test]
 fn sweep_entries_take_the_defaults_and_their_own_names() {

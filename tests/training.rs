@@ -339,6 +339,73 @@ fn an_lr_anneal_acts_only_from_its_start_and_resumes_only_from_there() {
     );
 }
 
+/// A branch starts where another run's checkpoint stands (its log rows,
+/// step and learner) and goes on with its own settings; the model it
+/// writes is one of its own snapshots; the parent is untouched; bad
+/// branches are errors that say why.
+#[test]
+fn a_branch_goes_on_from_the_parents_checkpoint_with_its_own_settings() {
+    let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = tempfile::tempdir().unwrap();
+    let parent = RunFiles::new(dir.path(), "parent");
+    let mut cfg = config(600);
+    cfg.checkpoint_every = 300;
+    let a = train(&cfg, &parent, false, "test", &mut |_| {}).unwrap();
+    let parent_state = std::fs::read(parent.checkpoint.join("state.json")).unwrap();
+
+    let branch = RunFiles::new(dir.path(), "branch");
+    let mut other = config(900);
+    other.checkpoint_every = 300;
+    other.dqn.advantage_alpha = 0.9;
+    other.curriculum.structured = 0.7;
+    other.validation.every = 100;
+    other.validation.maps = 1;
+    other.init_from = Some(parent.checkpoint.clone());
+    let b = train(&other, &branch, false, "test", &mut |_| {}).unwrap();
+    assert_eq!(b.state.step, 900);
+    let (pa, br) = (
+        log_without_wall_time(&parent.episodes),
+        log_without_wall_time(&branch.episodes),
+    );
+    assert_eq!(br[..pa.len()], pa[..], "the parent's episodes, then the branch's");
+    assert_eq!(pa.len(), a.state.episode + 1);
+    assert!(br.len() > pa.len());
+    let card = Policy::load(&branch.model).unwrap().card;
+    let picked = card.selected.expect("the branch validated").step;
+    assert!(picked > a.state.step, "a snapshot of the branch's own, not {picked}");
+    assert_eq!(
+        std::fs::read(parent.checkpoint.join("state.json")).unwrap(),
+        parent_state
+    );
+    // The branch's own checkpoint resumes like any run's.
+    let mut longer = other.clone();
+    longer.total_steps = 1_000;
+    assert_eq!(
+        train(&longer, &branch, true, "test", &mut |_| {}).unwrap().state.step,
+        1_000
+    );
+
+    let err = |cfg: &TrainConfig, name: &str| {
+        train(cfg, &RunFiles::new(dir.path(), name), false, "test", &mut |_| {})
+            .unwrap_err()
+            .to_string()
+    };
+    let mut own = config(900);
+    own.init_from = Some(RunFiles::new(dir.path(), "own").checkpoint);
+    assert!(err(&own, "own").contains("this run's own checkpoint: continue it with --resume"));
+    let mut wider = other.clone();
+    wider.dqn.architecture.hidden = 32;
+    assert!(err(&wider, "wider").contains("network or mode differs"));
+    let mut short = other.clone();
+    short.total_steps = 600;
+    let e = err(&short, "short");
+    assert!(e.contains("is at step 600, already at --steps 600"), "{e}");
+    let mut none = other.clone();
+    none.init_from = Some(dir.path().join("missing.checkpoint"));
+    let e = err(&none, "none");
+    assert!(e.contains("missing.checkpoint holds no checkpoint"), "{e}");
+}
+
 /// The episode log without its wall-time column.
 fn log_without_wall_time(path: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(path).unwrap();

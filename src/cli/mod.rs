@@ -69,7 +69,7 @@ pub enum Command {
     /// Evaluate a trained GundamQ model with the metrics of `compare`.
     Eval(eval::EvalArgs),
     /// Train GundamQ (or an ablation or baseline) on generated maps.
-    Train(train::TrainArgs),
+    Train(Box<train::TrainArgs>),
     /// Tune a model's loop-escape constant on tuning maps and write it into its card.
     TuneEscape(tune_escape::TuneEscapeArgs),
     /// Merge the shard folders of a sharded `compare` or `eval` into what one run would have written.
@@ -128,7 +128,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Scen(args) => scen::run(args),
         Command::Robot(args) => robot::run(args),
         Command::Run(args) => run::run(args),
-        Command::Train(args) => train::run(args),
+        Command::Train(args) => train::run(*args),
         Command::TuneEscape(args) => tune_escape::run(args),
         Command::Eval(args) => eval::run(args),
         Command::Reproduce(args) => reproduce::run(args),

@@ -94,6 +94,14 @@ pub struct TrainArgs {
     /// The lowest obstacle density of the curriculum's random maps (default 0.05; 0 includes empty rooms).
     #[arg(long, allow_hyphen_values = true)]
     pub min_density: Option<f64>,
+    /// The curriculum's share of maze and complex layout episodes, from halfway through its ramp (default 0.3).
+    #[arg(long, value_name = "SHARE")]
+    pub layout_share: Option<f64>,
+    /// Branch: start this new run from another run's checkpoint (DIR/NAME.checkpoint: its networks, optimizer,
+    /// replay, counters and log up to there) and go on with this run's settings (same mode and network). Validation
+    /// starts afresh, so the model written is one of the branch's own snapshots.
+    #[arg(long, value_name = "DIR/NAME.checkpoint", conflicts_with = "resume")]
+    pub init_from: Option<PathBuf>,
     /// The progress term's distance d: manhattan (default, the paper's) or geodesic (4-connected moves around
     /// the static obstacles; a training signal only, the observation is unchanged).
     #[arg(long)]
@@ -107,7 +115,7 @@ pub struct TrainArgs {
 }
 
 /// The flag of each setting the library validates.
-const FLAGS: [(&str, &str); 19] = [
+const FLAGS: [(&str, &str); 21] = [
     ("total_steps", "--steps"),
     ("train_every", "--train-every"),
     ("target_every", "--target-every"),
@@ -121,6 +129,8 @@ const FLAGS: [(&str, &str); 19] = [
     ("polyak_tau", "--polyak"),
     ("advantage_alpha", "--advantage-alpha"),
     ("curriculum.min_density", "--min-density"),
+    ("curriculum.structured", "--layout-share"),
+    ("init_from", "--init-from"),
     ("gamma", "--gamma"),
     ("escape", "--escape"),
     ("validation.escape", "--validate-escape"),
@@ -157,6 +167,8 @@ fn settings(args: &TrainArgs) -> TrainSettings {
         polyak: args.polyak,
         advantage_alpha: args.advantage_alpha,
         min_density: args.min_density,
+        layout_share: args.layout_share,
+        init_from: args.init_from.clone(),
         progress: args.progress,
         validate_every: args.validate_every,
         checkpoint_every: args.checkpoint_every,

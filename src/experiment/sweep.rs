@@ -53,6 +53,10 @@ pub struct TrainSettings {
     pub advantage_alpha: Option<f64>,
     /// The curriculum's lowest random-map density (default 0.05).
     pub min_density: Option<f64>,
+    /// The curriculum's share of maze / complex layout episodes (default 0.3).
+    pub layout_share: Option<f64>,
+    /// Start from another run's checkpoint folder (a branch; default: from scratch).
+    pub init_from: Option<std::path::PathBuf>,
     /// The progress term's distance (default manhattan, the paper's).
     pub progress: Option<ProgressDistance>,
     pub validate_every: Option<usize>,
@@ -93,6 +97,8 @@ impl TrainSettings {
             polyak,
             advantage_alpha,
             min_density,
+            layout_share,
+            init_from,
             progress,
             validate_every,
             checkpoint_every
@@ -139,6 +145,8 @@ impl TrainSettings {
         d.advantage_alpha = self.advantage_alpha.unwrap_or(d.advantage_alpha);
         let c = &mut cfg.curriculum;
         c.min_density = self.min_density.unwrap_or(c.min_density);
+        c.structured = self.layout_share.unwrap_or(c.structured);
+        cfg.init_from = self.init_from.clone();
         cfg.reward.collision = self.collision.unwrap_or(cfg.reward.collision);
         cfg.reward.distance = self.progress.unwrap_or(cfg.reward.distance);
         cfg.collision_ends_episode = self.collision_ends.unwrap_or(cfg.collision_ends_episode);

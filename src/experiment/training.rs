@@ -61,6 +61,10 @@ pub struct TrainConfig {
     pub validation: Validation,
     pub reward: RewardConfig,
     pub curriculum: Curriculum,
+    /// Start from this checkpoint folder of another run (`DIR/NAME.checkpoint`)
+    /// instead of from scratch: a branch ([`branch_from`]). `None`: from scratch.
+    #[serde(default)]
+    pub init_from: Option<PathBuf>,
 }
 
 impl TrainConfig {
@@ -82,6 +86,7 @@ impl TrainConfig {
             },
             reward: RewardConfig::default(),
             curriculum: Curriculum::default(),
+            init_from: None,
         }
     }
 
@@ -95,6 +100,9 @@ impl TrainConfig {
             return Err(Error::invalid("checkpoint_every", "must be at least 1"));
         }
         let c = &self.curriculum;
+        if !(0.0..=1.0).contains(&c.structured) {
+            return Err(Error::invalid("curriculum.structured", "must be in [0, 1]"));
+        }
         if !(c.min_density >= 0.0 && c.min_density <= c.max_density) {
             return Err(Error::invalid(
                 "curriculum.min_density",
@@ -549,8 +557,79 @@ fn start_state(cfg: &TrainConfig, files: &RunFiles, resume: bool, learner: &mut 
     if let Some(dir) = files.episodes.parent() {
         std::fs::create_dir_all(dir).map_err(|e| Error::io(dir, e))?;
     }
+    if let Some(parent) = &cfg.init_from {
+        return branch_from(cfg, parent, files, learner);
+    }
     write_file_atomic(&files.episodes, EPISODE_HEADER.as_bytes())?;
     Ok(TrainState::default())
+}
+
+/// A branch: a new run that starts where another run's checkpoint
+/// `parent` (`DIR/NAME.checkpoint`) stands — its networks, optimizer,
+/// replay memory, counters and episode-draw generator, and its episode
+/// log up to there — and goes on with this run's settings, which may
+/// differ in anything but the mode and the network (a curriculum or a
+/// learning setting changed halfway, without training the first part
+/// again). Its validation starts afresh: the model written is one of the
+/// branch's own snapshots; the parent's validation curve is kept.
+pub fn branch_from(cfg: &TrainConfig, parent: &Path, files: &RunFiles, learner: &mut Learner) -> Result<TrainState> {
+    if parent == files.checkpoint {
+        return Err(Error::invalid(
+            "init_from",
+            format!(
+                "{} is this run's own checkpoint: continue it with --resume",
+                parent.display()
+            ),
+        ));
+    }
+    if !parent.join("state.json").exists() {
+        return Err(Error::invalid(
+            "init_from",
+            format!(
+                "{} holds no checkpoint (no state.json): name a run's DIR/NAME.checkpoint folder",
+                parent.display()
+            ),
+        ));
+    }
+    let (json, file) = checkpoint::read_state(parent)?;
+    let saved: TrainConfig =
+        serde_json::from_value(json["config"].clone()).map_err(|e| Error::model_file(&file, format!("config: {e}")))?;
+    if saved.dqn.network() != cfg.dqn.network() || saved.mode != cfg.mode {
+        return Err(Error::model_file(
+            &file,
+            "the checkpoint's network or mode differs from this run's; a branch keeps both",
+        ));
+    }
+    let mut state: TrainState =
+        serde_json::from_value(json["state"].clone()).map_err(|e| Error::model_file(&file, format!("state: {e}")))?;
+    if state.step >= cfg.total_steps {
+        return Err(Error::invalid(
+            "init_from",
+            format!(
+                "the checkpoint {} is at step {}, already at --steps {}: give more steps",
+                file.display(),
+                state.step,
+                cfg.total_steps
+            ),
+        ));
+    }
+    checkpoint::restore(parent, learner, state.learn_steps)?;
+    state.best = None;
+    let log = parent.with_extension("episodes.csv");
+    let text = crate::io::read_text(&log)?;
+    let kept: String = text.lines().take(state.episode + 1).map(|l| format!("{l}\n")).collect();
+    if kept.lines().count() != state.episode + 1 {
+        return Err(Error::invalid(
+            "init_from",
+            format!(
+                "{} holds fewer than the checkpoint's {} episodes",
+                log.display(),
+                state.episode
+            ),
+        ));
+    }
+    write_file_atomic(&files.episodes, kept.as_bytes())?;
+    Ok(state)
 }
 
 /// Restores `learner` from the run's checkpoint; returns the run's state.
@@ -625,6 +704,7 @@ fn learning_settings(c: &TrainConfig) -> Vec<(&'static str, String)> {
         ("reward.distance", c.reward.distance.name().to_string()),
         ("collision_ends_episode", c.collision_ends_episode.to_string()),
         ("curriculum.min_density", c.curriculum.min_density.to_string()),
+        ("curriculum.structured", c.curriculum.structured.to_string()),
     ]
 }
 
