@@ -55,7 +55,7 @@ impl LrAnneal {
         Ok(())
     }
 
-    /// Whether a run with `a` and one with `b` (both from base rate `base`)
+    /// Whether a run with `a` and one with `b` (over the same base rate)
     /// used the same rate at every step before `step`: a checkpoint taken
     /// at `step` may then be resumed with the other one.
     pub fn agree_before(a: Option<&LrAnneal>, b: Option<&LrAnneal>, step: usize) -> bool {

@@ -77,7 +77,7 @@ pub struct TrainArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub lr: Option<f64>,
     /// Anneal Adam's rate linearly from --lr at step START to FINAL at --steps (e.g. 160000:1e-4; default: constant,
-    /// the paper's). A checkpoint taken before START resumes with it: the run is the same up to there.
+    /// the paper's). A checkpoint taken at or before START resumes with it: the run is the same up to there.
     #[arg(long, value_name = "START:FINAL")]
     pub lr_anneal: Option<gundamq::agent::lr_anneal::LrAnnealSpec>,
     /// Steps of the return before bootstrapping (default 1: the paper's one-step targets).
