@@ -59,6 +59,13 @@ fn config(steps: usize) -> TrainConfig {
     cfg
 }
 
+/// [`config`] with a checkpoint every 300 steps, for the runs that resume or branch.
+fn checkpointed(steps: usize) -> TrainConfig {
+    let mut cfg = config(steps);
+    cfg.checkpoint_every = 300;
+    cfg
+}
+
 fn robot(s: &Scenario) -> gundamq::robot::DiffDrive {
     gundamq::robot::DiffDrive::from_urdf(&s.robot.urdf).unwrap()
 }
@@ -226,12 +233,10 @@ fn resuming_continues_the_run_without_losing_or_repeating_episodes() {
     let dir = tempfile::tempdir().unwrap();
     let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let files = RunFiles::new(dir.path(), "resume");
-    let mut first = config(600);
-    first.checkpoint_every = 300;
+    let first = checkpointed(600);
     let a = train(&first, &files, false, "test", &mut |_| {}).unwrap();
     assert!(files.checkpoint.join("state.json").exists());
-    let mut more = config(900);
-    more.checkpoint_every = 300;
+    let more = checkpointed(900);
     // Same seed, mode and network, more steps: resume from step 600.
     let b = train(&more, &files, true, "test", &mut |_| {}).unwrap();
     assert_eq!(b.state.step, 900);
@@ -286,8 +291,7 @@ fn an_lr_anneal_acts_only_from_its_start_and_resumes_only_from_there() {
         RunFiles::new(dir.path(), "plain"),
         RunFiles::new(dir.path(), "annealed"),
     );
-    let mut cfg = config(600);
-    cfg.checkpoint_every = 300;
+    let cfg = checkpointed(600);
     train(&cfg, &plain, false, "test", &mut |_| {}).unwrap();
     let mut with = cfg.clone();
     with.dqn.lr_anneal = Some(LrAnneal {
@@ -313,8 +317,7 @@ fn an_lr_anneal_acts_only_from_its_start_and_resumes_only_from_there() {
     assert_ne!(a, b, "the anneal changes the learning after its start");
 
     // The plain run's checkpoint (step ~600) resumes with an anneal from 600 on, not from 400.
-    let mut longer = config(900);
-    longer.checkpoint_every = 300;
+    let longer = checkpointed(900);
     let step = train(&longer, &plain, true, "test", &mut |_| {}).unwrap().state.step;
     let mut late = config(1_200);
     late.dqn.lr_anneal = Some(LrAnneal {
@@ -348,14 +351,12 @@ fn a_branch_goes_on_from_the_parents_checkpoint_with_its_own_settings() {
     let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let parent = RunFiles::new(dir.path(), "parent");
-    let mut cfg = config(600);
-    cfg.checkpoint_every = 300;
+    let cfg = checkpointed(600);
     let a = train(&cfg, &parent, false, "test", &mut |_| {}).unwrap();
     let parent_state = std::fs::read(parent.checkpoint.join("state.json")).unwrap();
 
     let branch = RunFiles::new(dir.path(), "branch");
-    let mut other = config(900);
-    other.checkpoint_every = 300;
+    let mut other = checkpointed(900);
     other.dqn.advantage_alpha = 0.9;
     other.curriculum.structured = 0.7;
     other.validation.every = 100;
@@ -505,8 +506,7 @@ fn a_damaged_replay_memory_is_an_error_naming_it() {
     let _one = ONE_TRAINING.lock().unwrap_or_else(|e| e.into_inner());
     let dir = tempfile::tempdir().unwrap();
     let files = RunFiles::new(dir.path(), "r");
-    let mut cfg = config(300);
-    cfg.checkpoint_every = 300;
+    let cfg = checkpointed(300);
     train(&cfg, &files, false, "test", &mut |_| {}).unwrap();
     let replay = files.checkpoint.join("replay.bin");
     let good = std::fs::read(&replay).unwrap();

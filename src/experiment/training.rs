@@ -591,17 +591,13 @@ pub fn branch_from(cfg: &TrainConfig, parent: &Path, files: &RunFiles, learner: 
             ),
         ));
     }
-    let (json, file) = checkpoint::read_state(parent)?;
-    let saved: TrainConfig =
-        serde_json::from_value(json["config"].clone()).map_err(|e| Error::model_file(&file, format!("config: {e}")))?;
+    let (saved, mut state, file) = read_checkpoint(parent)?;
     if saved.dqn.network() != cfg.dqn.network() || saved.mode != cfg.mode {
         return Err(Error::model_file(
             &file,
             "the checkpoint's network or mode differs from this run's; a branch keeps both",
         ));
     }
-    let mut state: TrainState =
-        serde_json::from_value(json["state"].clone()).map_err(|e| Error::model_file(&file, format!("state: {e}")))?;
     if state.step >= cfg.total_steps {
         return Err(Error::invalid(
             "init_from",
@@ -616,8 +612,7 @@ pub fn branch_from(cfg: &TrainConfig, parent: &Path, files: &RunFiles, learner: 
     checkpoint::restore(parent, learner, state.learn_steps)?;
     state.best = None;
     let log = parent.with_extension("episodes.csv");
-    let text = crate::io::read_text(&log)?;
-    let kept: String = text.lines().take(state.episode + 1).map(|l| format!("{l}\n")).collect();
+    let kept = first_episodes(&log, state.episode)?;
     if kept.lines().count() != state.episode + 1 {
         return Err(Error::invalid(
             "init_from",
@@ -632,19 +627,26 @@ pub fn branch_from(cfg: &TrainConfig, parent: &Path, files: &RunFiles, learner: 
     Ok(state)
 }
 
+/// The configuration and state a checkpoint folder `dir` was saved with,
+/// and the file they came from (for errors).
+fn read_checkpoint(dir: &Path) -> Result<(TrainConfig, TrainState, PathBuf)> {
+    let (json, file) = checkpoint::read_state(dir)?;
+    let parse = |field: &str| json[field].clone();
+    let config =
+        serde_json::from_value(parse("config")).map_err(|e| Error::model_file(&file, format!("config: {e}")))?;
+    let state = serde_json::from_value(parse("state")).map_err(|e| Error::model_file(&file, format!("state: {e}")))?;
+    Ok((config, state, file))
+}
+
 /// Restores `learner` from the run's checkpoint; returns the run's state.
 fn resume_from(cfg: &TrainConfig, files: &RunFiles, learner: &mut Learner) -> Result<TrainState> {
-    let (json, file) = checkpoint::read_state(&files.checkpoint)?;
-    let saved: TrainConfig =
-        serde_json::from_value(json["config"].clone()).map_err(|e| Error::model_file(&file, format!("config: {e}")))?;
+    let (saved, state, file) = read_checkpoint(&files.checkpoint)?;
     if saved.dqn.network() != cfg.dqn.network() || saved.mode != cfg.mode || saved.seed != cfg.seed {
         return Err(Error::model_file(
             &file,
             "the checkpoint was made with another mode, network or seed; resume with the same ones",
         ));
     }
-    let state: TrainState =
-        serde_json::from_value(json["state"].clone()).map_err(|e| Error::model_file(&file, format!("state: {e}")))?;
     let (was, now) = (saved.dqn.lr_anneal.as_ref(), cfg.dqn.lr_anneal.as_ref());
     if !LrAnneal::agree_before(was, now, state.step) {
         return Err(Error::invalid(
@@ -725,9 +727,14 @@ fn draw_env(cfg: &TrainConfig, progress: f64, robot: &DiffDrive, rng: &mut ChaCh
 /// Keeps the log's header and its first `episodes` rows (a resumed run
 /// rewrites the episodes after its checkpoint).
 fn truncate_episode_log(path: &Path, episodes: usize) -> Result<()> {
+    write_file_atomic(path, first_episodes(path, episodes)?.as_bytes())
+}
+
+/// The header and the first `episodes` rows of the episode log at `path`
+/// (fewer where the log is shorter).
+fn first_episodes(path: &Path, episodes: usize) -> Result<String> {
     let text = crate::io::read_text(path)?;
-    let kept: String = text.lines().take(episodes + 1).map(|l| format!("{l}\n")).collect();
-    write_file_atomic(path, kept.as_bytes())
+    Ok(text.lines().take(episodes + 1).map(|l| format!("{l}\n")).collect())
 }
 
 /// The machine, for model cards and reports.
