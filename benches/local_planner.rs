@@ -1,11 +1,13 @@
 //! One DWA decision with 20 tracked moving obstacles on the `crossing`
 //! world's static distance field, beside one regulated pure-pursuit
-//! command on the same path (the reference measured in the same run);
+//! command on the same path (the reference measured in the same run), and
+//! the same decision with the 20 forecast by replaying their observed laps;
 //! then the real-time factor of whole `crossing` episodes (A* + DWA, and
 //! A* + pure pursuit as the reference), printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use gundamq::control::dwa::{Dwa, DwaConfig, Track};
+use gundamq::control::periodic::{History, PeriodicConfig, Pose};
 use gundamq::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use gundamq::control::Follower;
 use gundamq::env::Mode;
@@ -61,6 +63,38 @@ fn decisions(c: &mut Criterion) {
     cornered.push(Track::disc([4.8, 3.0], [-0.6, 0.0], 0.3));
     group.bench_function("dwa decision, 21 moving obstacles, nothing admissible", |b| {
         b.iter(|| black_box(dwa.choose(&s, &robot, 0.1, &path, &clearance, &cornered)))
+    });
+    // The same 20, each seen to lap a 0.5 m circle every 8 s: the DWA's
+    // rollouts read their replayed forecast (a search and an interpolation
+    // per look) instead of a constant velocity.
+    let replayed: Vec<Track> = tracks
+        .iter()
+        .map(|t| {
+            let cfg = PeriodicConfig::default();
+            let mut h = History::default();
+            let mut replay = None;
+            for i in 0..=300 {
+                let time = i as f64 * 0.1;
+                let a = time * std::f64::consts::TAU / 8.0;
+                let p = [t.position[0] + 0.5 * a.cos(), t.position[1] + 0.5 * a.sin()];
+                replay = h.observe(
+                    Pose {
+                        t: time,
+                        p,
+                        angle: t.angle,
+                    },
+                    t.radius,
+                    &cfg,
+                );
+            }
+            Track {
+                replay: Some(replay.expect("a lap repeats")),
+                ..t.clone()
+            }
+        })
+        .collect();
+    group.bench_function("dwa decision, 20 replayed (periodic) obstacles", |b| {
+        b.iter(|| black_box(dwa.choose(&s, &robot, 0.1, &path, &clearance, &replayed)))
     });
     let mut pp = PurePursuit::new(PurePursuitConfig::default(), path.clone());
     group.bench_function("pure-pursuit command (reference)", |b| {

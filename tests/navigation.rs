@@ -165,6 +165,63 @@ fn the_tracker_estimates_from_observations_and_does_not_foresee_a_turn() {
     assert!((at(2.5) + 0.5).abs() < 0.05, "heading back: {}", at(2.5));
 }
 
+/// With the periodic forecast, a shuttle observed in the physics world is
+/// replayed once it has repeated: the forecast 0–6 s ahead, through its
+/// turns, is where the world then puts it (constant velocity misses by
+/// metres); a walker whose route turns once is never replayed.
+#[test]
+fn the_periodic_forecast_replays_what_the_world_then_does() {
+    use gundamq::control::tracker::{Forecast, Tracker};
+    let mut world = common::worlds::world(
+        "kobuki.urdf",
+        [1.0, 1.0, 0.0],
+        "[[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+         script = { kind = \"waypoints\", points = [[5.0, 5.0], [7.0, 5.0], [7.0, 6.0]], speed = 0.6, mode = \"loop\" }\n\
+         [[moving]]\nshape = { kind = \"circle\", radius = 0.3 }\n\
+         script = { kind = \"waypoints\", points = [[2.0, 8.0], [8.0, 8.0], [8.0, 9.0]], speed = 0.5, mode = \"once\" }\n",
+    );
+    let mut tracker = Tracker::new(Forecast::Periodic);
+    let (mut forecast, mut cv) = (Vec::new(), Vec::new());
+    let mut seen = Vec::new();
+    for step in 0..300 {
+        world.control_step();
+        let tracks = tracker.observe(&world);
+        seen.push((world.time(), tracks[0].position));
+        assert!(
+            tracks[1].replay.is_none(),
+            "t {}: a route that turns once replayed",
+            world.time()
+        );
+        if step == 239 {
+            // t = 24 s, past one lap (≈ 7.2 s) and the match window.
+            let t = tracks[0].replay.as_ref().expect("the loop is seen to repeat");
+            assert!(
+                (t.period - (2.0 + 1.0 + 5f64.sqrt()) / 0.6).abs() < 0.05,
+                "{}",
+                t.period
+            );
+            for k in 1..=60 {
+                let dt = k as f64 * 0.1;
+                forecast.push((world.time() + dt, tracks[0].pose_at(dt).0));
+                let extrapolated = gundamq::control::dwa::Track {
+                    replay: None,
+                    ..tracks[0].clone()
+                };
+                cv.push((world.time() + dt, extrapolated.pose_at(dt).0));
+            }
+        }
+    }
+    let observed = |t: f64| seen.iter().find(|(s, _)| (s - t).abs() < 1e-6).unwrap().1;
+    let mut worst_cv = 0.0f64;
+    for ((t, p), (_, q)) in forecast.iter().zip(&cv) {
+        let o = observed(*t);
+        let miss = (p[0] - o[0]).hypot(p[1] - o[1]);
+        assert!(miss < 0.1, "{t:.1} s: forecast {p:?}, world {o:?}");
+        worst_cv = worst_cv.max((q[0] - o[0]).hypot(q[1] - o[1]));
+    }
+    assert!(worst_cv > 1.0, "constant velocity should miss the turns: {worst_cv}");
+}
+
 /// A contact that begins while the robot stands still is counted as
 /// struck; one it drives into is not.
 #[test]

@@ -208,6 +208,34 @@ fn predicted_intervals_match_sampled_geometry() {
     }
 }
 
+/// `block_disc` takes exactly the cells whose square comes closer than the
+/// radius to the centre (the sampled forecast's discs), over its interval.
+#[test]
+fn a_blocked_disc_takes_the_cells_its_radius_reaches() {
+    let grid = OccupancyGrid::new(16, 12, 0.25).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..200 {
+        // Centres also beyond the border: only cells on the grid are taken.
+        let centre = [rng.random_range(-0.5..4.5), rng.random_range(-0.5..3.5)];
+        let radius = rng.random_range(0.05..0.8);
+        let mut timeline = Timeline::new(&grid);
+        timeline.block_disc(&grid, centre, radius, 2.0, 3.0);
+        for i in 0..grid.len() {
+            let c = grid.cell(i);
+            let d = square_distance(centre, c, 0.25);
+            if (d - radius).abs() < 1e-9 {
+                continue;
+            }
+            let inside = d < radius;
+            assert_eq!(!timeline.is_safe_at(c, 2.5), inside, "{c}: {d} against {radius}");
+            assert!(
+                timeline.is_safe_at(c, 1.99) && timeline.is_safe_at(c, 3.0),
+                "{c}: outside [2, 3)"
+            );
+        }
+    }
+}
+
 #[test]
 fn without_traffic_sipp_is_a_star() {
     for seed in 0..60 {

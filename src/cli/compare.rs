@@ -51,6 +51,11 @@ pub struct CompareArgs {
     /// emergency stop) or dwa (the Dynamic Window Approach against tracked moving obstacles).
     #[arg(long, default_value = "dwa")]
     pub follower: gundamq::control::Follower,
+    /// How the tracker forecasts moving obstacles for the DWA, SIPP and GundamQ's safety layer:
+    /// constant-velocity (at the velocity estimated from the last observations) or periodic (an
+    /// obstacle seen to repeat its own path is forecast by replaying it).
+    #[arg(long, default_value = "constant-velocity")]
+    pub forecast: gundamq::control::tracker::Forecast,
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
@@ -106,6 +111,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     cfg.nav.replanning = !args.no_replan;
     cfg.nav.smooth = args.smooth;
     cfg.nav.local = args.follower;
+    cfg.nav.forecast = args.forecast;
     if args.oracle {
         if !cfg.algos.contains(&Method::Planner(Algorithm::Sipp)) || cfg.modes != [Mode::Grid] {
             anyhow::bail!(

@@ -60,6 +60,7 @@
 //! assert!(v2 < v || w2.abs() > 0.1);
 //! ```
 
+use super::periodic::Replay;
 use super::pure_pursuit::{dist, project};
 use crate::robot::DiffDrive;
 use crate::scenario::Shape;
@@ -68,7 +69,8 @@ use crate::sim::RobotState;
 /// A moving obstacle as a tracker reports it: its observed outline and
 /// pose, its estimated velocity and a disc that bounds the outline.
 /// Extrapolated, it translates at `velocity` and keeps its heading (no
-/// turn rate is estimated).
+/// turn rate is estimated), unless the tracker has seen it repeat its
+/// path: then `replay` forecasts its pose ([`super::periodic`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Track {
     pub position: [f64; 2],
@@ -78,6 +80,8 @@ pub struct Track {
     pub angle: f64,
     /// Radius of the disc around `position` that bounds `shape`.
     pub radius: f64,
+    /// Its observed path, replayed, while it repeats it.
+    pub replay: Option<Replay>,
 }
 
 impl Track {
@@ -89,7 +93,39 @@ impl Track {
             shape: Shape::Circle { radius },
             angle: 0.0,
             radius,
+            replay: None,
         }
+    }
+
+    /// Position and heading forecast `t` s ahead.
+    pub fn pose_at(&self, t: f64) -> ([f64; 2], f64) {
+        match &self.replay {
+            Some(r) => r.pose_at(t),
+            None => (
+                [
+                    self.position[0] + self.velocity[0] * t,
+                    self.position[1] + self.velocity[1] * t,
+                ],
+                self.angle,
+            ),
+        }
+    }
+
+    /// The track as forecast `t` s ahead (its outline at that pose).
+    pub fn at(&self, t: f64) -> Track {
+        let (position, angle) = self.pose_at(t);
+        Track {
+            position,
+            angle,
+            replay: None,
+            ..self.clone()
+        }
+    }
+
+    /// A bound on its speed over the forecast, m/s.
+    pub fn speed_bound(&self) -> f64 {
+        let v = self.velocity[0].hypot(self.velocity[1]);
+        self.replay.as_ref().map_or(v, |r| r.max_speed.max(v))
     }
 
     /// Discs that together cover the outline: `(centre, radius)` in world
@@ -147,15 +183,13 @@ impl Track {
     /// inside), or `None` when `p` lies farther than `reach` from its
     /// bounding disc: the outline is then farther than `reach` too.
     pub fn distance_at(&self, p: [f64; 2], t: f64, reach: f64) -> Option<f64> {
-        let (dx, dy) = (
-            p[0] - self.position[0] - self.velocity[0] * t,
-            p[1] - self.position[1] - self.velocity[1] * t,
-        );
+        let (at, angle) = self.pose_at(t);
+        let (dx, dy) = (p[0] - at[0], p[1] - at[1]);
         let bound = self.radius + reach;
         if dx * dx + dy * dy >= bound * bound {
             return None;
         }
-        let (sin, cos) = self.angle.sin_cos();
+        let (sin, cos) = angle.sin_cos();
         Some(self.shape.distance_local([cos * dx + sin * dy, -sin * dx + cos * dy]))
     }
 }
@@ -348,7 +382,7 @@ impl Dwa {
         let reach = c.horizon * lim.max_linear_speed;
         let threatened = tracks.iter().any(|o| {
             let gap = (o.position[0] - s.x).hypot(o.position[1] - s.y) - o.radius - radius;
-            gap < reach + c.horizon * o.velocity[0].hypot(o.velocity[1])
+            gap < reach + c.horizon * o.speed_bound()
         });
         let stoppable = s.v.abs() <= lim.max_linear_acceleration * period;
         if !threatened && stoppable {

@@ -4,6 +4,7 @@ pub mod cell_step;
 pub mod dwa;
 mod goal_seek;
 pub mod heading;
+pub mod periodic;
 pub mod pure_pursuit;
 pub mod safety;
 pub mod shield;

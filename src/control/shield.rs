@@ -22,7 +22,7 @@
 
 use super::dwa::{toward, Dwa, DwaConfig, Track};
 use super::safety::imminent_collision;
-use super::tracker::Tracker;
+use super::tracker::{Forecast, Tracker};
 use crate::grid::DistanceField;
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::Scenario;
@@ -38,6 +38,7 @@ pub struct Shield {
     /// Clearance the emergency stop looks ahead beyond the stopping distance, m.
     pub stop_margin: f64,
     tracker: Tracker,
+    forecast: Forecast,
 }
 
 impl Shield {
@@ -56,12 +57,20 @@ impl Shield {
             emergency_stop: true,
             stop_margin: 0.05,
             tracker: Tracker::default(),
+            forecast: Forecast::default(),
         })
     }
 
     /// Forgets the tracks (a new episode).
     pub fn reset(&mut self) {
-        self.tracker = Tracker::default();
+        self.tracker = Tracker::new(self.forecast);
+    }
+
+    /// Forecasts the tracked obstacles with `forecast` from now on (and
+    /// forgets the tracks).
+    pub fn set_forecast(&mut self, forecast: Forecast) {
+        self.forecast = forecast;
+        self.reset();
     }
 
     /// The wheel speeds to hold for the next period, given the move's own

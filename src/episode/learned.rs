@@ -130,6 +130,7 @@ fn shield(scenario: &Scenario, nav: &NavConfig) -> Result<Option<Shield>> {
     let mut shield = Shield::new(scenario, dwa)?;
     shield.stop_margin = nav.stop_margin;
     shield.emergency_stop = nav.emergency_stop;
+    shield.set_forecast(nav.forecast);
     Ok(Some(shield))
 }
 

@@ -37,7 +37,7 @@ use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Re
 use crate::control::dwa::{Dwa, DwaConfig, Track};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
-use crate::control::tracker::Tracker;
+use crate::control::tracker::{Forecast, Tracker};
 use crate::control::Follower;
 use crate::env::Mode;
 use crate::grid::{walk, Cell, Connectivity, DistanceField, OccupancyGrid};
@@ -112,6 +112,14 @@ pub struct NavConfig {
     /// what perfect prediction can buy, to tell a world nothing can cross
     /// from one the trackers' extrapolation fails (`compare --oracle`).
     pub sipp_oracle: Option<f64>,
+    /// How the tracker forecasts moving obstacles for the DWA, SIPP and
+    /// the safety layer ([`Forecast`]); the look-ahead sweep of the other
+    /// planners stays at the measured velocities.
+    pub forecast: Forecast,
+    /// How far SIPP follows a replayed (periodic) obstacle's forecast, s;
+    /// afterwards it is taken to be gone (its replay is as good later on,
+    /// and the next replan looks again).
+    pub replay_horizon: f64,
 }
 
 impl Default for NavConfig {
@@ -135,6 +143,8 @@ impl Default for NavConfig {
             sipp_speed: 0.8,
             present_fallback: true,
             sipp_oracle: None,
+            forecast: Forecast::default(),
+            replay_horizon: 30.0,
         }
     }
 }
@@ -270,7 +280,7 @@ impl<'a> PathMaker<'a> {
         let now = world.time();
         let grid = self.raster.static_grid();
         let start = grid.nearest_free(self.reference.cell(here))?;
-        let mut timeline = Timeline::predict(grid, &moving_discs(tracks, self.radius), now, self.cfg.sipp_horizon);
+        let mut timeline = forecast_timeline(grid, tracks, self.radius, now, self.sipp_tick, self.cfg);
         let cfg = SippConfig::at_tick(self.sipp_tick);
         timeline.release(start, now, cfg.diagonal);
         let Ok(plan) = sipp(grid, &timeline, start, self.reference.goal?, now, &cfg) else {
@@ -388,7 +398,7 @@ fn continuous(
     let mut blocked_ahead = false;
     let mut states = vec![world.state()];
     // Observed every control period, so velocity estimates span one period.
-    let mut tracker = Tracker::default();
+    let mut tracker = Tracker::new(cfg.forecast);
     let dist = |x: f64, y: f64| (x - goal.position[0]).hypot(y - goal.position[1]);
     let mut reached = dist(states[0].x, states[0].y) <= goal.tolerance;
     while !reached && world.time() < scenario.timing.time_limit - 1e-9 {
@@ -525,7 +535,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     };
     let timed = algo == Algorithm::Sipp;
     let sipp_cfg = SippConfig::at_tick(tick);
-    let mut tracker = Tracker::default();
+    let mut tracker = Tracker::new(cfg.forecast);
     let mut schedule: Option<TimedPlan> = None;
     let mut here = start;
     let mut cells = vec![here];
@@ -566,12 +576,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
             let found = if timed {
                 let mut timeline = match cfg.sipp_oracle {
                     Some(horizon) => scripted_timeline(&gw, horizon, tick),
-                    None => Timeline::predict(
-                        &gw.static_grid,
-                        &moving_discs(&tracks, radius),
-                        gw.time(),
-                        cfg.sipp_horizon,
-                    ),
+                    None => forecast_timeline(&gw.static_grid, &tracks, radius, gw.time(), tick, cfg),
                 };
                 timeline.release(here, gw.time(), sipp_cfg.diagonal);
                 let plan = sipp(&gw.static_grid, &timeline, here, goal, gw.time(), &sipp_cfg).ok();
@@ -717,11 +722,39 @@ fn scripted_timeline(gw: &GridWorld, horizon: f64, tick: f64) -> Timeline {
     timeline
 }
 
+/// SIPP's timeline of the tracks from `now`: a replayed (periodic) track
+/// is sampled along its replay over `cfg.replay_horizon` s, each sample's
+/// discs taken for a sample's time either side (samples lie at most half a
+/// cell and half a `tick` apart); the rest are predicted at constant
+/// velocity over `cfg.sipp_horizon` s ([`Timeline::predict`]).
+fn forecast_timeline(
+    grid: &OccupancyGrid,
+    tracks: &[Track],
+    radius: f64,
+    now: f64,
+    tick: f64,
+    cfg: &NavConfig,
+) -> Timeline {
+    let (replayed, extrapolated): (Vec<&Track>, Vec<&Track>) = tracks.iter().partition(|t| t.replay.is_some());
+    let mut timeline = Timeline::predict(grid, &moving_discs(extrapolated, radius), now, cfg.sipp_horizon);
+    for track in replayed {
+        let step = (0.5 * tick).min(0.5 * grid.resolution() / track.speed_bound().max(1e-9));
+        let samples = (cfg.replay_horizon / step).ceil() as usize;
+        for k in 0..=samples {
+            let t = k as f64 * step;
+            for (centre, r) in track.at(t).covering_discs() {
+                timeline.block_disc(grid, centre, r + radius, now + t - step, now + t + step);
+            }
+        }
+    }
+    timeline
+}
+
 /// Tracks as SIPP's discs: the discs covering each outline, grown by the
 /// robot's radius, moving at the track's velocity.
-fn moving_discs(tracks: &[Track], radius: f64) -> Vec<MovingDisc> {
+fn moving_discs<'a>(tracks: impl IntoIterator<Item = &'a Track>, radius: f64) -> Vec<MovingDisc> {
     tracks
-        .iter()
+        .into_iter()
         .flat_map(|t| {
             t.covering_discs().into_iter().map(|(position, r)| MovingDisc {
                 position,

@@ -193,8 +193,10 @@ pub fn write_outputs(
            cell displacements in grid mode) and std (of the length) are over successful episodes. Continuous paths \
            cut corners, so their ratio can be below 1.\n\n";
     md += &format!(
-        "Continuous mode drives the planners' paths with `--follower {}`.\n\n",
-        cfg.nav.local.name()
+        "Continuous mode drives the planners' paths with `--follower {}`; the tracker forecasts moving obstacles \
+         with `--forecast {}`.\n\n",
+        cfg.nav.local.name(),
+        cfg.nav.forecast.name()
     );
     if let Some(horizon) = cfg.nav.sipp_oracle {
         md += &format!(

@@ -84,6 +84,10 @@ pub struct RunArgs {
     /// The oracle's horizon when SIPP planned on the scripts (`--oracle`).
     #[serde(default)]
     pub sipp_oracle: Option<f64>,
+    /// The tracker's forecast's name (shards written before it existed
+    /// ran constant velocity).
+    #[serde(default = "constant_velocity")]
+    pub forecast: String,
 }
 
 impl RunArgs {
@@ -109,6 +113,7 @@ impl RunArgs {
             revisit_penalty: cfg.policy.as_ref().map_or(0.0, |p| p.revisit_penalty),
             greedy_revisit_penalty: cfg.greedy_revisit_penalty,
             sipp_oracle: cfg.nav.sipp_oracle,
+            forecast: cfg.nav.forecast.name().into(),
         })
     }
 
@@ -130,9 +135,14 @@ impl RunArgs {
         cfg.nav.smooth = self.smooth;
         cfg.nav.local = self.follower.parse()?;
         cfg.nav.sipp_oracle = self.sipp_oracle;
+        cfg.nav.forecast = self.forecast.parse()?;
         cfg.greedy_revisit_penalty = self.greedy_revisit_penalty;
         Ok(cfg)
     }
+}
+
+fn constant_velocity() -> String {
+    "constant-velocity".into()
 }
 
 fn greedy_before_tuning() -> f32 {

@@ -110,6 +110,28 @@ impl Timeline {
         }
     }
 
+    /// Marks every cell of `grid` whose square comes closer than `radius`
+    /// to `centre` as taken during `[from, to)`: a disc seen at one instant
+    /// of a sampled forecast.
+    pub fn block_disc(&mut self, grid: &OccupancyGrid, centre: [f64; 2], radius: f64, from: f64, to: f64) {
+        let res = grid.resolution();
+        let span = |c: f64, n: usize| {
+            let lo = (((c - radius) / res).floor() as i64).max(0);
+            let hi = (((c + radius) / res).floor() as i64).min(n as i64 - 1);
+            lo as usize..(hi + 1).max(lo) as usize
+        };
+        for y in span(centre[1], grid.height()) {
+            for x in span(centre[0], grid.width()) {
+                // The square's point nearest the centre.
+                let near = |c: f64, i: usize| c.clamp(i as f64 * res, (i + 1) as f64 * res);
+                let (dx, dy) = (near(centre[0], x) - centre[0], near(centre[1], y) - centre[1]);
+                if dx * dx + dy * dy < radius * radius {
+                    self.block(Cell::new(x, y), from, to);
+                }
+            }
+        }
+    }
+
     /// Lets the robot standing in `cell` at `now` leave it: a collision
     /// interval that holds `now` (an obstacle's margin already covers the
     /// robot) is moved to begin `grace` later. Later collisions stay, so
