@@ -53,8 +53,8 @@ pub struct CompareArgs {
     pub follower: gundamq::control::Follower,
     /// How the tracker forecasts moving obstacles for the DWA, SIPP and GundamQ's safety layer:
     /// constant-velocity (at the velocity estimated from the last observations) or periodic (an
-    /// obstacle seen to repeat its own path is forecast by replaying it).
-    #[arg(long, default_value = "constant-velocity")]
+    /// obstacle seen to repeat its own path is forecast by replaying it, the rest at their velocity).
+    #[arg(long, default_value = "periodic")]
     pub forecast: gundamq::control::tracker::Forecast,
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]

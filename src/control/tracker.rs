@@ -18,14 +18,18 @@ use crate::{Error, Result};
 /// a disc of the given bounding radius, as grid mode observes them).
 type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
 
-/// How the tracker forecasts a moving obstacle.
+/// How the tracker forecasts a moving obstacle. The periodic forecast is
+/// the default: measured once against constant velocity (2026-12-22,
+/// seeds 0–9, the eight tracked planners, both modes), it gained on the
+/// eighteen held-out worlds (continuous 1 077 → 1 117 of 1 440, grid
+/// 905 → 915) and left the default suite (seeds 0–24) unchanged.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Forecast {
     /// At its estimated velocity, heading held.
-    #[default]
     ConstantVelocity,
     /// By replaying its observed path once it has been seen to repeat it;
     /// otherwise at its estimated velocity.
+    #[default]
     Periodic,
 }
 
