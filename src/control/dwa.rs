@@ -183,6 +183,17 @@ impl Track {
     /// inside), or `None` when `p` lies farther than `reach` from its
     /// bounding disc: the outline is then farther than `reach` too.
     pub fn distance_at(&self, p: [f64; 2], t: f64, reach: f64) -> Option<f64> {
+        if let Some(r) = &self.replay {
+            // A replay starts within `mismatch` of where the obstacle is
+            // now and moves no faster than its fastest observed speed: far
+            // enough away, `p` is out of reach without looking the pose up
+            // (the DWA asks at every rollout step).
+            let (dx, dy) = (p[0] - self.position[0], p[1] - self.position[1]);
+            let bound = self.radius + reach + r.mismatch + r.max_speed * t;
+            if dx * dx + dy * dy >= bound * bound {
+                return None;
+            }
+        }
         let (at, angle) = self.pose_at(t);
         let (dx, dy) = (p[0] - at[0], p[1] - at[1]);
         let bound = self.radius + reach;

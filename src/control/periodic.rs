@@ -100,6 +100,10 @@ pub struct Replay {
     pub period: f64,
     /// Its fastest observed speed over the last period, m/s.
     pub max_speed: f64,
+    /// How far its last pose may lie from the one a period earlier, m
+    /// (the match tolerance): with `max_speed`, a bound on how far the
+    /// replay `t` s ahead lies from where it is now.
+    pub mismatch: f64,
 }
 
 impl std::fmt::Debug for Replay {
@@ -107,6 +111,7 @@ impl std::fmt::Debug for Replay {
         f.debug_struct("Replay")
             .field("period", &self.period)
             .field("max_speed", &self.max_speed)
+            .field("mismatch", &self.mismatch)
             .field("poses", &self.poses.len())
             .finish()
     }
@@ -131,6 +136,8 @@ pub struct History {
     poses: Arc<Vec<Pose>>,
     period: Option<(f64, f64)>,
     next_search: f64,
+    /// The match tolerance at the last observation, m.
+    tolerance: f64,
 }
 
 impl History {
@@ -149,9 +156,10 @@ impl History {
             poses.drain(..from);
         }
         let slack = 0.5 * largest_step(poses, radius);
+        self.tolerance = cfg.tolerance + slack;
         if let Some((lag, _)) = self.period {
             let back = interpolate(poses, pose.t - lag);
-            if poses[0].t > pose.t - lag || gap(&pose, &back, radius) > cfg.tolerance + slack {
+            if poses[0].t > pose.t - lag || gap(&pose, &back, radius) > self.tolerance {
                 self.period = None;
                 self.next_search = pose.t;
             }
@@ -168,6 +176,7 @@ impl History {
             poses: Arc::clone(&self.poses),
             period,
             max_speed,
+            mismatch: self.tolerance,
         })
     }
 }
@@ -234,7 +243,9 @@ fn find_period(poses: &[Pose], radius: f64, slack: f64, cfg: &PeriodicConfig) ->
         .filter(|&lag| lag + cfg.window_for(lag) <= span)
         .min_by(|a, b| mean(*a).total_cmp(&mean(*b)))
         .unwrap_or(coarse);
-    let over = &poses[poses.partition_point(|q| q.t < now - period)..];
+    // From the observation before the period's start: the replay
+    // interpolates on that stretch too.
+    let over = &poses[poses.partition_point(|q| q.t < now - period).saturating_sub(1)..];
     let max_speed = over
         .windows(2)
         .map(|w| (w[1].p[0] - w[0].p[0]).hypot(w[1].p[1] - w[0].p[1]) / (w[1].t - w[0].t))
@@ -254,21 +265,44 @@ fn largest_step(poses: &[Pose], radius: f64) -> f64 {
 }
 
 /// The pose at time `t`, linear between observations (clamped to the
-/// first and last).
+/// first and last). Observations come about evenly spaced, so the index
+/// is guessed from the spacing and then walked to: the DWA asks this for
+/// every obstacle at every rollout step, and a binary search there cost
+/// ten times the constant-velocity decision.
 fn interpolate(poses: &[Pose], t: f64) -> Pose {
-    let i = poses.partition_point(|q| q.t < t);
-    if i == 0 {
-        return poses[0];
+    let n = poses.len();
+    let (first, last) = (poses[0], poses[n - 1]);
+    if t <= first.t || n == 1 {
+        return first;
     }
-    if i == poses.len() {
-        return poses[i - 1];
+    if t >= last.t {
+        return last;
+    }
+    // The first index whose time is at or after t.
+    let guess = ((t - first.t) / (last.t - first.t) * (n - 1) as f64).ceil() as usize;
+    let mut i = guess.clamp(1, n - 1);
+    while i > 1 && poses[i - 1].t >= t {
+        i -= 1;
+    }
+    while poses[i].t < t {
+        i += 1;
     }
     let (a, b) = (poses[i - 1], poses[i]);
-    let u = if b.t > a.t { (t - a.t) / (b.t - a.t) } else { 1.0 };
+    if b.t == t {
+        return b;
+    }
+    let u = (t - a.t) / (b.t - a.t);
+    // Consecutive headings lie less than a turn apart: one wrap at most.
+    let mut turn = b.angle - a.angle;
+    if turn > std::f64::consts::PI {
+        turn -= std::f64::consts::TAU;
+    } else if turn < -std::f64::consts::PI {
+        turn += std::f64::consts::TAU;
+    }
     Pose {
         t,
         p: [a.p[0] + u * (b.p[0] - a.p[0]), a.p[1] + u * (b.p[1] - a.p[1])],
-        angle: a.angle + u * wrap(b.angle - a.angle),
+        angle: a.angle + u * turn,
     }
 }
 
@@ -330,7 +364,56 @@ mod tests {
                     (p[0] - q[0]).hypot(p[1] - q[1]) < 0.1,
                     "dt {dt}, {ahead} s ahead: {p:?} against {q:?}"
                 );
+                // The bound the DWA's early-out relies on.
+                let (here, _) = r.pose_at(0.0);
+                let moved = (p[0] - here[0]).hypot(p[1] - here[1]);
+                assert!(
+                    moved <= r.mismatch + r.max_speed * ahead + 1e-9,
+                    "{ahead} s ahead: {moved} m"
+                );
             }
+        }
+    }
+
+    /// The guessed-index interpolation agrees with a plain binary search
+    /// on unevenly spaced observations, at and between them and outside.
+    #[test]
+    fn interpolation_matches_a_binary_search() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut t = 0.0;
+        let poses: Vec<Pose> = (0..200)
+            .map(|_| {
+                t += rng.random_range(0.01..0.5);
+                Pose {
+                    t,
+                    p: [rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0)],
+                    angle: 0.0,
+                }
+            })
+            .collect();
+        let reference = |t: f64| {
+            let i = poses.partition_point(|q| q.t < t);
+            if i == 0 {
+                return poses[0].p;
+            }
+            if i == poses.len() {
+                return poses[i - 1].p;
+            }
+            let (a, b) = (poses[i - 1], poses[i]);
+            let u = (t - a.t) / (b.t - a.t);
+            [a.p[0] + u * (b.p[0] - a.p[0]), a.p[1] + u * (b.p[1] - a.p[1])]
+        };
+        let end = poses[199].t;
+        for k in 0..5000 {
+            let t = -1.0 + (end + 2.0) * k as f64 / 5000.0;
+            let (p, q) = (interpolate(&poses, t).p, reference(t));
+            assert!(
+                (p[0] - q[0]).abs() < 1e-9 && (p[1] - q[1]).abs() < 1e-9,
+                "t {t}: {p:?} against {q:?}"
+            );
+        }
+        for q in &poses {
+            assert_eq!(interpolate(&poses, q.t).p, q.p);
         }
     }
 

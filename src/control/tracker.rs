@@ -22,7 +22,7 @@ type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
 /// the default: measured once against constant velocity (2026-12-22,
 /// seeds 0–9, the eight tracked planners, both modes), it gained on the
 /// eighteen held-out worlds (continuous 1 077 → 1 117 of 1 440, grid
-/// 905 → 915) and left the default suite (seeds 0–24) unchanged.
+/// 905 → 915) and changed no outcome on the default suite (seeds 0–24).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Forecast {
     /// At its estimated velocity, heading held.
