@@ -117,6 +117,13 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
     assert_eq!(v["rows"].as_array().unwrap().len(), 4);
+    // The summary says which forecast the tracker used (the default).
+    let summary = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
+    assert!(summary.contains("`--forecast periodic`"), "{summary}");
+    fail(
+        &["compare", "maze", "--forecast", "replay"],
+        "unknown forecast `replay`; expected constant-velocity or periodic",
+    );
     fail(&["compare", "atlantis"], "neither a file nor a shipped world");
     fail(
         &["compare", "maze", "--algos", "astar,warp"],
