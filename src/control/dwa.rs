@@ -185,9 +185,13 @@ impl Track {
     pub fn distance_at(&self, p: [f64; 2], t: f64, reach: f64) -> Option<f64> {
         if let Some(r) = &self.replay {
             // A replay starts within `mismatch` of where the obstacle is
-            // now and moves no faster than its fastest observed speed: far
-            // enough away, `p` is out of reach without looking the pose up
-            // (the DWA asks at every rollout step).
+            // now and moves no faster than its fastest speed seen when the
+            // period was found: far enough away, `p` is out of reach without
+            // looking the pose up (the DWA asks at every rollout step). Each
+            // later cycle matches that one within the tolerance, so the bound
+            // can be short by about one more `mismatch` (~0.1 m); the DWA's
+            // reach holds its 0.5 m clearance cap, so only the clearance
+            // score near the cap can differ, never an admissibility check.
             let (dx, dy) = (p[0] - self.position[0], p[1] - self.position[1]);
             let bound = self.radius + reach + r.mismatch + r.max_speed * t;
             if dx * dx + dy * dy >= bound * bound {
