@@ -136,6 +136,10 @@ pub struct History {
     poses: Arc<Vec<Pose>>,
     period: Option<(f64, f64)>,
     next_search: f64,
+    /// The largest [`gap`] between consecutive kept poses: kept up to date
+    /// as poses come and recomputed only when old ones are trimmed (this
+    /// runs for every obstacle at every observation).
+    largest_step: f64,
     /// The match tolerance at the last observation, m.
     tolerance: f64,
 }
@@ -148,15 +152,18 @@ impl History {
         if poses.last().is_some_and(|q| q.t >= pose.t) {
             return self.replay();
         }
+        if let Some(previous) = poses.last() {
+            self.largest_step = self.largest_step.max(gap(&pose, previous, radius));
+        }
         poses.push(pose);
         // Keep what the longest lag and its window need, trimmed in chunks.
         let keep = cfg.max_period + cfg.window_for(cfg.max_period) + 1.0;
         if poses[0].t < pose.t - keep - cfg.max_period {
             let from = poses.partition_point(|q| q.t < pose.t - keep);
             poses.drain(..from);
+            self.largest_step = largest_step(poses, radius);
         }
-        let slack = 0.5 * largest_step(poses, radius);
-        self.tolerance = cfg.tolerance + slack;
+        self.tolerance = cfg.tolerance + 0.5 * self.largest_step;
         if let Some((lag, _)) = self.period {
             let back = interpolate(poses, pose.t - lag);
             if poses[0].t > pose.t - lag || gap(&pose, &back, radius) > self.tolerance {
@@ -166,7 +173,7 @@ impl History {
         }
         if self.period.is_none() && pose.t >= self.next_search {
             self.next_search = pose.t + cfg.search_every;
-            self.period = find_period(poses, radius, slack, cfg);
+            self.period = find_period(poses, radius, self.tolerance, cfg);
         }
         self.replay()
     }
@@ -181,9 +188,10 @@ impl History {
     }
 }
 
-/// The shortest lag at which the recent poses repeat, with the fastest
-/// speed seen over it; `None` when nothing repeats or nothing moved.
-fn find_period(poses: &[Pose], radius: f64, slack: f64, cfg: &PeriodicConfig) -> Option<(f64, f64)> {
+/// The shortest lag at which the recent poses repeat within `tolerance`,
+/// with the fastest speed seen over it; `None` when nothing repeats or
+/// nothing moved.
+fn find_period(poses: &[Pose], radius: f64, tolerance: f64, cfg: &PeriodicConfig) -> Option<(f64, f64)> {
     let n = poses.len();
     if n < 8 {
         return None;
@@ -196,7 +204,6 @@ fn find_period(poses: &[Pose], radius: f64, slack: f64, cfg: &PeriodicConfig) ->
     if moved < cfg.min_motion || spacing <= 0.0 {
         return None;
     }
-    let tolerance = cfg.tolerance + slack;
     // The worst gap over the lag's window, `None` past the tolerance.
     let worst = |lag: f64| {
         let from = poses.partition_point(|q| q.t < now - cfg.window_for(lag));

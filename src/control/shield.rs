@@ -38,7 +38,6 @@ pub struct Shield {
     /// Clearance the emergency stop looks ahead beyond the stopping distance, m.
     pub stop_margin: f64,
     tracker: Tracker,
-    forecast: Forecast,
 }
 
 impl Shield {
@@ -57,20 +56,18 @@ impl Shield {
             emergency_stop: true,
             stop_margin: 0.05,
             tracker: Tracker::default(),
-            forecast: Forecast::default(),
         })
     }
 
     /// Forgets the tracks (a new episode).
     pub fn reset(&mut self) {
-        self.tracker = Tracker::new(self.forecast);
+        self.tracker.reset();
     }
 
     /// Forecasts the tracked obstacles with `forecast` from now on (and
     /// forgets the tracks).
     pub fn set_forecast(&mut self, forecast: Forecast) {
-        self.forecast = forecast;
-        self.reset();
+        self.tracker = Tracker::new(forecast);
     }
 
     /// The wheel speeds to hold for the next period, given the move's own

@@ -79,6 +79,11 @@ impl Tracker {
         }
     }
 
+    /// Forgets every track (a new episode), keeping the forecast.
+    pub fn reset(&mut self) {
+        *self = Tracker::new(self.forecast);
+    }
+
     /// Observes the world now; returns the active obstacles as tracks (the
     /// observed outline and heading, a disc bounding it, the velocity
     /// estimated from the previous observation: zero on the first).

@@ -115,11 +115,7 @@ impl Timeline {
     /// of a sampled forecast.
     pub fn block_disc(&mut self, grid: &OccupancyGrid, centre: [f64; 2], radius: f64, from: f64, to: f64) {
         let res = grid.resolution();
-        let span = |c: f64, n: usize| {
-            let lo = (((c - radius) / res).floor() as i64).max(0);
-            let hi = (((c + radius) / res).floor() as i64).min(n as i64 - 1);
-            lo as usize..(hi + 1).max(lo) as usize
-        };
+        let span = |c: f64, n: usize| cell_span(c - radius, c + radius, res, n);
         for y in span(centre[1], grid.height()) {
             for x in span(centre[0], grid.width()) {
                 // The square's point nearest the centre.
@@ -200,13 +196,8 @@ impl Timeline {
                 d.position[1].max(end[1]) + d.radius,
             );
             // The cells the swept disc's bounding box touches, clamped to the grid.
-            let span = |lo: f64, hi: f64, n: usize| {
-                let lo = ((lo / res).floor() as i64).max(0);
-                let hi = ((hi / res).floor() as i64).min(n as i64 - 1);
-                lo as usize..(hi + 1).max(lo) as usize
-            };
-            for y in span(y0, y1, grid.height()) {
-                for x in span(x0, x1, grid.width()) {
+            for y in cell_span(y0, y1, res, grid.height()) {
+                for x in cell_span(x0, x1, res, grid.width()) {
                     let lo = [x as f64 * res, y as f64 * res];
                     let hi = [lo[0] + res, lo[1] + res];
                     let cell = Cell::new(x, y);
@@ -220,6 +211,15 @@ impl Timeline {
         }
         timeline
     }
+}
+
+/// The indices of the cells of side `res` (of `n` along the axis) that
+/// the interval `[lo, hi]` touches, clamped to the grid (empty when it
+/// lies wholly outside).
+fn cell_span(lo: f64, hi: f64, res: f64, n: usize) -> std::ops::Range<usize> {
+    let lo = ((lo / res).floor() as i64).max(0);
+    let hi = ((hi / res).floor() as i64).min(n as i64 - 1);
+    lo as usize..(hi + 1).max(lo) as usize
 }
 
 /// The times in `[0, horizon]` at which `p + v t` is closer than `r` to the
