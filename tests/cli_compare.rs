@@ -16,14 +16,16 @@ fn fail(args: &[&str], needle: &str) {
     assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
 }
 
-const ROW_KEYS: [&str; 13] = [
+const ROW_KEYS: [&str; 15] = [
     "algo",
     "collisions",
+    "drove_into",
     "episodes",
     "mean_jerk",
     "mean_length",
     "mean_ratio",
     "mean_time_ms",
+    "met",
     "mode",
     "paper_sr",
     "smoothness",
@@ -135,6 +137,49 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
     fail(&["compare", "maze", "--oracle"], oracle_only);
     fail(&["compare", "maze", "--oracle", "--algos", "sipp"], oracle_only);
     fail(&["compare", "maze", "--oracle", "--modes", "grid"], oracle_only);
+}
+
+#[test]
+fn seeded_phases_give_each_seed_its_own_encounter_and_the_summary_says_so() {
+    // One record line per seed: (seed, length, sim_time) of A* in grid mode on `crossing`.
+    let episodes = |phases: Option<&str>| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().to_str().unwrap();
+        let mut args = vec![
+            "compare", "crossing", "--algos", "astar", "--modes", "grid", "--seeds", "4", "--out", out,
+        ];
+        if let Some(p) = phases {
+            args.extend(["--phases", p]);
+        }
+        let o = gundamq(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let summary = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
+        let csv = std::fs::read_to_string(dir.path().join("results.csv")).unwrap();
+        let rows: Vec<String> = csv
+            .lines()
+            .skip(1)
+            .map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                format!("{} {} {}", f[9], f[16], f[6])
+            })
+            .collect();
+        (summary, rows)
+    };
+    let (summary, written) = episodes(None);
+    assert!(!summary.contains("--phases"), "{summary}");
+    assert!(
+        written.iter().all(|r| r == &written[0]),
+        "as written, every seed is one episode: {written:?}"
+    );
+    let (summary, seeded) = episodes(Some("seeded"));
+    assert!(summary.contains("`--phases seeded`"), "{summary}");
+    assert_eq!(seeded[0], written[0], "seed 0 is the world as written");
+    let distinct: std::collections::BTreeSet<_> = seeded.iter().collect();
+    assert!(distinct.len() >= 3, "seeded phases: {seeded:?}");
+    fail(
+        &["compare", "crossing", "--phases", "shuffled"],
+        "`shuffled` is not a phase rule; use as-written or seeded",
+    );
 }
 
 #[test]

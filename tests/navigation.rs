@@ -87,7 +87,7 @@ fn replanning_avoids_an_obstacle_that_moves_onto_the_path() {
             let near_block = once
                 .contacts
                 .iter()
-                .any(|c| (c[0] - 8.0).abs() < 1.5 && (c[1] - 3.0).abs() < 1.5);
+                .any(|c| (c.at[0] - 8.0).abs() < 1.5 && (c.at[1] - 3.0).abs() < 1.5);
             assert!(near_block, "{algo} {mode:?} contacts {:?}", once.contacts);
             if mode == Mode::Continuous {
                 // The DWA sees the block coming even on a stale plan.
@@ -223,10 +223,13 @@ fn the_periodic_forecast_replays_what_the_world_then_does() {
 }
 
 /// A contact that begins while the robot stands still is counted as
-/// struck; one it drives into is not.
+/// struck; one it drives into is not; each contact names what it touched
+/// and who closed in (rapier's contacts, speeds checked against the script's
+/// and the wheels' own).
 #[test]
 fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     use gundamq::robot::WheelSpeeds;
+    use gundamq::sim::ContactKind;
     // A cart rolling into the robot, which holds still.
     let mut hit = common::worlds::world(
         "kobuki.urdf",
@@ -240,12 +243,17 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     }
     assert!(hit.collision_events() >= 1);
     assert_eq!(hit.collision_events_while_stopped(), hit.collision_events());
-    // One position per contact start, at the robot that held still.
-    assert_eq!(hit.contact_positions().len(), hit.collision_events());
-    assert!(hit
-        .contact_positions()
-        .iter()
-        .all(|p| (p[0] - 5.0).abs() < 0.05 && (p[1] - 5.0).abs() < 0.05));
+    // One contact per start, at the robot that held still, with the cart
+    // (unnamed: `moving-0`) closing at its scripted 0.6 m/s.
+    assert_eq!(hit.contacts().len(), hit.collision_events());
+    for c in hit.contacts() {
+        assert!((c.at[0] - 5.0).abs() < 0.05 && (c.at[1] - 5.0).abs() < 0.05, "{c:?}");
+        assert_eq!((c.with.as_str(), c.kind()), ("moving-0", ContactKind::Struck), "{c:?}");
+        assert!(
+            c.robot_closing.abs() < 0.01 && (c.obstacle_closing - 0.6).abs() < 0.05,
+            "{c:?}"
+        );
+    }
     // The robot driving into a wall.
     let mut drove = common::worlds::world(
         "kobuki.urdf",
@@ -258,6 +266,70 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     }
     assert!(drove.collision_events() >= 1);
     assert_eq!(drove.collision_events_while_stopped(), 0);
+    let first = &drove.contacts()[0];
+    assert_eq!(
+        (first.with.as_str(), first.kind()),
+        ("static", ContactKind::DroveIn),
+        "{first:?}"
+    );
+    assert!(first.robot_closing > 0.1 && first.obstacle_closing == 0.0, "{first:?}");
+    // Head-on with a faster walker: both close, the walker faster. Caught
+    // from behind by a cyclist while driving on: struck, though moving.
+    for (walker, wheels, kind) in [
+        ("[[10.0, 5.0], [2.0, 5.0]], speed = 1.2", 4.0, ContactKind::Met),
+        ("[[2.0, 5.0], [12.0, 5.0]], speed = 1.5", 2.0, ContactKind::Struck),
+    ] {
+        let mut w = common::worlds::world(
+            "kobuki.urdf",
+            [5.0, 5.0, 0.0],
+            &format!(
+                "[[moving]]\nname = \"walker\"\nshape = {{ kind = \"circle\", radius = 0.25 }}\n\
+                 script = {{ kind = \"waypoints\", points = {walker}, mode = \"once\" }}\n"
+            ),
+        );
+        for _ in 0..60 {
+            w.set_wheel_speeds(WheelSpeeds {
+                left: wheels,
+                right: wheels,
+            });
+            w.control_step();
+        }
+        let c = &w.contacts()[0];
+        assert_eq!((c.with.as_str(), c.kind()), ("walker", kind), "{walker}: {c:?}");
+        assert_eq!(w.collision_events_while_stopped(), 0, "{walker}");
+        // The walker's closing speed is its scripted speed (it moves along the normal).
+        let speed: f64 = walker.rsplit("= ").next().unwrap().parse().unwrap();
+        let sign = if kind == ContactKind::Met { 1.0 } else { -1.0 };
+        assert!((c.obstacle_closing - speed).abs() < 0.05, "{walker}: {c:?}");
+        assert!(sign * c.robot_closing > 0.05, "{walker}: {c:?}");
+    }
+}
+
+/// Grid mode names the obstacle a contact is with (the active one nearest
+/// the robot's cell) and its closing speed from its script.
+#[test]
+fn grid_contacts_name_the_nearest_active_obstacle() {
+    use gundamq::sim::{ContactKind, GridWorld};
+    let s = common::worlds::scenario(
+        "kobuki.urdf",
+        [1.0, 1.0, 0.0],
+        "[[moving]]\nname = \"runner\"\nshape = { kind = \"circle\", radius = 0.25 }\n\
+         script = { kind = \"waypoints\", points = [[9.0, 5.0], [1.0, 5.0]], speed = 1.0, mode = \"once\" }\n\
+         [[moving]]\nname = \"far\"\nshape = { kind = \"circle\", radius = 0.25 }\n\
+         script = { kind = \"still\", position = [15.0, 15.0] }\n\
+         [[moving]]\nname = \"late\"\nshape = { kind = \"circle\", radius = 0.25 }\n\
+         script = { kind = \"still\", position = [5.4, 5.0] }\nappear = 100.0\n",
+    );
+    let mut g = GridWorld::new(&s, 0.2, 0).unwrap();
+    g.advance(3.5); // the runner at (5.5, 5.0), heading west
+    let c = g.contact_at([5.0, 5.0], [0.3, 0.0]);
+    assert_eq!((c.with.as_str(), c.kind()), ("runner", ContactKind::Met), "{c:?}");
+    assert!(
+        (c.robot_closing - 0.3).abs() < 1e-9 && (c.obstacle_closing - 1.0).abs() < 1e-6,
+        "{c:?}"
+    );
+    let c = g.contact_at([5.0, 5.0], [0.0, 0.0]);
+    assert_eq!(c.kind(), ContactKind::Struck);
 }
 
 /// A grid-mode robot held where it stands (here: its goal is walled in, so

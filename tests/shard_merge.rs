@@ -136,6 +136,49 @@ fn bad_shard_sets_are_refused_naming_the_folders() {
 }
 
 #[test]
+fn seeded_phase_shards_merge_into_the_seeded_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |out: &Path, shard: Option<&str>| {
+        let out = out.display().to_string();
+        let mut args = vec![
+            "compare",
+            "crossing",
+            "--algos",
+            "astar,rrt",
+            "--seeds",
+            "3",
+            "--phases",
+            "seeded",
+        ];
+        args.extend(["--out", &out]);
+        if let Some(k) = shard {
+            args.extend(["--shard", k]);
+        }
+        ok(&args);
+    };
+    let whole = dir.path().join("whole");
+    run(&whole, None);
+    let parts: Vec<PathBuf> = (0..2)
+        .map(|k| {
+            let d = dir.path().join(format!("k{k}"));
+            run(&d, Some(&format!("{k}/2")));
+            d
+        })
+        .collect();
+    let merged = dir.path().join("merged");
+    let o = merge(&parts, &merged);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["results.csv", "results.json", "summary.md", "crossing.svg"] {
+        assert!(
+            std::fs::read(whole.join(f)).unwrap() == std::fs::read(merged.join(f)).unwrap(),
+            "{f} differs from the unsharded seeded run"
+        );
+    }
+    let summary = std::fs::read_to_string(merged.join("summary.md")).unwrap();
+    assert!(summary.contains("`--phases seeded`"), "{summary}");
+}
+
+#[test]
 fn eval_shards_merge_into_the_unsharded_evaluation() {
     let dir = tempfile::tempdir().unwrap();
     let base = [

@@ -56,6 +56,12 @@ pub struct CompareArgs {
     /// obstacle seen to repeat its own path is forecast by replaying it, the rest at their velocity).
     #[arg(long, default_value = "periodic")]
     pub forecast: gundamq::control::tracker::Forecast,
+    /// Where the moving obstacles' scripts start, for every scenario of the run: as-written (every seed
+    /// meets them as the file writes them) or seeded (each seed but 0 starts every looping,
+    /// back-and-forth or bouncing script a seeded time into itself) [default: each scenario's
+    /// `phases`, as-written unless the file says otherwise].
+    #[arg(long)]
+    pub phases: Option<gundamq::scenario::Phases>,
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
@@ -99,6 +105,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         seeds: args.seeds,
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
+        phases: args.phases,
         ..Default::default()
     };
     if cfg.algos.contains(&Method::GundamQ) {

@@ -88,6 +88,11 @@ impl GridEnv {
         &self.world
     }
 
+    /// Seconds per straight move (a diagonal takes √2 of it).
+    pub fn tick(&self) -> f64 {
+        self.tick
+    }
+
     /// The observation of the last reset or step.
     pub fn observation(&self) -> &Observation {
         &self.obs

@@ -187,13 +187,20 @@ fn run_decided(
                     && cells[cells.len() - 1] == cells[cells.len() - 2]) as usize,
                 plans: decisions.0,
                 planning: decisions.1,
-                contacts: if info.collision {
-                    cells
-                        .last()
-                        .map(|&c| cells_to_points(&[c], scenario.resolution))
-                        .unwrap_or_default()
-                } else {
-                    Vec::new()
+                contacts: match (info.collision, cells.as_slice()) {
+                    (true, [.., from, to]) => {
+                        let [from, to] = [*from, *to].map(|c| cells_to_points(&[c], scenario.resolution)[0]);
+                        // A move of d m took d / resolution ticks.
+                        let d = (to[0] - from[0]).hypot(to[1] - from[1]);
+                        let dt = env.tick() * (d / scenario.resolution).max(1.0);
+                        let velocity = [(to[0] - from[0]) / dt, (to[1] - from[1]) / dt];
+                        vec![env.world().contact_at(to, velocity)]
+                    }
+                    (true, [only]) => {
+                        let at = cells_to_points(&[*only], scenario.resolution)[0];
+                        vec![env.world().contact_at(at, [0.0, 0.0])]
+                    }
+                    _ => Vec::new(),
                 },
                 ..Outcome::of_cells(&cells, scenario.resolution, info.time)
             }
@@ -225,7 +232,7 @@ fn run_decided(
                 reached: info.reached,
                 collisions: env.world().collision_events(),
                 struck_while_stopped: env.world().collision_events_while_stopped(),
-                contacts: env.world().contact_positions().to_vec(),
+                contacts: env.world().contacts().to_vec(),
                 plans: decisions.0,
                 planning: decisions.1,
                 sim_time: info.time,

@@ -490,7 +490,7 @@ fn continuous(
         reached,
         collisions: world.collision_events(),
         struck_while_stopped: world.collision_events_while_stopped(),
-        contacts: world.contact_positions().to_vec(),
+        contacts: world.contacts().to_vec(),
         plans,
         planning,
         ..Outcome::of_states(&states)
@@ -649,7 +649,9 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let now = gw.moving_at(here);
         if now && !touching {
             collisions += 1;
-            contacts.push(cells_to_points(&[here], res)[0]);
+            let [from, to] = [was, here].map(|c| cells_to_points(&[c], res)[0]);
+            let velocity = [(to[0] - from[0]) / dt, (to[1] - from[1]) / dt];
+            contacts.push(gw.contact_at(to, velocity));
             if here == was {
                 struck_while_stopped += 1;
             }

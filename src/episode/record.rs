@@ -9,7 +9,7 @@ use crate::metrics::{mean_second_difference, polyline_length, smoothness, wrap_a
 use crate::plan::astar::AStar;
 use crate::plan::GridPlanner;
 use crate::scenario::Scenario;
-use crate::sim::{Rasterizer, RobotState};
+use crate::sim::{Contact, ContactKind, Rasterizer, RobotState};
 use crate::Result;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -30,6 +30,13 @@ pub struct EpisodeRecord {
     /// (struck by a moving obstacle, not driven into it).
     #[serde(default)]
     pub struck_while_stopped: usize,
+    /// Of the collisions, those the robot closed faster than what it
+    /// touched did, and those where both closed, the obstacle faster
+    /// ([`Contact::kind`]); the rest struck it.
+    #[serde(default)]
+    pub drove_into: usize,
+    #[serde(default)]
+    pub met: usize,
     /// The paper's SR read as valid progress: min(1, (L_opt − L_opt,remaining) / L_opt).
     pub paper_sr: f64,
     /// Distance travelled, m.
@@ -54,9 +61,10 @@ pub struct EpisodeRecord {
     /// Robot positions, m (for pictures; not in `results.csv` or
     /// `results.json`, kept in a shard's `episodes.json`).
     pub trajectory: Vec<[f64; 2]>,
-    /// Where the robot was when each contact began, m (the pictures mark them).
+    /// Each contact's start: where the robot was, what it touched and who
+    /// closed in ([`Contact`]; the pictures mark them).
     #[serde(default)]
-    pub contacts: Vec<[f64; 2]>,
+    pub contacts: Vec<Contact>,
 }
 
 /// The C-space references both modes share.
@@ -200,8 +208,8 @@ pub(crate) struct Outcome {
     pub motion: Motion,
     pub sim_time: f64,
     pub trajectory: Vec<[f64; 2]>,
-    /// Where contacts began.
-    pub contacts: Vec<[f64; 2]>,
+    /// The contacts' starts.
+    pub contacts: Vec<Contact>,
 }
 
 impl Outcome {
@@ -245,6 +253,8 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         reached: o.reached,
         collisions: o.collisions,
         struck_while_stopped: o.struck_while_stopped,
+        drove_into: o.contacts.iter().filter(|c| c.kind() == ContactKind::DroveIn).count(),
+        met: o.contacts.iter().filter(|c| c.kind() == ContactKind::Met).count(),
         paper_sr: e.reference.paper_sr(success, end),
         length,
         optimal: e.reference.optimal,

@@ -17,6 +17,7 @@ use crate::episode::navigate::{run_navigation, NavConfig};
 use crate::episode::EpisodeRecord;
 pub use crate::episode::Method;
 use crate::plan::Algorithm;
+use crate::scenario::Phases;
 use crate::{Error, Result};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -49,6 +50,10 @@ pub struct SummaryRow {
     /// robot stood still.
     pub collisions: usize,
     pub struck_while_stopped: usize,
+    /// Of the contacts, those the robot drove into and those it met head-on
+    /// ([`crate::sim::Contact::kind`]).
+    pub drove_into: usize,
+    pub met: usize,
 }
 
 /// Seeds `first..first + count`, written `A..B` (B exclusive) or `N`
@@ -105,6 +110,9 @@ pub struct CompareConfig {
     pub all_trajectories: bool,
     /// The loop escape's constant of [`Method::GreedyEscape`].
     pub greedy_revisit_penalty: f32,
+    /// Every scenario's phase rule replaced by this one (`--phases`);
+    /// `None`: each scenario's own ([`crate::scenario::Phases`]).
+    pub phases: Option<Phases>,
 }
 
 impl Default for CompareConfig {
@@ -120,6 +128,7 @@ impl Default for CompareConfig {
             memory_budget_gib: super::memory::DEFAULT_BUDGET_GIB,
             all_trajectories: false,
             greedy_revisit_penalty: crate::agent::greedy::GREEDY_REVISIT_PENALTY,
+            phases: None,
         }
     }
 }
@@ -157,7 +166,7 @@ pub fn run_compare(
     jobs.par_iter()
         .map(|&(si, method, mode, seed)| {
             let spec = &specs[si];
-            let scenario = spec.scenario(seed)?;
+            let scenario = spec.scenario_with(seed, cfg.phases)?;
             let mut record = match method {
                 Method::Planner(algo) => run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?,
                 Method::GundamQ => {
@@ -261,6 +270,8 @@ pub fn summarize(records: &[EpisodeRecord], cfg: &CompareConfig) -> Vec<SummaryR
                 std: std_dev(&lengths),
                 collisions: r.total(method, mode, |e| e.collisions),
                 struck_while_stopped: r.total(method, mode, |e| e.struck_while_stopped),
+                drove_into: r.total(method, mode, |e| e.drove_into),
+                met: r.total(method, mode, |e| e.met),
             });
         }
     }

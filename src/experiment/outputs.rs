@@ -10,6 +10,7 @@ use super::pictures::scenario_svg;
 use super::suite::ScenarioSpec;
 use crate::episode::EpisodeRecord;
 use crate::io::OutputSet;
+use crate::scenario::Phases;
 use crate::{Error, Result};
 use std::fmt::Write;
 
@@ -60,16 +61,62 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
     out
 }
 
+/// Who closed in, per method and mode: the contacts the robot drove into,
+/// the ones that struck it while it moved and while it stood, and what it
+/// touched most ([`crate::sim::Contact`]).
+fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
+    let mut out = String::from(
+        "## Contacts: who closed in\n\nAt each contact's start, the robot's own velocity and the obstacle's scripted \
+         one along the contact normal: drove in, the robot closed faster (static obstacles never close); met, both \
+         closed and the obstacle faster (head-on); struck, the robot did not close (caught moving, from the side or \
+         behind, or standing). Touched most: what the contacts were with, most first.\n\n\
+         | algorithm | mode | contacts | drove in | met | struck moving | struck standing | touched most |\n\
+         |---|---|---:|---:|---:|---:|---:|---|\n",
+    );
+    for r in rows.iter().filter(|r| r.collisions > 0) {
+        let mut with = std::collections::BTreeMap::<&str, usize>::new();
+        for c in records
+            .iter()
+            .filter(|e| e.method == r.method && e.mode == r.mode)
+            .flat_map(|e| &e.contacts)
+        {
+            *with.entry(&c.with).or_default() += 1;
+        }
+        let mut with: Vec<(&str, usize)> = with.into_iter().collect();
+        with.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
+        let most: Vec<String> = with.iter().take(3).map(|(n, k)| format!("{n} {k}")).collect();
+        // A standing robot closes at about 0, so its contacts are struck ones.
+        let struck = r.collisions - r.drove_into - r.met;
+        let standing = r.struck_while_stopped.min(struck);
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            r.method,
+            r.mode.name(),
+            r.collisions,
+            r.drove_into,
+            r.met,
+            struck - standing,
+            standing,
+            most.join(", ")
+        );
+    }
+    if rows.iter().all(|r| r.collisions == 0) {
+        out += "| – | – | 0 | 0 | 0 | 0 | 0 | – |\n";
+    }
+    out + "\n"
+}
+
 /// Per-episode results (deterministic columns only).
 pub fn results_csv(records: &[EpisodeRecord]) -> String {
     let mut out = String::from(
-        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance\n",
+        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance,drove_into,met\n",
     );
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
     for r in records {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6}",
+            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6},{},{}",
             r.scenario,
             r.method,
             r.mode.name(),
@@ -87,7 +134,9 @@ pub fn results_csv(records: &[EpisodeRecord]) -> String {
             r.direction_changes,
             r.mean_jerk,
             r.sim_time,
-            r.final_distance
+            r.final_distance,
+            r.drove_into,
+            r.met
         );
     }
     out
@@ -198,6 +247,19 @@ pub fn write_outputs(
         cfg.nav.local.name(),
         cfg.nav.forecast.name()
     );
+    if let Some(p) = cfg.phases {
+        md += &format!(
+            "Moving obstacles' scripts start with `--phases {}`{}.\n\n",
+            p.name(),
+            match p {
+                Phases::Seeded => {
+                    ": each seed but 0 starts every looping, back-and-forth or bouncing script a seeded time into \
+                     itself, so the seeds meet the traffic at different moments"
+                }
+                Phases::AsWritten => ": every seed meets the scripts as the files write them",
+            }
+        );
+    }
     if let Some(horizon) = cfg.nav.sipp_oracle {
         md += &format!(
             "**Oracle run** (`--oracle`): grid-mode SIPP planned on the moving obstacles' scripted future, {horizon} s \
@@ -205,13 +267,14 @@ pub fn write_outputs(
              prediction can buy, not a method.\n\n"
         );
     }
+    md += &contacts_table(records, &rows);
     md += "## Per scenario\n\n";
     check_file_names(specs)?;
     for spec in specs {
         let name = spec.name();
         let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
         md += &format!("### {name}\n\n{}\n", deterministic_table(&summarize(&mine, cfg)));
-        let svg = scenario_svg(spec, &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
+        let svg = scenario_svg((spec, cfg.phases), &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
         set.write(&format!("{}.svg", file_safe(&name)), svg.as_bytes())?;
     }
     set.write("summary.md", md.as_bytes())

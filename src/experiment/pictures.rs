@@ -7,7 +7,7 @@ use super::suite::ScenarioSpec;
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
 use crate::render::world_svg::{draw_world_svg, Trail, WorldPicture, PALETTE};
-use crate::scenario::{PlacedShape, Scenario};
+use crate::scenario::{Phases, PlacedShape, Scenario};
 use crate::sim::GridWorld;
 use crate::Result;
 
@@ -24,15 +24,16 @@ pub fn appeared_obstacles(s: &Scenario) -> Vec<PlacedShape> {
         .collect()
 }
 
-/// The SVG of `seed`'s trajectories of every method and mode over the scenario.
+/// The SVG of `seed`'s trajectories of every method and mode over the
+/// scenario (its scripts' phases as the run set them: `phases`).
 pub fn scenario_svg(
-    spec: &ScenarioSpec,
+    (spec, phases): (&ScenarioSpec, Option<Phases>),
     records: &[EpisodeRecord],
     methods: &[Method],
     modes: &[Mode],
     seed: u64,
 ) -> Result<String> {
-    let scenario = spec.scenario(seed)?;
+    let scenario = spec.scenario_with(seed, phases)?;
     let mut trails = Vec::new();
     for (i, method) in methods.iter().enumerate() {
         for &mode in modes {

@@ -18,6 +18,7 @@ use super::suite::{default_suite, ScenarioSpec};
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
 use crate::io::OutputSet;
+use crate::scenario::Phases;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -88,6 +89,10 @@ pub struct RunArgs {
     /// ran constant velocity).
     #[serde(default = "constant_velocity")]
     pub forecast: String,
+    /// The phase rule that replaced the scenarios' own (`--phases`; shards
+    /// written before it existed ran each scenario's own).
+    #[serde(default)]
+    pub phases: Option<Phases>,
 }
 
 impl RunArgs {
@@ -114,6 +119,7 @@ impl RunArgs {
             greedy_revisit_penalty: cfg.greedy_revisit_penalty,
             sipp_oracle: cfg.nav.sipp_oracle,
             forecast: cfg.nav.forecast.name().into(),
+            phases: cfg.phases,
         })
     }
 
@@ -136,6 +142,7 @@ impl RunArgs {
         cfg.nav.local = self.follower.parse()?;
         cfg.nav.sipp_oracle = self.sipp_oracle;
         cfg.nav.forecast = self.forecast.parse()?;
+        cfg.phases = self.phases;
         cfg.greedy_revisit_penalty = self.greedy_revisit_penalty;
         Ok(cfg)
     }

@@ -3,7 +3,7 @@
 //! scenario argument may name a shipped world instead of a path. Also the
 //! paper's dynamic protocol as generated scenarios.
 
-use crate::scenario::{generated, MapFamily, MovingObstacle, Scenario, Script, Shape, StaticMap};
+use crate::scenario::{generated, MapFamily, MovingObstacle, Phases, Scenario, Script, Shape, StaticMap};
 use crate::{Error, Result};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -128,6 +128,16 @@ impl ScenarioSpec {
             }
             ScenarioSpec::Layout(m) => generated(MapFamily::Layout(*m), m.side(), 0.0, seed, SHIPPED_ROBOT),
         }
+    }
+
+    /// The scenario for one seed, its scripts' phase rule replaced by
+    /// `phases` where given (`compare --phases`).
+    pub fn scenario_with(&self, seed: u64, phases: Option<Phases>) -> Result<Scenario> {
+        let mut s = self.scenario(seed)?;
+        if let Some(p) = phases {
+            s.phases = p;
+        }
+        Ok(s)
     }
 }
 

@@ -2,6 +2,7 @@
 //! and a legend. No plotting dependency: the charts are a few rectangles,
 //! polylines and labels.
 
+use super::escape;
 use std::fmt::Write;
 
 /// One named series of a chart.
@@ -20,10 +21,6 @@ const LEFT: f64 = 60.0;
 const RIGHT: f64 = 170.0;
 const TOP: f64 = 40.0;
 const BOTTOM: f64 = 60.0;
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
-}
 
 fn header(out: &mut String, title: &str, y_label: &str, y_max: f64) {
     let _ = writeln!(

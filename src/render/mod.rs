@@ -7,4 +7,13 @@ pub mod svg;
 pub mod world_svg;
 
 pub use ascii::draw_ascii;
+
+/// Text made safe for SVG/XML content and attributes.
+pub(crate) fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
 pub use svg::draw_svg;

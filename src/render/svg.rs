@@ -2,6 +2,7 @@
 //! in the world frame), the path as a polyline through cell centres, start
 //! and goal as discs.
 
+use super::escape;
 use crate::grid::{Cell, OccupancyGrid};
 use std::fmt::Write;
 
@@ -67,10 +68,6 @@ pub fn draw_svg(grid: &OccupancyGrid, path: &[Cell], start: Cell, goal: Cell, ti
     );
     out.push_str("</svg>\n");
     out
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 #[cfg(test)]

@@ -2,9 +2,11 @@
 //! obstacles where they ended, driven paths (one or many, with a legend),
 //! start and goal.
 
+use super::escape;
 use crate::scenario::shapes::box_corners;
 use crate::scenario::{PlacedShape, Scenario, Shape};
 use crate::sim::physics::border_walls;
+use crate::sim::Contact;
 use std::fmt::Write;
 
 /// One driven path.
@@ -13,8 +15,10 @@ pub struct Trail<'a> {
     pub colour: &'a str,
     pub dashed: bool,
     pub label: String,
-    /// Where contacts began: drawn as crosses in the trail's colour.
-    pub contacts: &'a [[f64; 2]],
+    /// Where contacts began, in the trail's colour: a cross where the
+    /// robot drove in, a ring where it was struck ([`Contact`]); each
+    /// names what it touched and the closing speeds in its tooltip.
+    pub contacts: &'a [Contact],
 }
 
 /// Colours for many trails (matplotlib's tab10).
@@ -131,20 +135,36 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
             );
         }
         for c in t.contacts {
-            let (x, y, d) = (c[0] * k, (h - c[1]) * k, 6.0);
-            let _ = writeln!(
-                out,
-                r#"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{}" stroke-width="3"/>"#,
-                x - d,
-                y - d,
-                x + d,
-                y + d,
-                x - d,
-                y + d,
-                x + d,
-                y - d,
-                t.colour
+            let (x, y, d) = (c.at[0] * k, (h - c.at[1]) * k, 6.0);
+            let tip = format!(
+                "<title>{}: {} (robot closing {:.2} m/s, {} {:.2} m/s)</title>",
+                if c.robot_drove_in() { "drove into" } else { "struck by" },
+                escape(&c.with),
+                c.robot_closing,
+                escape(&c.with),
+                c.obstacle_closing
             );
+            let _ = if c.robot_drove_in() {
+                writeln!(
+                    out,
+                    r#"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{}" stroke-width="3">{tip}</path>"#,
+                    x - d,
+                    y - d,
+                    x + d,
+                    y + d,
+                    x - d,
+                    y + d,
+                    x + d,
+                    y - d,
+                    t.colour
+                )
+            } else {
+                writeln!(
+                    out,
+                    r#"<circle cx="{x:.2}" cy="{y:.2}" r="{d:.2}" fill="none" stroke="{}" stroke-width="3">{tip}</circle>"#,
+                    t.colour
+                )
+            };
         }
         if p.trails.len() > 1 {
             let y = 16.0 + 16.0 * i as f64;
@@ -156,7 +176,7 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
                 t.colour,
                 pw + 40.0,
                 y + 4.0,
-                t.label.replace('<', "&lt;")
+                escape(&t.label)
             );
         }
     }
@@ -185,7 +205,7 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
             y - sn * rad
         );
     }
-    let title = p.title.replace('&', "&amp;").replace('<', "&lt;");
+    let title = escape(p.title);
     let _ = writeln!(
         out,
         r#"<text x="4" y="{:.1}" font-family="sans-serif" font-size="14">{title}</text>"#,
@@ -205,7 +225,10 @@ mod tests {
             "[world]\nsize = [10.0, 5.0]\nresolution = 0.5\n[robot]\nurdf = \"r.urdf\"\nstart = [1.0, 1.0, 0.0]\n\
                     [goal]\nposition = [9.0, 4.0]\n";
         let scenario = crate::scenario::Scenario::from_toml(text, std::path::Path::new("w.toml")).unwrap();
-        let contacts = [[4.0, 2.0], [6.0, 3.0]];
+        let contacts = [
+            Contact::new([4.0, 2.0], "cart".into(), [0.5, 0.0], [0.0, 0.0], [1.0, 0.0]),
+            Contact::new([6.0, 3.0], "bike<1>".into(), [0.2, 0.0], [2.0, 0.0], [-1.0, 0.0]),
+        ];
         let trails = [Trail {
             points: &[[1.0, 1.0], [9.0, 4.0]],
             colour: "#123456",
@@ -223,9 +246,22 @@ mod tests {
             robot: None,
             title: "t",
         });
-        // k = 90 px/m (900 px over 10 m): the first cross centres on (360, 270).
+        // k = 90 px/m (900 px over 10 m): the robot drove into the cart, a
+        // cross centred on (360, 270); the bike struck it, a ring at (540, 180).
         assert!(svg.contains(r##"<path d="M354.00,264.00L366.00,276.00"##), "{svg}");
-        assert_eq!(svg.matches(r##"stroke="#123456" stroke-width="3"/>"##).count(), 2);
+        assert!(
+            svg.contains("<title>drove into: cart (robot closing 0.50 m/s, cart 0.00 m/s)</title>"),
+            "{svg}"
+        );
+        assert!(
+            svg.contains(r##"<circle cx="540.00" cy="180.00" r="6.00" fill="none" stroke="#123456""##),
+            "{svg}"
+        );
+        assert!(
+            svg.contains("struck by: bike&lt;1&gt; (robot closing -0.20 m/s, bike&lt;1&gt; 2.00 m/s)"),
+            "{svg}"
+        );
+        assert_eq!(svg.matches(r##"stroke="#123456" stroke-width="3">"##).count(), 2);
         assert!(svg.contains(r##"points="450.00,405.00 450.00,45.00" fill="none" stroke="#ff7f0e""##));
     }
 }

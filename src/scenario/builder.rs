@@ -113,6 +113,7 @@ impl ScenarioBuilder {
                 description: String::new(),
                 path: PathBuf::from(format!("{name}.generated")),
                 seed: 0,
+                phases: Default::default(),
                 size,
                 resolution: GENERATED_RESOLUTION,
                 timing: Timing::default(),

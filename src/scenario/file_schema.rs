@@ -13,6 +13,7 @@ pub(super) struct ScenarioFile {
     pub(super) name: Option<String>,
     pub(super) description: Option<String>,
     pub(super) seed: Option<u64>,
+    pub(super) phases: Option<super::script::Phases>,
     pub(super) world: WorldSection,
     pub(super) timing: Option<TimingSection>,
     pub(super) robot: RobotSection,

@@ -14,7 +14,7 @@ pub mod world_file;
 pub use builder::{generated, MapFamily, ScenarioBuilder, GENERATED_RESOLUTION};
 pub use generators::{random_map, static_map, RandomMapConfig, StaticMap};
 pub use map_io::{load_map, parse_ascii, parse_movingai, GridMap};
-pub use script::{Script, ScriptState, WaypointMode};
+pub use script::{script_phase, Phases, Script, ScriptState, WaypointMode};
 pub use shapes::{PlacedShape, Shape};
 pub use validate::bounds;
 pub use world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};

@@ -16,6 +16,14 @@
 //!
 //! Appear/disappear times wrap any script: the obstacle exists for
 //! `appear ≤ t < disappear`.
+//!
+//! **Phases.** A scenario's scripts start where the file writes them
+//! ([`Phases::AsWritten`]), so an episode of a world without random walks
+//! is the same for every seed. With [`Phases::Seeded`] each looping,
+//! back-and-forth or bouncing script starts a seeded time into itself
+//! ([`script_phase`]), so each seed meets the traffic at another moment of
+//! its cycle; seed 0 is always the world as written. The episode's clock,
+//! and with it appear/disappear, does not move.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -28,6 +36,43 @@ pub enum WaypointMode {
     Once,
     Loop,
     Yoyo,
+}
+
+/// Where the scripts of an episode start ([`script_phase`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Phases {
+    /// Every script starts at its time 0, whatever the seed.
+    #[default]
+    AsWritten,
+    /// Seeds other than 0 start each periodic or bouncing script at a
+    /// seeded time into itself.
+    Seeded,
+}
+
+impl Phases {
+    /// The name files and the command line use.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phases::AsWritten => "as-written",
+            Phases::Seeded => "seeded",
+        }
+    }
+}
+
+impl std::str::FromStr for Phases {
+    type Err = crate::Error;
+
+    fn from_str(s: &str) -> crate::Result<Self> {
+        match s {
+            "as-written" => Ok(Phases::AsWritten),
+            "seeded" => Ok(Phases::Seeded),
+            other => Err(crate::Error::invalid(
+                "phases",
+                format!("`{other}` is not a phase rule; use as-written or seeded"),
+            )),
+        }
+    }
 }
 
 /// An obstacle script, as scenario files spell it (`kind = "waypoints"`,
@@ -89,6 +134,44 @@ impl Script {
 /// in both worlds, so grid and physics runs draw the same random walks.
 pub fn obstacle_seed(seed: u64, index: usize) -> u64 {
     seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(index as u64)
+}
+
+/// How many seconds into its script obstacle `index` starts in an episode
+/// of `seed` under `phases`: uniform over one cycle of a `loop` (its
+/// perimeter over its speed) or a `yoyo` (there and back), over
+/// `[0, time_limit)` for a `bounce`, which has no cycle; 0 for seed 0,
+/// for [`Phases::AsWritten`], and for scripts that have no cycle to
+/// shift (`once`, `still`) or that the seed already varies (`random-walk`).
+/// The draw has its own stream, so random walks draw what they drew before.
+pub fn script_phase(script: &Script, phases: Phases, seed: u64, index: usize, time_limit: f64) -> f64 {
+    if phases == Phases::AsWritten || seed == 0 {
+        return 0.0;
+    }
+    let cycle = match script {
+        Script::Waypoints { points, speed, mode } if *speed > 0.0 => {
+            let mut length: f64 = points
+                .windows(2)
+                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+                .sum();
+            match mode {
+                WaypointMode::Once => 0.0,
+                WaypointMode::Loop => {
+                    let (first, last) = (points[0], points[points.len() - 1]);
+                    length += (first[0] - last[0]).hypot(first[1] - last[1]);
+                    length / speed
+                }
+                WaypointMode::Yoyo => 2.0 * length / speed,
+            }
+        }
+        Script::Bounce { .. } => time_limit,
+        _ => 0.0,
+    };
+    if !(cycle > 0.0 && cycle.is_finite()) {
+        return 0.0;
+    }
+    // A salt keeps this stream apart from the random walks' (same seed).
+    let mut rng = ChaCha8Rng::seed_from_u64(obstacle_seed(seed, index) ^ 0x5048_4153_4553_0000);
+    rng.random_range(0.0..cycle)
 }
 
 /// The closed-form position of a waypoint script at time `t ≥ 0`.
@@ -154,6 +237,19 @@ impl ScriptState {
             state.velocity = *velocity;
         }
         state
+    }
+
+    /// Runs the script `phase` seconds ahead in steps of at most `dt`
+    /// (the world's physics step, as the episode will step it), so the
+    /// episode starts there; `blocked` as in [`Self::advance`].
+    pub fn preroll(&mut self, script: &Script, phase: f64, dt: f64, blocked: &mut dyn FnMut([f64; 2]) -> bool) {
+        if phase <= 0.0 {
+            return;
+        }
+        let steps = (phase / dt).ceil().max(1.0);
+        for _ in 0..steps as usize {
+            self.advance(script, phase / steps, blocked);
+        }
     }
 
     /// Advances by `dt`; `blocked(p)` tells whether the obstacle may not be

@@ -175,6 +175,7 @@ impl Validator<'_> {
             description: f.description.unwrap_or_default(),
             path: self.path.to_path_buf(),
             seed,
+            phases: f.phases.unwrap_or_default(),
             size,
             resolution,
             timing,

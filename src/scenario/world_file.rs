@@ -5,7 +5,7 @@
 //! `moving[2].script.speed`) and the reason; unknown fields are rejected.
 
 use super::file_schema::ScenarioFile;
-use super::script::Script;
+use super::script::{Phases, Script};
 use super::shapes::{PlacedShape, Shape};
 use super::validate::Validator;
 use crate::robot::urdf::UrdfOptions;
@@ -107,6 +107,8 @@ pub struct Scenario {
     /// The file it came from (for messages and relative paths).
     pub path: PathBuf,
     pub seed: u64,
+    /// Where the obstacle scripts start for each seed ([`Phases`]).
+    pub phases: Phases,
     /// World extent `[width, height]`, metres; the origin is the lower-left corner.
     pub size: [f64; 2],
     /// Grid resolution, metres per cell.

@@ -15,11 +15,12 @@
 //!   different paths in the two modes; waypoint scripts are identical.
 //! - A collision is the robot's cell entering the inflated moving layer.
 
+use super::contact::{unit_toward, Contact, STATIC};
 use super::geometry::{pose, shared_shape};
 use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::scenario::bounds;
-use crate::scenario::script::obstacle_seed;
+use crate::scenario::script::{obstacle_seed, script_phase};
 use crate::scenario::{Scenario, ScriptState};
 use crate::{Error, Result};
 use rapier2d::parry::shape::SharedShape;
@@ -64,7 +65,7 @@ impl GridWorld {
                 shape: shared_shape(&m.shape),
                 angle: m.angle,
                 radius: m.shape.bounding_radius(),
-                state: ScriptState::new(&m.script, obstacle_seed(seed, i)),
+                state: start_state(scenario, &raw_static, i, seed),
             })
             .collect();
         let mut world = GridWorld {
@@ -86,8 +87,8 @@ impl GridWorld {
     /// Restarts the clock and the scripts for a new episode of `seed`,
     /// keeping the rasterized static layers.
     pub fn reset(&mut self, seed: u64) {
-        for (i, (o, m)) in self.obstacles.iter_mut().zip(&self.scenario.moving).enumerate() {
-            o.state = ScriptState::new(&m.script, obstacle_seed(seed, i));
+        for (i, o) in self.obstacles.iter_mut().enumerate() {
+            o.state = start_state(&self.scenario, &self.raw_static, i, seed);
         }
         self.time = 0.0;
         self.rasterize_moving();
@@ -247,7 +248,29 @@ impl GridWorld {
         self.static_grid.clamped_cell(p)
     }
 
-    /// Obstacle positions now, as placed shapes (for pictures).
+    /// The contact a robot at `at` (m), moving at `robot_velocity`, makes
+    /// with the moving layer now ([`Contact`]): with the active obstacle
+    /// whose bounding circle is nearest, the normal toward its centre.
+    pub fn contact_at(&self, at: [f64; 2], robot_velocity: [f64; 2]) -> Contact {
+        let gap = |o: &GridObstacle| {
+            let p = o.state.position;
+            (p[0] - at[0]).hypot(p[1] - at[1]) - o.radius
+        };
+        let nearest = self
+            .obstacles
+            .iter()
+            .zip(&self.scenario.moving)
+            .filter(|(_, m)| m.active(self.time))
+            .min_by(|a, b| gap(a.0).total_cmp(&gap(b.0)));
+        match nearest {
+            Some((o, m)) => {
+                let n = unit_toward(at, o.state.position, [1.0, 0.0]);
+                Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
+            }
+            None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], [1.0, 0.0]),
+        }
+    }
+
     /// Each moving obstacle's position now, `None` while it is inactive.
     pub fn obstacle_positions(&self) -> Vec<Option<[f64; 2]>> {
         self.obstacles
@@ -283,19 +306,35 @@ impl GridWorld {
 /// Moves every obstacle's script on by `dt` s in sub-steps of the
 /// physics `dt`. Bouncing scripts test the raw static layer and the
 /// world border.
+/// True when a moving obstacle of bounding radius `r` may not be centred
+/// at `p`: past the world's border or on a raw static cell. The test
+/// bouncing scripts turn at.
+fn script_blocked(scenario: &Scenario, raw: &OccupancyGrid, r: f64, p: [f64; 2]) -> bool {
+    let (size, res) = (scenario.size, scenario.resolution);
+    p[0] - r < 0.0
+        || p[1] - r < 0.0
+        || p[0] + r > size[0]
+        || p[1] + r > size[1]
+        || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
+}
+
+/// Obstacle `index`'s script state at the start of an episode of `seed`:
+/// run ahead by its phase ([`crate::scenario::script_phase`]).
+fn start_state(scenario: &Scenario, raw: &OccupancyGrid, index: usize, seed: u64) -> ScriptState {
+    let m = &scenario.moving[index];
+    let mut state = ScriptState::new(&m.script, obstacle_seed(seed, index));
+    let phase = script_phase(&m.script, scenario.phases, seed, index, scenario.timing.time_limit);
+    let r = m.shape.bounding_radius();
+    state.preroll(&m.script, phase, scenario.timing.dt, &mut |p| {
+        script_blocked(scenario, raw, r, p)
+    });
+    state
+}
+
 fn advance_scripts(obstacles: &mut [GridObstacle], scenario: &Scenario, raw: &OccupancyGrid, dt: f64) {
-    let size = scenario.size;
-    let res = scenario.resolution;
     let sub = (dt / scenario.timing.dt).ceil().max(1.0) as usize;
     for (o, m) in obstacles.iter_mut().zip(&scenario.moving) {
-        let r = o.radius;
-        let mut blocked = |p: [f64; 2]| {
-            p[0] - r < 0.0
-                || p[1] - r < 0.0
-                || p[0] + r > size[0]
-                || p[1] + r > size[1]
-                || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
-        };
+        let mut blocked = |p: [f64; 2]| script_blocked(scenario, raw, o.radius, p);
         for _ in 0..sub {
             o.state.advance(&m.script, dt / sub as f64, &mut blocked);
         }

@@ -9,11 +9,13 @@
 //! differences) at a speed cost; gundamq does not enable it, so traces may
 //! differ in the last bits between machines or compilers.
 
+pub mod contact;
 pub mod geometry;
 pub mod grid_world;
 pub mod physics;
 pub mod rasterizer;
 
+pub use contact::{Contact, ContactKind};
 pub use grid_world::GridWorld;
 pub use physics::{PhysicsWorld, RobotState};
 pub use rasterizer::{Rasterizer, Window};

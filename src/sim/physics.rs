@@ -21,9 +21,10 @@
 //!   in contact during the period. Collision *events* (contact starts) come
 //!   from rapier's event handler.
 
+use super::contact::{unit_toward, Contact, STATIC};
 use super::geometry::{placed_pose, pose, shared_shape};
 use crate::robot::{DiffDrive, WheelSpeeds};
-use crate::scenario::script::obstacle_seed;
+use crate::scenario::script::{obstacle_seed, script_phase};
 use crate::scenario::{BodyKind, PlacedShape, Scenario, Script, ScriptState, Shape};
 use crate::{Error, Result};
 use rapier2d::math::Vector;
@@ -34,7 +35,7 @@ use rapier2d::prelude::{
     PhysicsWorld as RapierWorld, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, SoftBodyTearEvent,
 };
 use serde::Serialize;
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 
 /// Tyre–ground friction coefficient bounding how fast the drive can change
 /// the body's velocity.
@@ -72,10 +73,10 @@ pub struct RobotState {
 /// Below this forward speed the robot counts as standing still, m/s.
 pub const STILL_SPEED: f64 = 0.01;
 
-/// Counts contact starts involving the robot.
+/// Collects what the robot's contact starts touched, in event order.
 struct RobotContacts {
     robot: ColliderHandle,
-    started: AtomicUsize,
+    started: Mutex<Vec<ColliderHandle>>,
 }
 
 impl EventHandler for RobotContacts {
@@ -88,7 +89,8 @@ impl EventHandler for RobotContacts {
     ) {
         if let CollisionEvent::Started(a, b, _) = event {
             if a == self.robot || b == self.robot {
-                self.started.fetch_add(1, Ordering::Relaxed);
+                let other = if a == self.robot { b } else { a };
+                self.started.lock().unwrap_or_else(|e| e.into_inner()).push(other);
             }
         }
     }
@@ -99,6 +101,7 @@ impl EventHandler for RobotContacts {
 /// A moving obstacle at run time.
 struct Obstacle {
     body: RigidBodyHandle,
+    collider: ColliderHandle,
     shape: SharedShape,
     /// Bounding radius, for the border test.
     radius: f64,
@@ -139,18 +142,51 @@ pub struct PhysicsWorld {
     drive: (f64, f64),
     /// Contact starts while the robot stood still.
     struck_while_stopped: usize,
-    /// The robot's position at each contact start.
-    contact_positions: Vec<[f64; 2]>,
+    /// Each contact start: where, with what, who closed in.
+    contact_log: Vec<Contact>,
     last: RobotState,
 }
 
+/// True when a moving obstacle (its shape, bounding radius and angle) may
+/// not be centred at `p`: past the world's border or overlapping a static
+/// collider. The test bouncing scripts turn at.
+fn script_blocked(
+    size: [f64; 2],
+    statics: &[StaticCollider],
+    (shape, radius, angle): (&SharedShape, f64, f64),
+    p: [f64; 2],
+) -> bool {
+    if p[0] - radius < 0.0 || p[1] - radius < 0.0 || p[0] + radius > size[0] || p[1] + radius > size[1] {
+        return true;
+    }
+    let at = pose(p, angle as f32 as f64);
+    statics.iter().any(|(s, sp, (lo, hi))| {
+        p[0] + radius >= lo[0]
+            && p[0] - radius <= hi[0]
+            && p[1] + radius >= lo[1]
+            && p[1] - radius <= hi[1]
+            && query::intersection_test(&at, shape.as_ref(), sp, s.as_ref()).is_ok_and(|r| r.intersecting)
+    })
+}
+
 /// The scenario's moving obstacles as rapier bodies, each with its
-/// script's state (`seed` drives the random walks).
-fn insert_obstacles(rapier: &mut RapierWorld, scenario: &Scenario, seed: u64) -> Vec<Obstacle> {
+/// script's state (`seed` drives the random walks and, with seeded
+/// phases, where each script starts: [`crate::scenario::script_phase`]).
+fn insert_obstacles(
+    rapier: &mut RapierWorld,
+    scenario: &Scenario,
+    statics: &[StaticCollider],
+    seed: u64,
+) -> Vec<Obstacle> {
     let mut obstacles = Vec::new();
     for (i, m) in scenario.moving.iter().enumerate() {
         let shape = shared_shape(&m.shape);
-        let start = m.script.start();
+        let radius = m.shape.bounding_radius();
+        let mut state = ScriptState::new(&m.script, obstacle_seed(seed, i));
+        let phase = script_phase(&m.script, scenario.phases, seed, i, scenario.timing.time_limit);
+        let mut blocked = |p: [f64; 2]| script_blocked(scenario.size, statics, (&shape, radius, m.angle), p);
+        state.preroll(&m.script, phase, scenario.timing.dt, &mut blocked);
+        let start = state.position;
         let builder = match m.body {
             BodyKind::Kinematic => RigidBodyBuilder::kinematic_position_based(),
             BodyKind::Dynamic => RigidBodyBuilder::dynamic().linear_damping(1.0).angular_damping(2.0),
@@ -163,12 +199,12 @@ fn insert_obstacles(rapier: &mut RapierWorld, scenario: &Scenario, seed: u64) ->
         if m.body == BodyKind::Dynamic {
             cb = cb.mass(m.mass as f32);
         }
-        let (body, _) = rapier.insert(builder, cb);
-        let state = ScriptState::new(&m.script, obstacle_seed(seed, i));
+        let (body, collider) = rapier.insert(builder, cb);
         obstacles.push(Obstacle {
             body,
+            collider,
             shape,
-            radius: m.shape.bounding_radius(),
+            radius,
             state,
             active: m.active(0.0),
         });
@@ -228,7 +264,7 @@ impl PhysicsWorld {
             .can_sleep(false);
         let (robot_body, robot_collider) = rapier.insert(body, collider);
 
-        let obstacles = insert_obstacles(&mut rapier, scenario, seed);
+        let obstacles = insert_obstacles(&mut rapier, scenario, &statics, seed);
         let mut world = PhysicsWorld {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -237,7 +273,7 @@ impl PhysicsWorld {
             robot_collider,
             contacts: RobotContacts {
                 robot: robot_collider,
-                started: AtomicUsize::new(0),
+                started: Mutex::new(Vec::new()),
             },
             statics,
             obstacles,
@@ -246,7 +282,7 @@ impl PhysicsWorld {
             command: WheelSpeeds::default(),
             drive: (0.0, 0.0),
             struck_while_stopped: 0,
-            contact_positions: Vec::new(),
+            contact_log: Vec::new(),
             last: RobotState::default(),
         };
         world.last = world.measure(None);
@@ -265,7 +301,7 @@ impl PhysicsWorld {
 
     /// Contact starts involving the robot so far.
     pub fn collision_events(&self) -> usize {
-        self.contacts.started.load(Ordering::Relaxed)
+        self.contact_log.len()
     }
 
     /// Contact starts that began while the robot stood still (its drive
@@ -274,10 +310,10 @@ impl PhysicsWorld {
         self.struck_while_stopped
     }
 
-    /// Where the robot was when each contact started, m: one per
-    /// [`collision_events`](Self::collision_events).
-    pub fn contact_positions(&self) -> &[[f64; 2]] {
-        &self.contact_positions
+    /// Each contact start ([`Contact`]: where, with what, who closed
+    /// in): one per [`collision_events`](Self::collision_events).
+    pub fn contacts(&self) -> &[Contact] {
+        &self.contact_log
     }
 
     /// The state measured at the end of the last control step.
@@ -294,17 +330,18 @@ impl PhysicsWorld {
     pub fn step(&mut self) -> bool {
         let dt = self.scenario.timing.dt;
         let still = self.drive.0.abs() < STILL_SPEED;
-        let before = self.collision_events();
         self.drive_robot(dt);
         self.move_obstacles(dt);
+        // The robot's own velocity before the solver answers the contact.
+        let v = self.rapier.bodies[self.robot_body].linvel();
+        let robot_velocity = [v.x as f64, v.y as f64];
         self.rapier.step_with_events(&(), &self.contacts);
-        let started = self.collision_events() - before;
-        if started > 0 {
-            let p = self.rapier.bodies[self.robot_body].translation();
-            self.contact_positions
-                .extend(std::iter::repeat_n([p.x as f64, p.y as f64], started));
+        let started = std::mem::take(&mut *self.contacts.started.lock().unwrap_or_else(|e| e.into_inner()));
+        for other in started {
+            let contact = self.contact_with(other, robot_velocity);
+            self.contact_log.push(contact);
             if still {
-                self.struck_while_stopped += started;
+                self.struck_while_stopped += 1;
             }
         }
         self.steps += 1;
@@ -370,21 +407,8 @@ impl PhysicsWorld {
                 body.set_enabled(active);
                 o.active = active;
             }
-            let angle = m.angle as f32;
             let (shape, radius) = (&o.shape, o.radius);
-            let mut blocked = |p: [f64; 2]| {
-                if p[0] - radius < 0.0 || p[1] - radius < 0.0 || p[0] + radius > size[0] || p[1] + radius > size[1] {
-                    return true;
-                }
-                let at = pose(p, angle as f64);
-                statics.iter().any(|(s, sp, (lo, hi))| {
-                    p[0] + radius >= lo[0]
-                        && p[0] - radius <= hi[0]
-                        && p[1] + radius >= lo[1]
-                        && p[1] - radius <= hi[1]
-                        && query::intersection_test(&at, shape.as_ref(), sp, s.as_ref()).is_ok_and(|r| r.intersecting)
-                })
-            };
+            let mut blocked = |p: [f64; 2]| script_blocked(size, statics, (shape, radius, m.angle), p);
             let target = o.state.advance(&m.script, dt, &mut blocked);
             match m.body {
                 BodyKind::Kinematic => {
@@ -408,6 +432,37 @@ impl PhysicsWorld {
                     body.set_linvel(Vector::new(cmd[0] as f32, cmd[1] as f32), true);
                 }
             }
+        }
+    }
+
+    /// The contact that began with collider `other` ([`Contact`]): the
+    /// normal from parry's contact query between the two shapes (centre to
+    /// centre if they no longer touch), the obstacle's velocity its script's.
+    fn contact_with(&self, other: ColliderHandle, robot_velocity: [f64; 2]) -> Contact {
+        let robot = &self.rapier.colliders[self.robot_collider];
+        let p = robot.position().translation;
+        let at = [p.x as f64, p.y as f64];
+        let touched = &self.rapier.colliders[other];
+        let moving = self
+            .obstacles
+            .iter()
+            .zip(&self.scenario.moving)
+            .find(|(o, _)| o.collider == other);
+        let centre = touched.position().translation;
+        let towards = unit_toward(at, [centre.x as f64, centre.y as f64], [1.0, 0.0]);
+        let n = match query::contact(
+            robot.position(),
+            robot.shape(),
+            touched.position(),
+            touched.shape(),
+            0.05,
+        ) {
+            Ok(Some(c)) => [c.normal1.x as f64, c.normal1.y as f64],
+            _ => towards,
+        };
+        match moving {
+            Some((o, m)) => Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n),
+            None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], n),
         }
     }
 

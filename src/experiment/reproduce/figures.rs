@@ -29,13 +29,13 @@ pub fn write_all(run: &mut Run, maps: &[ScenarioSpec], t1: &Table1, t3: &Table3,
             .filter(|r| r.scenario == spec.name())
             .cloned()
             .collect();
-        let svg = scenario_svg(spec, &mine, &table1::METHODS, &Mode::ALL, 0)?;
+        let svg = scenario_svg((spec, None), &mine, &table1::METHODS, &Mode::ALL, 0)?;
         run.figure(&format!("figures/trajectories-{name}.svg"), &svg)?;
     }
     let spec = ScenarioSpec::Dynamic {
         density: TABLE3_DENSITY,
     };
-    let svg = scenario_svg(&spec, &t3.records, &table3::METHODS, &Mode::ALL, 0)?;
+    let svg = scenario_svg((&spec, None), &t3.records, &table3::METHODS, &Mode::ALL, 0)?;
     let name = format!("figures/trajectories-dynamic-{:.0}.svg", TABLE3_DENSITY * 100.0);
     run.figure(&name, &svg)?;
     let Some(curve) = training_curve(&run.cfg.models.join("gundamq-default.episodes.csv")) else {
