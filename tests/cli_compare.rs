@@ -180,6 +180,18 @@ fn seeded_phases_give_each_seed_its_own_encounter_and_the_summary_says_so() {
         &["compare", "crossing", "--phases", "shuffled"],
         "`shuffled` is not a phase rule; use as-written or seeded",
     );
+    // eval takes the same rule: the same seeds (and the same ε draws) meet other traffic.
+    let eval = |extra: &[&str]| {
+        let mut args = vec!["eval", "crossing", "--seeds", "0..4", "--mode", "grid", "--json"];
+        args.extend(extra);
+        let o = gundamq(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let v: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&o.stdout).trim()).unwrap();
+        // The deterministic part: where the robot went.
+        (v["rows"][0]["mean_length"].clone(), v["rows"][0]["smoothness"].clone())
+    };
+    assert_ne!(eval(&[]), eval(&["--phases", "seeded"]));
+    assert_eq!(eval(&[]), eval(&["--phases", "as-written"]));
 }
 
 #[test]

@@ -108,6 +108,11 @@ class NavEnv(gymnasium.Env):
         max_episode_steps: truncate after this many steps, in Rust
             (``gymnasium.make(..., max_episode_steps=N)`` does the same with
             its ``TimeLimit`` wrapper); default: at the time limit only.
+        phases: ``"seeded"`` starts the scripted traffic a seeded time into
+            its cycle for every reset seed but 0, so a world without random
+            walks gives each seed another encounter; ``"as-written"`` starts
+            it as the file writes it; default: the scenario file's rule
+            (as written unless it says ``phases = "seeded"``).
     """
 
     metadata = {"render_modes": ["rgb_array", "ansi"], "render_fps": 10}
@@ -121,6 +126,7 @@ class NavEnv(gymnasium.Env):
         render_mode: Optional[str] = None,
         render_width: int = 480,
         max_episode_steps: Optional[int] = None,
+        phases: Optional[str] = None,
     ):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
@@ -133,7 +139,7 @@ class NavEnv(gymnasium.Env):
         if int(render_width) < 16:
             raise ValueError(f"render_width must be at least 16 pixels, got {render_width!r}")
         steps = check_max_steps(max_episode_steps)
-        self._native = _native.NativeEnv(scenario, mode, robot, self._velocity_actions, steps)
+        self._native = _native.NativeEnv(scenario, mode, robot, self._velocity_actions, steps, phases)
         self.description = self._native.describe()
         d = self.description
         self.observation_space = observation_space(d)
@@ -210,10 +216,11 @@ class NavContinuousEnv(NavEnv):
         render_width: int = 480,
         max_episode_steps: Optional[int] = None,
         mode: str = "continuous",
+        phases: Optional[str] = None,
     ):
         if mode != "continuous":
             raise ValueError("gundamq/NavContinuous-v0 drives the physics robot: mode must be 'continuous'")
-        super().__init__(scenario, mode, robot, render_mode, render_width, max_episode_steps)
+        super().__init__(scenario, mode, robot, render_mode, render_width, max_episode_steps, phases)
 
     def _make_action_space(self) -> spaces.Space:
         return spaces.Box(-1.0, 1.0, (2,), np.float32)

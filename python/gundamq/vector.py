@@ -30,7 +30,7 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
 
     Args:
         num_envs: how many.
-        scenario, mode, robot: as for ``NavEnv``.
+        scenario, mode, robot, phases: as for ``NavEnv``.
         continuous_actions: ``Box`` actions ``(v / v_max, ω / ω_max)`` as
             ``gundamq/NavContinuous-v0`` (mode must be continuous).
         max_episode_steps: truncate each episode after this many steps.
@@ -46,6 +46,7 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         robot: Optional[str] = None,
         continuous_actions: bool = False,
         max_episode_steps: Optional[int] = None,
+        phases: Optional[str] = None,
     ):
         n = int(num_envs)
         if n < 1:
@@ -55,7 +56,7 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         if continuous_actions and mode != "continuous":
             raise ValueError("continuous_actions drive the physics robot: mode must be 'continuous'")
         steps = check_max_steps(max_episode_steps)
-        self._native = _native.NativeVectorEnv(n, scenario, mode, robot, bool(continuous_actions), steps)
+        self._native = _native.NativeVectorEnv(n, scenario, mode, robot, bool(continuous_actions), steps, phases)
         self.description = self._native.describe()
         self.num_envs = n
         self.continuous_actions = bool(continuous_actions)

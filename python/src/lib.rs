@@ -36,10 +36,11 @@ fn config(
     mode: &str,
     robot: Option<String>,
     velocity_actions: bool,
-    max_episode_steps: Option<usize>,
+    (max_episode_steps, phases): (Option<usize>, Option<String>),
 ) -> PyResult<GymConfig> {
     Ok(GymConfig {
         max_episode_steps,
+        phases: phases.map(|p| p.parse()).transpose().map_err(py_err)?,
         scenario: scenario.to_string(),
         mode: parse_mode(mode)?,
         robot,
@@ -186,7 +187,7 @@ impl NativeEnv {
 #[pymethods]
 impl NativeEnv {
     #[new]
-    #[pyo3(signature = (scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None))]
+    #[pyo3(signature = (scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None, phases=None))]
     fn new(
         py: Python<'_>,
         scenario: &str,
@@ -194,8 +195,9 @@ impl NativeEnv {
         robot: Option<String>,
         velocity_actions: bool,
         max_episode_steps: Option<usize>,
+        phases: Option<String>,
     ) -> PyResult<Self> {
-        let cfg = config(scenario, mode, robot, velocity_actions, max_episode_steps)?;
+        let cfg = config(scenario, mode, robot, velocity_actions, (max_episode_steps, phases))?;
         let env = py.detach(|| GymEnv::new(cfg)).map_err(py_err)?;
         let sizes = FieldSizes::of(env.observation());
         let bound = velocity_bound(env.robot());
@@ -308,7 +310,8 @@ fn commands<T>(actions: Vec<T>, resets: Vec<Option<u64>>, action: impl Fn(T) -> 
 #[pymethods]
 impl NativeVectorEnv {
     #[new]
-    #[pyo3(signature = (num_envs, scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None))]
+    #[pyo3(signature = (num_envs, scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None, phases=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         num_envs: usize,
@@ -317,8 +320,9 @@ impl NativeVectorEnv {
         robot: Option<String>,
         velocity_actions: bool,
         max_episode_steps: Option<usize>,
+        phases: Option<String>,
     ) -> PyResult<Self> {
-        let cfg = config(scenario, mode, robot, velocity_actions, max_episode_steps)?;
+        let cfg = config(scenario, mode, robot, velocity_actions, (max_episode_steps, phases))?;
         let venv = py.detach(|| VectorEnv::new(&cfg, num_envs)).map_err(py_err)?;
         Ok(NativeVectorEnv { venv })
     }

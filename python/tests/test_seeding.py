@@ -67,3 +67,47 @@ def test_max_episode_steps_truncates_in_rust(mode):
     env.reset(seed=0)
     flags = [env.step(2)[2:4] for _ in range(7)]
     assert flags[:6] == [(False, False)] * 6 and flags[6] == (False, True)
+
+
+
+def traced(env, seed, actions):
+    """Every observation of a rollout, copied, with its info but the seed."""
+    out = []
+    for obs, _, _, _, info in rollout(env, seed, actions):
+        out.append(({k: v.copy() for k, v in obs.items()}, {k: v for k, v in info.items() if k != "seed"}))
+    return out
+
+
+def equal(a, b):
+    return len(a) == len(b) and all(
+        x[1] == y[1] and all(np.array_equal(x[0][k], y[0][k]) for k in x[0]) for x, y in zip(a, b)
+    )
+
+
+@pytest.mark.parametrize("mode", ["grid", "continuous"])
+def test_seeded_phases_give_a_scripted_world_another_encounter_per_seed(mode):
+    # `crossing` has no random walks: as written, every seed meets the same traffic.
+    actions = [0] * 120  # east, along the corridor into the crossing traffic
+    written = gymnasium.make("gundamq/Nav-v0", scenario="crossing", mode=mode)
+    assert equal(traced(written, 1, actions), traced(written, 2, actions))
+    seeded = gymnasium.make("gundamq/Nav-v0", scenario="crossing", mode=mode, phases="seeded")
+    assert not equal(traced(seeded, 1, actions), traced(seeded, 2, actions))
+    assert equal(traced(seeded, 0, actions), traced(written, 0, actions)), "seed 0 is the world as written"
+    assert equal(traced(seeded, 5, actions), traced(seeded, 5, actions))
+
+
+def test_seeded_phases_in_the_vector_env_and_bad_names():
+    from gundamq.vector import NavVectorEnv
+
+    def frames(venv):
+        venv.reset(seed=[1, 2])
+        seen = []
+        for _ in range(120):
+            obs = venv.step(np.zeros(2, dtype=np.int64))[0]
+            seen.append(all(np.array_equal(obs[k][0], obs[k][1]) for k in obs))
+        return seen
+
+    assert all(frames(NavVectorEnv(2, scenario="crossing")))
+    assert not all(frames(NavVectorEnv(2, scenario="crossing", phases="seeded")))
+    with pytest.raises(ValueError, match="`shuffled` is not a phase rule; use as-written or seeded"):
+        gymnasium.make("gundamq/Nav-v0", scenario="crossing", phases="shuffled")

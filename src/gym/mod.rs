@@ -53,6 +53,10 @@ pub struct GymConfig {
     /// Truncate episodes after this many steps (default: at the
     /// scenario's time limit only).
     pub max_episode_steps: Option<usize>,
+    /// Where the scripts start for each reset seed, in place of the
+    /// scenario's own rule ([`crate::scenario::Phases`]): `Seeded` gives a
+    /// scripted world a different encounter per seed.
+    pub phases: Option<crate::scenario::Phases>,
 }
 
 impl Default for GymConfig {
@@ -63,6 +67,7 @@ impl Default for GymConfig {
             robot: None,
             actions: ActionKind::Compass,
             max_episode_steps: None,
+            phases: None,
         }
     }
 }
@@ -108,7 +113,7 @@ impl GymEnv {
             return Err(Error::invalid("max_episode_steps", "must be at least 1"));
         }
         let per_seed = !matches!(spec, ScenarioSpec::Fixed(_));
-        let scenario = spec.scenario(0)?;
+        let scenario = spec.scenario_with(0, config.phases)?;
         let robot = match &config.robot {
             Some(name) => load_robot(name)?,
             None => scenario.robot.load()?,
@@ -163,7 +168,7 @@ impl GymEnv {
     /// for generated scenarios, the same map).
     pub fn reset(&mut self, seed: u64) -> Result<GymInfo> {
         if self.per_seed {
-            let scenario = self.spec.scenario(seed)?;
+            let scenario = self.spec.scenario_with(seed, self.config.phases)?;
             self.env = build(self.config.mode, &scenario, &self.robot, self.config.max_episode_steps)?;
         }
         self.seed = seed;
