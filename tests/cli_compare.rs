@@ -16,8 +16,9 @@ fn fail(args: &[&str], needle: &str) {
     assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
 }
 
-const ROW_KEYS: [&str; 15] = [
+const ROW_KEYS: [&str; 16] = [
     "algo",
+    "appeared",
     "collisions",
     "drove_into",
     "episodes",

@@ -91,6 +91,38 @@ fn run_is_reproducible_by_seed_and_takes_wheels() {
         assert!(o.status.success());
     }
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    // `crossing` has no random walks: its seeds differ only with seeded phases.
+    let path = |seed: &str, phases: &str| {
+        json(&gundamq(&[
+            "run",
+            "worlds/crossing.toml",
+            "--seed",
+            seed,
+            "--phases",
+            phases,
+            "--json",
+        ]))["path_length"]
+            .clone()
+    };
+    assert_eq!(path("1", "as-written"), path("2", "as-written"));
+    assert_ne!(path("1", "seeded"), path("2", "seeded"));
+    assert_eq!(path("0", "seeded"), path("0", "as-written"));
+    // The picture marks every contact, naming what it touched.
+    let svg = dir.path().join("crossing.svg");
+    let v = json(&gundamq(&[
+        "run",
+        "worlds/crossing.toml",
+        "--json",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]));
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(v["collisions"].as_u64().unwrap() > 0, "{v}");
+    assert_eq!(
+        text.matches("<title>").count() as u64,
+        v["collisions"].as_u64().unwrap(),
+        "{text}"
+    );
     let v = json(&gundamq(&[
         "run",
         "worlds/empty.toml",

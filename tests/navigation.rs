@@ -305,6 +305,36 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     }
 }
 
+/// An obstacle that comes into existence on the robot is its own kind of
+/// contact, in both worlds; one that appears elsewhere and walks into the
+/// robot later is not.
+#[test]
+fn obstacles_that_appear_on_the_robot_are_told_apart() {
+    use gundamq::robot::WheelSpeeds;
+    use gundamq::sim::{ContactKind, GridWorld};
+    let body = "[[moving]]\nname = \"visitor\"\nshape = { kind = \"circle\", radius = 0.3 }\n\
+                script = { kind = \"still\", position = [5.2, 5.0] }\nappear = 1.0\n\
+                [[moving]]\nname = \"late-walker\"\nshape = { kind = \"circle\", radius = 0.25 }\n\
+                script = { kind = \"waypoints\", points = [[5.0, 9.0], [5.0, 1.0]], speed = 1.0, mode = \"once\" }\n\
+                appear = 0.5\n";
+    let mut w = common::worlds::world("kobuki.urdf", [5.0, 5.0, 0.0], body);
+    for _ in 0..60 {
+        w.set_wheel_speeds(WheelSpeeds::default());
+        w.control_step();
+    }
+    let kinds: Vec<(&str, ContactKind)> = w.contacts().iter().map(|c| (c.with.as_str(), c.kind())).collect();
+    assert!(kinds.contains(&("visitor", ContactKind::Appeared)), "{kinds:?}");
+    assert!(kinds.contains(&("late-walker", ContactKind::Struck)), "{kinds:?}");
+    let s = common::worlds::scenario("kobuki.urdf", [5.0, 5.0, 0.0], body);
+    let mut g = GridWorld::new(&s, 0.2, 0).unwrap();
+    g.advance(0.9);
+    g.advance(0.2); // across the visitor's appearance
+    let c = g.contact_at([5.0, 5.0], [0.0, 0.0]);
+    assert_eq!((c.with.as_str(), c.kind()), ("visitor", ContactKind::Appeared), "{c:?}");
+    g.advance(0.2);
+    assert_eq!(g.contact_at([5.0, 5.0], [0.0, 0.0]).kind(), ContactKind::Struck);
+}
+
 /// Grid mode names the obstacle a contact is with (the active one nearest
 /// the robot's cell) and its closing speed from its script.
 #[test]

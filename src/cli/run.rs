@@ -17,9 +17,14 @@ pub struct RunArgs {
     /// Use this URDF instead of the scenario's robot.
     #[arg(long, value_name = "FILE.urdf")]
     pub robot: Option<PathBuf>,
-    /// Seed of the random-walk scripts (default: the scenario's seed).
+    /// Seed of the random-walk scripts, and of the phases with --phases seeded (default: the
+    /// scenario's seed).
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Where the moving obstacles' scripts start, as compare's --phases: as-written or seeded
+    /// [default: the scenario's `phases`].
+    #[arg(long)]
+    pub phases: Option<gundamq::scenario::Phases>,
     /// `goal-seek` or `wheels:LEFT,RIGHT` (constant wheel speeds, rad/s).
     #[arg(long, default_value = "goal-seek")]
     pub controller: String,
@@ -35,7 +40,10 @@ pub struct RunArgs {
 }
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    let scenario = Scenario::load(&args.world)?;
+    let mut scenario = Scenario::load(&args.world)?;
+    if let Some(p) = args.phases {
+        scenario.phases = p;
+    }
     let urdf = args.robot.clone().unwrap_or_else(|| scenario.robot.urdf.clone());
     let robot = gundamq::robot::shipped::load(&urdf, &scenario.robot.options)?;
     let mut controller = parse_controller(&args.controller).context("--controller")?;
@@ -97,7 +105,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The world, the obstacles where they ended and the driven path, as SVG.
+/// The world, the obstacles where they ended and the driven path with its
+/// contacts, as SVG.
 fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: &str, controller: &str) -> String {
     let trail: Vec<[f64; 2]> = episode.states.iter().map(|st| [st.x, st.y]).collect();
     let moving: Vec<PlacedShape> = world
@@ -120,7 +129,7 @@ fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: 
         colour: "#d62728",
         dashed: false,
         label: controller.to_string(),
-        contacts: &[],
+        contacts: world.contacts(),
     }];
     draw_world_svg(&WorldPicture {
         scenario,

@@ -37,6 +37,9 @@ pub struct EpisodeRecord {
     pub drove_into: usize,
     #[serde(default)]
     pub met: usize,
+    /// Of the collisions, those with an obstacle that appeared on the robot.
+    #[serde(default)]
+    pub appeared: usize,
     /// The paper's SR read as valid progress: min(1, (L_opt − L_opt,remaining) / L_opt).
     pub paper_sr: f64,
     /// Distance travelled, m.
@@ -255,6 +258,7 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         struck_while_stopped: o.struck_while_stopped,
         drove_into: o.contacts.iter().filter(|c| c.kind() == ContactKind::DroveIn).count(),
         met: o.contacts.iter().filter(|c| c.kind() == ContactKind::Met).count(),
+        appeared: o.contacts.iter().filter(|c| c.kind() == ContactKind::Appeared).count(),
         paper_sr: e.reference.paper_sr(success, end),
         length,
         optimal: e.reference.optimal,

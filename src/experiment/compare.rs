@@ -54,6 +54,8 @@ pub struct SummaryRow {
     /// ([`crate::sim::Contact::kind`]).
     pub drove_into: usize,
     pub met: usize,
+    /// Of the contacts, those with obstacles that appeared on the robot.
+    pub appeared: usize,
 }
 
 /// Seeds `first..first + count`, written `A..B` (B exclusive) or `N`
@@ -272,6 +274,7 @@ pub fn summarize(records: &[EpisodeRecord], cfg: &CompareConfig) -> Vec<SummaryR
                 struck_while_stopped: r.total(method, mode, |e| e.struck_while_stopped),
                 drove_into: r.total(method, mode, |e| e.drove_into),
                 met: r.total(method, mode, |e| e.met),
+                appeared: r.total(method, mode, |e| e.appeared),
             });
         }
     }

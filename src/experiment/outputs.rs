@@ -69,9 +69,10 @@ fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
         "## Contacts: who closed in\n\nAt each contact's start, the robot's own velocity and the obstacle's scripted \
          one along the contact normal: drove in, the robot closed faster (static obstacles never close); met, both \
          closed and the obstacle faster (head-on); struck, the robot did not close (caught moving, from the side or \
-         behind, or standing). Touched most: what the contacts were with, most first.\n\n\
-         | algorithm | mode | contacts | drove in | met | struck moving | struck standing | touched most |\n\
-         |---|---|---:|---:|---:|---:|---:|---|\n",
+         behind, or standing); appeared, the obstacle came into existence on the robot (its `appear` time, within a \
+         step), which nothing could see coming. Touched most: what the contacts were with, most first.\n\n\
+         | algorithm | mode | contacts | drove in | met | struck moving | struck standing | appeared | touched most |\n\
+         |---|---|---:|---:|---:|---:|---:|---:|---|\n",
     );
     for r in rows.iter().filter(|r| r.collisions > 0) {
         let mut with = std::collections::BTreeMap::<&str, usize>::new();
@@ -86,11 +87,11 @@ fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
         with.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
         let most: Vec<String> = with.iter().take(3).map(|(n, k)| format!("{n} {k}")).collect();
         // A standing robot closes at about 0, so its contacts are struck ones.
-        let struck = r.collisions - r.drove_into - r.met;
+        let struck = r.collisions - r.drove_into - r.met - r.appeared;
         let standing = r.struck_while_stopped.min(struck);
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.method,
             r.mode.name(),
             r.collisions,
@@ -98,11 +99,12 @@ fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
             r.met,
             struck - standing,
             standing,
+            r.appeared,
             most.join(", ")
         );
     }
     if rows.iter().all(|r| r.collisions == 0) {
-        out += "| – | – | 0 | 0 | 0 | 0 | 0 | – |\n";
+        out += "| – | – | 0 | 0 | 0 | 0 | 0 | 0 | – |\n";
     }
     out + "\n"
 }
@@ -110,13 +112,13 @@ fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
 /// Per-episode results (deterministic columns only).
 pub fn results_csv(records: &[EpisodeRecord]) -> String {
     let mut out = String::from(
-        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance,drove_into,met\n",
+        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance,drove_into,met,appeared\n",
     );
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
     for r in records {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6},{},{}",
+            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6},{},{},{}",
             r.scenario,
             r.method,
             r.mode.name(),
@@ -136,7 +138,8 @@ pub fn results_csv(records: &[EpisodeRecord]) -> String {
             r.sim_time,
             r.final_distance,
             r.drove_into,
-            r.met
+            r.met,
+            r.appeared
         );
     }
     out

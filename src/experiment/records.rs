@@ -92,6 +92,7 @@ mod tests {
             struck_while_stopped: 0,
             drove_into: 0,
             met: 0,
+            appeared: 0,
             paper_sr: if success { 1.0 } else { 0.25 },
             length,
             optimal: Some(10.0),

@@ -6,7 +6,7 @@ use super::escape;
 use crate::scenario::shapes::box_corners;
 use crate::scenario::{PlacedShape, Scenario, Shape};
 use crate::sim::physics::border_walls;
-use crate::sim::Contact;
+use crate::sim::{Contact, ContactKind};
 use std::fmt::Write;
 
 /// One driven path.
@@ -16,7 +16,7 @@ pub struct Trail<'a> {
     pub dashed: bool,
     pub label: String,
     /// Where contacts began, in the trail's colour: a cross where the
-    /// robot drove in, a ring where it was struck ([`Contact`]); each
+    /// robot drove in, a ring for the rest ([`Contact::kind`]); each
     /// names what it touched and the closing speeds in its tooltip.
     pub contacts: &'a [Contact],
 }
@@ -138,13 +138,18 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
             let (x, y, d) = (c.at[0] * k, (h - c.at[1]) * k, 6.0);
             let tip = format!(
                 "<title>{}: {} (robot closing {:.2} m/s, {} {:.2} m/s)</title>",
-                if c.robot_drove_in() { "drove into" } else { "struck by" },
+                match c.kind() {
+                    ContactKind::Appeared => "appeared on it",
+                    ContactKind::DroveIn => "drove into",
+                    ContactKind::Met => "met head-on",
+                    ContactKind::Struck => "struck by",
+                },
                 escape(&c.with),
                 c.robot_closing,
                 escape(&c.with),
                 c.obstacle_closing
             );
-            let _ = if c.robot_drove_in() {
+            let _ = if c.kind() == ContactKind::DroveIn {
                 writeln!(
                     out,
                     r#"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{}" stroke-width="3">{tip}</path>"#,

@@ -10,6 +10,9 @@
 //! obstacle faster (head-on with a faster walker); otherwise the robot
 //! **was struck**: standing, or moving and caught from the side or behind.
 //! A static obstacle never closes, so touching one is always driving in.
+//! One kind comes before these: an obstacle that **appeared on** the robot
+//! (the contact began within a step of its `appear` time, where the robot
+//! stood or drove), which nothing could have seen coming.
 //! Crowd-navigation benchmarks draw the same line between collisions the
 //! robot causes and the ones it suffers; success counts both.
 
@@ -25,6 +28,7 @@ const CLOSING: f64 = 0.01;
 /// Who closed the gap of a contact (see the module doc).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ContactKind {
+    Appeared,
     DroveIn,
     Met,
     Struck,
@@ -42,6 +46,8 @@ pub struct Contact {
     pub robot_closing: f64,
     /// How fast the obstacle closed it, m/s.
     pub obstacle_closing: f64,
+    /// The obstacle came into existence on the robot (see the module doc).
+    pub appeared: bool,
 }
 
 impl Contact {
@@ -55,6 +61,7 @@ impl Contact {
             // + 0.0 turns a still side's −0 into 0.
             robot_closing: dot(robot_velocity, n) + 0.0,
             obstacle_closing: -dot(obstacle_velocity, n) + 0.0,
+            appeared: false,
         }
     }
 
@@ -63,9 +70,11 @@ impl Contact {
         self.robot_closing > self.obstacle_closing
     }
 
-    /// Drove in, met, or struck.
+    /// Appeared on the robot, drove in, met, or struck.
     pub fn kind(&self) -> ContactKind {
-        if self.robot_drove_in() {
+        if self.appeared {
+            ContactKind::Appeared
+        } else if self.robot_drove_in() {
             ContactKind::DroveIn
         } else if self.robot_closing > CLOSING {
             ContactKind::Met
@@ -98,6 +107,8 @@ impl<'de> Deserialize<'de> for Contact {
             with: String,
             robot_closing: f64,
             obstacle_closing: f64,
+            #[serde(default)]
+            appeared: bool,
         }
         #[derive(Deserialize)]
         #[serde(untagged)]
@@ -111,12 +122,14 @@ impl<'de> Deserialize<'de> for Contact {
                 with: f.with,
                 robot_closing: f.robot_closing,
                 obstacle_closing: f.obstacle_closing,
+                appeared: f.appeared,
             },
             Either::Position(at) => Contact {
                 at,
                 with: "unknown".into(),
                 robot_closing: 0.0,
                 obstacle_closing: 0.0,
+                appeared: false,
             },
         })
     }
@@ -149,6 +162,12 @@ mod tests {
         // its velocity is along the normal, the robot's is not.
         let c = Contact::new([0.0, 0.0], "x".into(), [0.4, 0.0], [0.0, -1.0], [0.0, 1.0]);
         assert!(c.robot_closing.abs() < 1e-12 && (c.obstacle_closing - 1.0).abs() < 1e-12);
+        // Whatever the speeds, an obstacle that appeared on the robot comes first.
+        let c = Contact {
+            appeared: true,
+            ..Contact::new([0.0, 0.0], "v".into(), [0.5, 0.0], [0.0, 0.0], [1.0, 0.0])
+        };
+        assert_eq!(c.kind(), ContactKind::Appeared);
         assert_eq!(unit_toward([1.0, 1.0], [1.0, 1.0], [0.0, 1.0]), [0.0, 1.0]);
         assert_eq!(unit_toward([0.0, 0.0], [3.0, 4.0], [1.0, 0.0]), [0.6, 0.8]);
     }

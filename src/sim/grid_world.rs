@@ -49,6 +49,8 @@ pub struct GridWorld {
     predicted: Vec<bool>,
     /// Look-ahead of the planning layer, s (see [`Rasterizer::full_grid_predicted`]).
     pub prediction: f64,
+    /// The last advance's length, s (for contacts with obstacles that appeared in it).
+    last_advance: f64,
 }
 
 impl GridWorld {
@@ -79,6 +81,7 @@ impl GridWorld {
             moving: Vec::new(),
             predicted: Vec::new(),
             prediction: 0.0,
+            last_advance: 0.0,
         };
         world.rasterize_moving();
         Ok(world)
@@ -91,6 +94,7 @@ impl GridWorld {
             o.state = start_state(&self.scenario, &self.raw_static, i, seed);
         }
         self.time = 0.0;
+        self.last_advance = 0.0;
         self.rasterize_moving();
     }
 
@@ -125,6 +129,7 @@ impl GridWorld {
     pub fn advance(&mut self, dt: f64) {
         advance_scripts(&mut self.obstacles, &self.scenario, &self.raw_static, dt);
         self.time += dt;
+        self.last_advance = dt;
         self.rasterize_moving();
     }
 
@@ -265,7 +270,10 @@ impl GridWorld {
         match nearest {
             Some((o, m)) => {
                 let n = unit_toward(at, o.state.position, [1.0, 0.0]);
-                Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
+                Contact {
+                    appeared: m.appear > 0.0 && m.appear > self.time - self.last_advance - 1e-9,
+                    ..Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
+                }
             }
             None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], [1.0, 0.0]),
         }

@@ -461,7 +461,12 @@ impl PhysicsWorld {
             _ => towards,
         };
         match moving {
-            Some((o, m)) => Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n),
+            Some((o, m)) => Contact {
+                // This step or the last enabled it (rapier reports the start
+                // of an overlap it finds on enabling at the next step).
+                appeared: m.appear > 0.0 && m.appear > self.time - self.scenario.timing.dt - 1e-9,
+                ..Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
+            },
             None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], n),
         }
     }
