@@ -14,7 +14,10 @@
 //! (the contact began within a step of its `appear` time, where the robot
 //! stood or drove), which nothing could have seen coming.
 //! Crowd-navigation benchmarks draw the same line between collisions the
-//! robot causes and the ones it suffers; success counts both.
+//! robot causes and the ones it suffers; success counts both. The robot's
+//! closing speed is its linear velocity only: a box-shaped footprint that
+//! turns in place sweeps its corners into things without closing.
+//! Success, which counts every contact, does not depend on the kinds.
 
 use serde::{Deserialize, Serialize};
 
