@@ -19,7 +19,7 @@
 
 use super::method::Method;
 use super::navigate::NavConfig;
-use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
+use super::record::{move_contact, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::agent::greedy::Greedy;
 use crate::agent::model::Policy;
 use crate::control::shield::Shield;
@@ -189,17 +189,17 @@ fn run_decided(
                 planning: decisions.1,
                 contacts: match (info.collision, cells.as_slice()) {
                     (true, [.., from, to]) => {
-                        let [from, to] = [*from, *to].map(|c| cells_to_points(&[c], scenario.resolution)[0]);
-                        // A move of d m took d / resolution ticks.
-                        let d = (to[0] - from[0]).hypot(to[1] - from[1]);
-                        let dt = env.tick() * (d / scenario.resolution).max(1.0);
-                        let velocity = [(to[0] - from[0]) / dt, (to[1] - from[1]) / dt];
-                        vec![env.world().contact_at(to, velocity)]
+                        // A move of d cells took d ticks (a stand: one).
+                        let d = (to.x as f64 - from.x as f64).hypot(to.y as f64 - from.y as f64);
+                        let dt = env.tick() * d.max(1.0);
+                        vec![move_contact(env.world(), (*from, *to), scenario.resolution, dt)]
                     }
-                    (true, [only]) => {
-                        let at = cells_to_points(&[*only], scenario.resolution)[0];
-                        vec![env.world().contact_at(at, [0.0, 0.0])]
-                    }
+                    (true, [only]) => vec![move_contact(
+                        env.world(),
+                        (*only, *only),
+                        scenario.resolution,
+                        env.tick(),
+                    )],
                     _ => Vec::new(),
                 },
                 ..Outcome::of_cells(&cells, scenario.resolution, info.time)

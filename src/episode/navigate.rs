@@ -33,7 +33,7 @@
 
 use super::method::Method;
 use super::planner::{NavPlanner, SamplingConfig};
-use super::record::{cells_to_points, record, Episode, EpisodeRecord, Outcome, Reference};
+use super::record::{cells_to_points, move_contact, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::control::dwa::{Dwa, DwaConfig, Track};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
@@ -649,9 +649,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let now = gw.moving_at(here);
         if now && !touching {
             collisions += 1;
-            let [from, to] = [was, here].map(|c| cells_to_points(&[c], res)[0]);
-            let velocity = [(to[0] - from[0]) / dt, (to[1] - from[1]) / dt];
-            contacts.push(gw.contact_at(to, velocity));
+            contacts.push(move_contact(&gw, (was, here), res, dt));
             if here == was {
                 struck_while_stopped += 1;
             }

@@ -127,6 +127,14 @@ pub(crate) fn cells_to_points(cells: &[Cell], res: f64) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// The contact a grid robot makes with `world`'s moving layer after a
+/// `dt`-second move from cell `from` to cell `to` (`res` m cells; the same
+/// cell: it stood), moving at the move's mean velocity.
+pub(crate) fn move_contact(world: &crate::sim::GridWorld, (from, to): (Cell, Cell), res: f64, dt: f64) -> Contact {
+    let [a, b] = [from, to].map(|c| cells_to_points(&[c], res)[0]);
+    world.contact_at(b, [(b[0] - a[0]) / dt, (b[1] - a[1]) / dt])
+}
+
 /// Direction changes of a driven path: resampled every `spacing` metres,
 /// vertices turning by more than 0.1 rad.
 pub(crate) fn direction_changes(points: &[[f64; 2]], spacing: f64) -> usize {

@@ -25,6 +25,7 @@
 //! its cycle; seed 0 is always the world as written. The episode's clock,
 //! and with it appear/disappear, does not move.
 
+use crate::metrics::polyline_length;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -149,17 +150,10 @@ pub fn script_phase(script: &Script, phases: Phases, seed: u64, index: usize, ti
     }
     let cycle = match script {
         Script::Waypoints { points, speed, mode } if *speed > 0.0 => {
-            let mut length: f64 = points
-                .windows(2)
-                .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-                .sum();
+            let length = polyline_length(&run_path(points, *mode));
             match mode {
                 WaypointMode::Once => 0.0,
-                WaypointMode::Loop => {
-                    let (first, last) = (points[0], points[points.len() - 1]);
-                    length += (first[0] - last[0]).hypot(first[1] - last[1]);
-                    length / speed
-                }
+                WaypointMode::Loop => length / speed,
                 WaypointMode::Yoyo => 2.0 * length / speed,
             }
         }
@@ -174,12 +168,19 @@ pub fn script_phase(script: &Script, phases: Phases, seed: u64, index: usize, ti
     rng.random_range(0.0..cycle)
 }
 
-/// The closed-form position of a waypoint script at time `t ≥ 0`.
-pub fn waypoint_position(points: &[[f64; 2]], speed: f64, mode: WaypointMode, t: f64) -> [f64; 2] {
-    let mut path: Vec<[f64; 2]> = points.to_vec();
+/// The polyline a waypoint script runs along: its points, closed back to
+/// the first for a `loop`.
+fn run_path(points: &[[f64; 2]], mode: WaypointMode) -> Vec<[f64; 2]> {
+    let mut path = points.to_vec();
     if mode == WaypointMode::Loop {
         path.push(points[0]);
     }
+    path
+}
+
+/// The closed-form position of a waypoint script at time `t ≥ 0`.
+pub fn waypoint_position(points: &[[f64; 2]], speed: f64, mode: WaypointMode, t: f64) -> [f64; 2] {
+    let path = run_path(points, mode);
     let seg: Vec<f64> = path
         .windows(2)
         .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))

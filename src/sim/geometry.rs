@@ -22,6 +22,12 @@ pub fn pose(position: [f64; 2], angle: f64) -> Pose {
     Pose::new(Vector::new(position[0] as f32, position[1] as f32), angle as f32)
 }
 
+/// True when a disc of radius `r` centred at `p` reaches past the border
+/// of a world of `size` (origin at the lower-left corner).
+pub fn past_border(size: [f64; 2], r: f64, p: [f64; 2]) -> bool {
+    p[0] - r < 0.0 || p[1] - r < 0.0 || p[0] + r > size[0] || p[1] + r > size[1]
+}
+
 /// The pose of a placed shape.
 pub fn placed_pose(s: &PlacedShape) -> Pose {
     pose(s.position, s.angle)

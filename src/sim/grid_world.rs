@@ -16,7 +16,7 @@
 //! - A collision is the robot's cell entering the inflated moving layer.
 
 use super::contact::{unit_toward, Contact, STATIC};
-use super::geometry::{pose, shared_shape};
+use super::geometry::{past_border, pose, shared_shape};
 use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::scenario::bounds;
@@ -311,19 +311,12 @@ impl GridWorld {
     }
 }
 
-/// Moves every obstacle's script on by `dt` s in sub-steps of the
-/// physics `dt`. Bouncing scripts test the raw static layer and the
-/// world border.
 /// True when a moving obstacle of bounding radius `r` may not be centred
 /// at `p`: past the world's border or on a raw static cell. The test
 /// bouncing scripts turn at.
 fn script_blocked(scenario: &Scenario, raw: &OccupancyGrid, r: f64, p: [f64; 2]) -> bool {
-    let (size, res) = (scenario.size, scenario.resolution);
-    p[0] - r < 0.0
-        || p[1] - r < 0.0
-        || p[0] + r > size[0]
-        || p[1] + r > size[1]
-        || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
+    let res = scenario.resolution;
+    past_border(scenario.size, r, p) || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
 }
 
 /// Obstacle `index`'s script state at the start of an episode of `seed`:
@@ -339,6 +332,9 @@ fn start_state(scenario: &Scenario, raw: &OccupancyGrid, index: usize, seed: u64
     state
 }
 
+/// Moves every obstacle's script on by `dt` s in sub-steps of the
+/// physics `dt`. Bouncing scripts test the raw static layer and the
+/// world border.
 fn advance_scripts(obstacles: &mut [GridObstacle], scenario: &Scenario, raw: &OccupancyGrid, dt: f64) {
     let sub = (dt / scenario.timing.dt).ceil().max(1.0) as usize;
     for (o, m) in obstacles.iter_mut().zip(&scenario.moving) {

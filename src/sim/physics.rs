@@ -22,7 +22,7 @@
 //!   from rapier's event handler.
 
 use super::contact::{unit_toward, Contact, STATIC};
-use super::geometry::{placed_pose, pose, shared_shape};
+use super::geometry::{past_border, placed_pose, pose, shared_shape};
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::script::{obstacle_seed, script_phase};
 use crate::scenario::{BodyKind, PlacedShape, Scenario, Script, ScriptState, Shape};
@@ -156,7 +156,7 @@ fn script_blocked(
     (shape, radius, angle): (&SharedShape, f64, f64),
     p: [f64; 2],
 ) -> bool {
-    if p[0] - radius < 0.0 || p[1] - radius < 0.0 || p[0] + radius > size[0] || p[1] + radius > size[1] {
+    if past_border(size, radius, p) {
         return true;
     }
     let at = pose(p, angle as f32 as f64);
