@@ -103,11 +103,14 @@ fn network(c: &mut Criterion) {
     group.finish();
 
     // Training throughput with one learning step per environment step:
-    // 128 steps of the default recipe, learning from step 64.
+    // 128 steps of the default recipe, learning from step 64, with the
+    // allocator setting `gundamq train` makes (freed tensor memory kept).
+    gundamq::io::keep_freed_memory();
     let mut slow = c.benchmark_group("gundamq training");
     slow.sample_size(10);
-    // The same with advantage learning, whose targets take one more
-    // target-network pass over s_t: the ratio of the two is its cost.
+    // The same with advantage learning, whose gaps are read from the
+    // target network's pass over the pair window it encodes anyway: the
+    // ratio of the two is its cost.
     for (name, alpha) in [
         ("128 env steps, 1 learning step each after 64", 0.0),
         ("128 env steps, 1 learning step each after 64, advantage learning", 0.9),

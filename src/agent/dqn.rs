@@ -536,18 +536,20 @@ impl Learner {
         let (pf, pv) = self.buffers.pair.clone();
         let (frames, vector) = sequence_tensors(pf, pv, [b, t + 1, w], &train_device);
 
-        // Online network: Q(s_t, ·) with gradients; h_{t+1} for the priority.
-        let (h, h_next) = net.features_pair(frames, vector);
+        // Online network: Q(s_t, ·) with gradients; h_{t+1} for the
+        // priority. Double DQN: the online network picks a' in the
+        // bootstrap state, the target network values it (without
+        // autodiff). The target network's pass needs nothing of the online
+        // one, so it runs beside it (the backend computes each pass on one
+        // thread; the values do not depend on which thread).
+        let ((h, h_next), (values, gaps)) = rayon::join(
+            || net.features_pair(frames, vector),
+            || self.target_values(&actions, true),
+        );
         let q = net.head.forward(h.clone());
-
-        // Double DQN: the online network picks a' in the bootstrap state,
-        // the target network values it (both without autodiff).
-        let inner = self.target.devices()[0].clone();
-        let (bf, bv) = self.buffers.boot.clone();
-        let (bf, bv) = sequence_tensors(bf, bv, [b, t, w], &inner);
-        let online = host(net.valid().forward(bf.clone(), bv.clone()));
-        let values = host(self.target.forward(bf, bv));
-        let gaps = self.action_gaps(&actions, &inner);
+        let (hs, hn) = (host(h.clone().detach()), host(h_next.detach()));
+        let hd = hs.len() / b;
+        let online = self.online_values(&net.valid(), Some(&hn), b);
         let y: Vec<f32> = (0..b)
             .map(|k| {
                 let q = &online[k * ACTIONS..(k + 1) * ACTIONS];
@@ -576,8 +578,6 @@ impl Learner {
 
         // New priorities: |δ| + α · cos(h_t, h_{t+1}).
         let td: Vec<f32> = td.detach().into_data().try_to_vec().expect("f32");
-        let (hs, hn) = (host(h.detach()), host(h_next.detach()));
-        let hd = hs.len() / b;
         for (k, &i) in sample.indices.iter().enumerate() {
             let sim = cosine_similarity(&hs[k * hd..(k + 1) * hd], &hn[k * hd..(k + 1) * hd]);
             self.replay.update(i, td[k] as f64, sim);
@@ -585,25 +585,75 @@ impl Learner {
         (net, loss_value)
     }
 
-    /// Advantage learning's gaps `V̄(s_t) − Q̄(s_t, a_t)` of the filled
-    /// batch, from the target network, the maximum over the moves free in
-    /// `s_t` under the action mask; `None` when `advantage_alpha` is 0.
-    fn action_gaps(&self, actions: &[usize], device: &Device) -> Option<Vec<f32>> {
-        if self.cfg.advantage_alpha == 0.0 {
-            return None;
-        }
+    /// The target network's part of the filled batch's targets:
+    /// Q̄(s_{t+n}, ·) and, with advantage learning, its gaps in s_t.
+    ///
+    /// With one-step returns the bootstrap window s_{t+1} and the state
+    /// window s_t are the two windows of the pair, so with advantage
+    /// learning the target network encodes the pair's `T+1` frames once for
+    /// both; otherwise each window gets its own pass. The two ways give the
+    /// same values (a test holds them equal).
+    fn target_values(&self, actions: &[usize], shared: bool) -> (Vec<f32>, Option<Vec<f32>>) {
         let (b, t, w) = (actions.len(), self.buffers.t, self.cfg.observation.window);
-        let (pf, pv) = self.buffers.pair.clone();
-        let (frames, vector) = sequence_tensors(pf, pv, [b, t + 1, w], device);
-        let q = host(self.target.forward(frames.narrow(1, 0, t), vector.narrow(1, 0, t)));
-        let gaps = (0..b).map(|k| {
+        let inner = self.target.devices()[0].clone();
+        let pair = || {
+            let (pf, pv) = self.buffers.pair.clone();
+            sequence_tensors(pf, pv, [b, t + 1, w], &inner)
+        };
+        let advantage = self.cfg.advantage_alpha != 0.0;
+        if shared && self.cfg.n_step == 1 && advantage {
+            let (pf, pv) = pair();
+            let (th, th_next) = self.target.features_pair(pf, pv);
+            let values = host(self.target.head.forward(th_next));
+            let gaps = self.action_gaps(actions, &host(self.target.head.forward(th)));
+            return (values, Some(gaps));
+        }
+        let (bf, bv) = self.buffers.boot.clone();
+        let (bf, bv) = sequence_tensors(bf, bv, [b, t, w], &inner);
+        let values = host(self.target.forward(bf, bv));
+        let gaps = advantage.then(|| {
+            let (pf, pv) = pair();
+            let q = self.target.forward(pf.narrow(1, 0, t), pv.narrow(1, 0, t));
+            self.action_gaps(actions, &host(q))
+        });
+        (values, gaps)
+    }
+
+    /// The online network `acting`'s Q(s_{t+n}, ·) of the filled batch,
+    /// for the Double-DQN pick. With one-step returns s_{t+1} is the pair
+    /// window's newest, whose features `h_next` (`[B, H]`, flat) the
+    /// learning step's own pass has computed: the values are the head on
+    /// them. Otherwise (or without `h_next`) a pass over the bootstrap
+    /// windows.
+    fn online_values(&self, acting: &GundamQNet, h_next: Option<&[f32]>, b: usize) -> Vec<f32> {
+        let (t, w) = (self.buffers.t, self.cfg.observation.window);
+        let inner = self.target.devices()[0].clone();
+        match h_next {
+            Some(hn) if self.cfg.n_step == 1 => {
+                host(acting.head.forward(tensor(hn.to_vec(), [b, hn.len() / b], &inner)))
+            }
+            _ => {
+                let (bf, bv) = self.buffers.boot.clone();
+                let (bf, bv) = sequence_tensors(bf, bv, [b, t, w], &inner);
+                host(acting.forward(bf, bv))
+            }
+        }
+    }
+
+    /// Advantage learning's gaps `V̄(s_t) − Q̄(s_t, a_t)` of the filled
+    /// batch from the target network's values `q` of `s_t` (`[B, A]`,
+    /// flat), the maximum over the moves free in `s_t` under the action
+    /// mask.
+    fn action_gaps(&self, actions: &[usize], q: &[f32]) -> Vec<f32> {
+        let w = self.cfg.observation.window;
+        let gaps = actions.iter().enumerate().map(|(k, &a)| {
             let mut qk = q[k * ACTIONS..(k + 1) * ACTIONS].to_vec();
             if self.cfg.action_mask {
                 qk = masked(&qk, &free_moves_in(self.buffers.state_newest(k), w));
             }
-            qk[argmax(&qk)] - q[k * ACTIONS + actions[k]]
+            qk[argmax(&qk)] - q[k * ACTIONS + a]
         });
-        Some(gaps.collect())
+        gaps.collect()
     }
 }
 
@@ -698,7 +748,26 @@ mod tests {
             learner.buffers.fill(k, &s, &learner.frames);
             actions.push(s.action as usize);
         }
-        let gaps = learner.action_gaps(&actions, &device).unwrap();
+        // Each window its own pass, and the shared passes of one-step
+        // returns (the pair encoded once, the online h_{t+1} reused): the
+        // same values to the bit, so a run trains the same weights either
+        // way (every frame is encoded on its own, and each window's
+        // recurrence reads the same embeddings).
+        let (values, separate_gaps) = learner.target_values(&actions, false);
+        let (shared_values, gaps) = learner.target_values(&actions, true);
+        let separate_online = learner.online_values(&learner.acting, None, steps);
+        let (pf, pv) = learner.buffers.pair.clone();
+        let (pf, pv) = sequence_tensors(pf, pv, [steps, 5, 8], &device);
+        let (_, h_next) = learner.acting.features_pair(pf, pv);
+        let online = learner.online_values(&learner.acting, Some(&host(h_next)), steps);
+        let gaps = gaps.unwrap();
+        for (name, a, b) in [
+            ("online", &separate_online, &online),
+            ("target", &values, &shared_values),
+            ("gaps", separate_gaps.as_ref().unwrap(), &gaps),
+        ] {
+            assert_eq!(a, b, "{name}");
+        }
         for (k, &gap) in gaps.iter().enumerate() {
             let s = *learner.replay.get(k);
             let state = &seen[s.frame as usize];
@@ -715,7 +784,7 @@ mod tests {
         );
         learner.cfg.advantage_alpha = 0.0;
         assert!(
-            learner.action_gaps(&actions, &device).is_none(),
+            learner.target_values(&actions, true).1.is_none(),
             "off: the paper's target"
         );
     }

@@ -176,6 +176,7 @@ fn settings(args: &TrainArgs) -> TrainSettings {
 }
 
 pub fn run(args: TrainArgs) -> anyhow::Result<()> {
+    gundamq::io::keep_freed_memory();
     let mut settings = settings(&args);
     if let (Some(file), Some(index)) = (&args.sweep, args.index) {
         let entry = Sweep::load(file)?.entry(index, file)?;

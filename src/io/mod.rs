@@ -1,8 +1,11 @@
 //! File input and output shared by every layer: reading a text file with
 //! its name in the error, writing an output file atomically, and replacing
-//! a whole set of output files at once ([`OutputSet`]).
+//! a whole set of output files at once ([`OutputSet`]), and the process's
+//! allocator setting for training ([`keep_freed_memory`]).
 
+mod allocator;
 mod output_set;
+pub use allocator::keep_freed_memory;
 pub use output_set::OutputSet;
 
 use crate::{Error, Result};
