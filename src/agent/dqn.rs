@@ -9,7 +9,8 @@
 //! act:     ε_t decides whether to explore, Boltzmann(T) how; else argmax Q
 //! observe: store the frame once (FrameRing) and the transition (PER, max priority)
 //! learn:   every `train_every` steps: sample B sequences of T+1 frames (s_t, s_{t+1})
-//!            and the T frames of s_{t+n}
+//!            and the T frames of s_{t+n} (n = 1: the pair's newer window, so its
+//!            online and target encodings are shared with the s_t ones)
 //!          y = R^(n) + γ^n (1 − terminated) Q_target(s_{t+n}, argmax_a Q(s_{t+n}, a))
 //!          with `advantage_alpha` α > 0: y −= α (max_b Q_target(s_t, b) − Q_target(s_t, a_t))
 //!          loss = mean_i w_i · Huber(Q(s_i, a_i) − y_i) → Adam
