@@ -19,7 +19,7 @@
 
 use super::method::Method;
 use super::navigate::NavConfig;
-use super::record::{move_contact, record, Episode, EpisodeRecord, Outcome, Reference};
+use super::record::{move_contact, move_ticks, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::agent::greedy::Greedy;
 use crate::agent::model::Policy;
 use crate::control::shield::Shield;
@@ -188,18 +188,12 @@ fn run_decided(
                 plans: decisions.0,
                 planning: decisions.1,
                 contacts: match (info.collision, cells.as_slice()) {
-                    (true, [.., from, to]) => {
-                        // A move of d cells took d ticks (a stand: one).
-                        let d = (to.x as f64 - from.x as f64).hypot(to.y as f64 - from.y as f64);
-                        let dt = env.tick() * d.max(1.0);
-                        vec![move_contact(env.world(), (*from, *to), scenario.resolution, dt)]
+                    (true, [.., to]) => {
+                        // The last move (from the cell before; none: it stood).
+                        let from = cells.len().checked_sub(2).map_or(*to, |i| cells[i]);
+                        let dt = env.tick() * move_ticks(from, *to);
+                        vec![move_contact(env.world(), (from, *to), scenario.resolution, dt)]
                     }
-                    (true, [only]) => vec![move_contact(
-                        env.world(),
-                        (*only, *only),
-                        scenario.resolution,
-                        env.tick(),
-                    )],
                     _ => Vec::new(),
                 },
                 ..Outcome::of_cells(&cells, scenario.resolution, info.time)

@@ -33,7 +33,7 @@
 
 use super::method::Method;
 use super::planner::{NavPlanner, SamplingConfig};
-use super::record::{cells_to_points, move_contact, record, Episode, EpisodeRecord, Outcome, Reference};
+use super::record::{cells_to_points, move_contact, move_ticks, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::control::dwa::{Dwa, DwaConfig, Track};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
@@ -666,16 +666,6 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         ..Outcome::of_cells(&cells, res, gw.time())
     };
     Ok(record(episode(&reference), outcome))
-}
-
-/// Ticks a move between neighbours `a` and `b` lasts: one straight, √2
-/// diagonally.
-fn move_ticks(a: Cell, b: Cell) -> f64 {
-    if a.x != b.x && a.y != b.y {
-        crate::grid::SQRT_2
-    } else {
-        1.0
-    }
 }
 
 /// How much longer than the planners' look-ahead a grid robot's evasive

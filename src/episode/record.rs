@@ -127,6 +127,16 @@ pub(crate) fn cells_to_points(cells: &[Cell], res: f64) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// Ticks a move between neighbours `a` and `b` lasts: one straight, √2
+/// diagonally (a stand, `a == b`: one).
+pub(crate) fn move_ticks(a: Cell, b: Cell) -> f64 {
+    if a.x != b.x && a.y != b.y {
+        crate::grid::SQRT_2
+    } else {
+        1.0
+    }
+}
+
 /// The contact a grid robot makes with `world`'s moving layer after a
 /// `dt`-second move from cell `from` to cell `to` (`res` m cells; the same
 /// cell: it stood), moving at the move's mean velocity.

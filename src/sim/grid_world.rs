@@ -271,7 +271,7 @@ impl GridWorld {
             Some((o, m)) => {
                 let n = unit_toward(at, o.state.position, [1.0, 0.0]);
                 Contact {
-                    appeared: m.appear > 0.0 && m.appear > self.time - self.last_advance - 1e-9,
+                    appeared: m.appeared_within(self.time, self.last_advance),
                     ..Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
                 }
             }

@@ -464,7 +464,7 @@ impl PhysicsWorld {
             Some((o, m)) => Contact {
                 // This step or the last enabled it (rapier reports the start
                 // of an overlap it finds on enabling at the next step).
-                appeared: m.appear > 0.0 && m.appear > self.time - self.scenario.timing.dt - 1e-9,
+                appeared: m.appeared_within(self.time, self.scenario.timing.dt),
                 ..Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
             },
             None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], n),
