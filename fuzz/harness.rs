@@ -86,3 +86,44 @@ pub fn model_card(data: &[u8]) {
         check_refusal("model card", &file.with_extension("json"), &e);
     }
 }
+
+/// `parse_manifest` and `merge_read`: a shard's `shard.json` as `gundamq
+/// merge DIR` reads it (with no records: a manifest listing episodes is
+/// refused for them first). No count, index or `N` may panic or allocate
+/// without bound.
+pub fn shard_manifest(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let file = Path::new(NAME).join("shard.json");
+    match gundamq::experiment::shard::parse_manifest(text, &file) {
+        Ok(manifest) => {
+            assert!(manifest.shard.index < manifest.shard.count);
+            if !manifest.episodes.is_empty() {
+                return;
+            }
+            let shard = gundamq::experiment::shard::ShardDir {
+                dir: Path::new(NAME).to_path_buf(),
+                manifest,
+                records: Vec::new(),
+            };
+            if let Err(e) = gundamq::experiment::shard::merge_read(&[shard]) {
+                assert!(!e.to_string().trim().is_empty(), "merge: empty error");
+            }
+        }
+        Err(e) => check_refusal("shard", &file, &e),
+    }
+}
+
+/// `ControllerParams::parse`: a ros2_control / ROS 1 controller YAML as a
+/// world's `controller` names it; aliases are bounded before expansion.
+pub fn controller_yaml(data: &[u8]) {
+    let Some(text) = text(data) else { return };
+    let file = Path::new(NAME).with_extension("yaml");
+    match gundamq::robot::controller_params::ControllerParams::parse(text, &file) {
+        Ok(p) => {
+            for v in [p.wheel_separation_multiplier, p.wheel_radius_multiplier] {
+                assert!(v.is_finite() && v > 0.0, "multiplier {v}");
+            }
+        }
+        Err(e) => check_refusal("controller yaml", &file, &e),
+    }
+}

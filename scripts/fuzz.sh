@@ -4,7 +4,8 @@
 #
 #   scripts/fuzz.sh [SECONDS] [TARGET...]
 #
-# Targets: scenario_toml urdf movingai_map movingai_scen model_card (all by
+# Targets: scenario_toml urdf movingai_map movingai_scen model_card
+# shard_manifest controller_yaml (all by
 # default). cargo-fuzz needs nightly features; RUSTC_BOOTSTRAP=1 lets the
 # stable toolchain build them. The sanitizer is off (`-s none`): the readers
 # are safe Rust, and without ASan libFuzzer runs several times faster.
@@ -19,7 +20,7 @@ set -euo pipefail
 secs=${1:-60}
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scenario_toml urdf movingai_map movingai_scen model_card)
+[ ${#targets[@]} -gt 0 ] || targets=(scenario_toml urdf movingai_map movingai_scen model_card shard_manifest controller_yaml)
 cd "$(dirname "$0")/../fuzz"
 command -v cargo-fuzz >/dev/null || { echo "error: cargo-fuzz is not installed; run: cargo install cargo-fuzz" >&2; exit 2; }
 export RUSTC_BOOTSTRAP=1

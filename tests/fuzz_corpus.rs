@@ -53,3 +53,13 @@ fn movingai_scen_corpus() {
 fn model_card_corpus() {
     replay("model_card", harness::model_card);
 }
+
+#[test]
+fn shard_manifest_corpus() {
+    replay("shard_manifest", harness::shard_manifest);
+}
+
+#[test]
+fn controller_yaml_corpus() {
+    replay("controller_yaml", harness::controller_yaml);
+}

@@ -125,6 +125,16 @@ fn bad_shard_sets_are_refused_naming_the_folders() {
     v["episodes"][0] = first_of_k0;
     std::fs::write(tampered.join("shard.json"), v.to_string()).unwrap();
     std::fs::copy(parts[2].join("episodes.json"), tampered.join("episodes.json")).unwrap();
+    let e = err(merge(&[parts[0].clone(), parts[1].clone(), tampered.clone()], &out));
+    // Its records no longer match the list: refused for that first.
+    assert!(e.contains("but shard.json lists episode"), "{e}");
+    // The records edited to match: the episode is now held twice.
+    let records = std::fs::read_to_string(parts[0].join("episodes.json")).unwrap();
+    let first_record = serde_json::from_str::<serde_json::Value>(&records).unwrap()[0].clone();
+    let mut mine: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(parts[2].join("episodes.json")).unwrap()).unwrap();
+    mine[0] = first_record;
+    std::fs::write(tampered.join("episodes.json"), mine.to_string()).unwrap();
     let e = err(merge(&[parts[0].clone(), parts[1].clone(), tampered], &out));
     assert!(e.contains("is in both") || e.contains("is in no shard"), "{e}");
     // Not a shard folder at all.

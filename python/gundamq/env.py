@@ -30,6 +30,7 @@ the episode's seed from the environment's ``np_random``.
 
 from __future__ import annotations
 
+import math
 import operator
 from typing import Any, Optional
 
@@ -136,12 +137,21 @@ class NavEnv(gymnasium.Env):
             raise ValueError(f"scenario must be a string (a world name, a .toml path or random:DENSITY), got {scenario!r}")
         if mode not in ("grid", "continuous"):
             raise ValueError(f"mode must be 'grid' or 'continuous', got {mode!r}")
-        if int(render_width) < 16:
-            raise ValueError(f"render_width must be at least 16 pixels, got {render_width!r}")
+        render_width = int(render_width)
+        if not 16 <= render_width <= _native.MAX_RENDER_WIDTH:
+            raise ValueError(
+                f"render_width must be in 16..={_native.MAX_RENDER_WIDTH} pixels, got {render_width!r}"
+            )
         steps = check_max_steps(max_episode_steps)
         self._native = _native.NativeEnv(scenario, mode, robot, self._velocity_actions, steps, phases)
         self.description = self._native.describe()
         d = self.description
+        w, h = d["size"]
+        if render_width * math.ceil(render_width * h / w) > _native.MAX_RENDER_PIXELS:
+            raise ValueError(
+                f"render_width {render_width} makes frames of this {w}×{h} m world larger than "
+                f"{_native.MAX_RENDER_PIXELS} pixels; give a smaller render_width"
+            )
         self.observation_space = observation_space(d)
         self._shapes = [self.observation_space[f].shape for f in FIELDS]
         self.action_space = self._make_action_space()

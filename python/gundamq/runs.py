@@ -82,6 +82,24 @@ def plan(
     return report
 
 
+def _names(value, name: str, split: bool = True) -> list:
+    """A list of names from one string (``"astar"``, or comma-separated as
+    on the command line, ``"astar,bfs"``, where ``split``) or an iterable
+    of strings."""
+    if isinstance(value, str):
+        items = [v.strip() for v in value.split(",")] if split else [value]
+    else:
+        try:
+            items = list(value)
+        except TypeError:
+            raise ValueError(f"{name} must be a string or a list of strings, got {value!r}") from None
+        if not all(isinstance(v, str) for v in items):
+            raise ValueError(f"{name} must be a string or a list of strings, got {value!r}")
+    if not items or any(not v for v in items):
+        raise ValueError(f"{name} must name at least one item, and no empty one: got {value!r}")
+    return items
+
+
 def compare(
     scenarios: Union[str, Iterable[str]],
     algos: Optional[Iterable[str]] = None,
@@ -95,10 +113,11 @@ def compare(
 
     Args:
         scenarios: shipped world names, scenario files, ``random:DENSITY``
-            or ``dynamic:DENSITY`` (one string or several).
+            or ``dynamic:DENSITY`` (one string or a list).
         algos: planners as for ``plan`` and ``gundamq`` (the shipped
-            model); default: all of them.
-        modes: ``grid`` and/or ``continuous``.
+            model), a list or one string (comma-separated as on the
+            command line: ``"astar,bfs"``); default: all of them.
+        modes: ``grid`` and/or ``continuous``, a list or one string.
         seeds: a count (seeds ``0..N``) or a ``range`` of consecutive seeds.
         follower: ``dwa`` or ``pure-pursuit`` (continuous mode).
         jobs: worker threads (default: every core).
@@ -107,9 +126,12 @@ def compare(
         The episode records of ``results.json``, one dict each, in
         (scenario, algorithm, mode, seed) order: ``pandas.DataFrame(records)``
         makes the table.
+
+    Ctrl-C stops the run between episodes and raises ``KeyboardInterrupt``.
     """
-    if isinstance(scenarios, str):
-        scenarios = [scenarios]
+    scenarios = _names(scenarios, "scenarios", split=False)
+    algos = None if algos is None else _names(algos, "algos")
+    modes = _names(modes, "modes")
     if isinstance(seeds, range):
         if seeds.step != 1 or len(seeds) == 0:
             raise ValueError(f"seeds must be a non-empty range of step 1, got {seeds!r}")
@@ -122,9 +144,9 @@ def compare(
         raise ValueError(f"jobs must be at least 1, got {jobs!r}")
     return json.loads(
         _native.compare(
-            [str(s) for s in scenarios],
-            None if algos is None else [str(a) for a in algos],
-            [str(m) for m in modes],
+            scenarios,
+            algos,
+            modes,
             count,
             first,
             str(follower),

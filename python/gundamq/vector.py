@@ -49,8 +49,8 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         phases: Optional[str] = None,
     ):
         n = int(num_envs)
-        if n < 1:
-            raise ValueError(f"num_envs must be at least 1, got {num_envs!r}")
+        if not 1 <= n <= _native.MAX_VECTOR_ENVS:
+            raise ValueError(f"num_envs must be in 1..={_native.MAX_VECTOR_ENVS}, got {num_envs!r}")
         if mode not in ("grid", "continuous"):
             raise ValueError(f"mode must be 'grid' or 'continuous', got {mode!r}")
         if continuous_actions and mode != "continuous":

@@ -322,6 +322,11 @@ impl NativeVectorEnv {
         max_episode_steps: Option<usize>,
         phases: Option<String>,
     ) -> PyResult<Self> {
+        if !(1..=MAX_VECTOR_ENVS).contains(&num_envs) {
+            return Err(PyValueError::new_err(format!(
+                "num_envs must be in 1..={MAX_VECTOR_ENVS}, got {num_envs}"
+            )));
+        }
         let cfg = config(scenario, mode, robot, velocity_actions, (max_episode_steps, phases))?;
         let venv = py.detach(|| VectorEnv::new(&cfg, num_envs)).map_err(py_err)?;
         Ok(NativeVectorEnv { venv })
@@ -397,6 +402,12 @@ fn plan(
     let (start, goal) = (cell(start), cell(goal));
     py.detach(|| {
         let query = match blocked {
+            Some((w, h, _)) if w.checked_mul(h).is_none_or(|n| n > MAX_MAP_CELLS) => {
+                return Err(gundamq::Error::invalid(
+                    "map",
+                    format!("a {w}×{h} array is more than the {MAX_MAP_CELLS} cells a map may have"),
+                ))
+            }
             Some((w, h, flags)) => QueryMap {
                 name: format!("array {w}×{h}"),
                 grid: OccupancyGrid::from_blocked(w, h, 1.0, flags.iter().map(|&b| b != 0).collect())?,
@@ -456,16 +467,60 @@ fn compare(
         let policy = gundamq::agent::model::Policy::shipped().map_err(py_err)?;
         cfg.policy = Some(std::sync::Arc::new(policy));
     }
-    py.detach(|| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(jobs.unwrap_or(0))
-            .build()
-            .map_err(|e| gundamq::Error::invalid("jobs", e.to_string()))?;
-        let records = pool.install(|| run_compare(&specs, &cfg, &|| {}))?;
-        Ok(serde_json::to_string(&results_json(&records)).expect("records serialize"))
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    if let Some(j) = jobs.filter(|&j| j > MAX_JOBS_PER_CORE * cores) {
+        return Err(PyValueError::new_err(format!(
+            "jobs must be at most {} ({MAX_JOBS_PER_CORE} per core), got {j}",
+            MAX_JOBS_PER_CORE * cores
+        )));
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.unwrap_or(cores))
+        .build()
+        .map_err(|e| PyOSError::new_err(e.to_string()))?;
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    cfg.cancel = Some(cancel.clone());
+    // The run works on its own thread while this one, holding the GIL
+    // between short waits, lets Ctrl-C through: it stops the run between
+    // episodes and raises KeyboardInterrupt.
+    let (specs, cfg) = (&specs, &cfg);
+    std::thread::scope(|scope| {
+        let (tx, rx) = std::sync::mpsc::channel();
+        scope.spawn(move || {
+            let _ = tx.send(pool.install(|| run_compare(specs, cfg, &|| {})));
+        });
+        let mut rx = rx;
+        loop {
+            let wait = std::time::Duration::from_millis(50);
+            // The receiver goes into the GIL-free wait and back (it is Send, not Sync).
+            let (got, back) = py.detach(move || (rx.recv_timeout(wait), rx));
+            rx = back;
+            match got {
+                Ok(records) => {
+                    let records = records.map_err(py_err)?;
+                    return Ok(serde_json::to_string(&results_json(&records)).expect("records serialize"));
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    if let Err(interrupt) = py.check_signals() {
+                        cancel.store(true, std::sync::atomic::Ordering::Relaxed);
+                        let _ = py.detach(move || rx.recv());
+                        return Err(interrupt);
+                    }
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(PyOSError::new_err("the comparison run's thread ended without a result"))
+                }
+            }
+        }
     })
-    .map_err(py_err)
 }
+
+/// Worker threads `compare` may start per core, as the CLI's `--jobs`.
+const MAX_JOBS_PER_CORE: usize = 4;
+/// The most environments one vector environment holds.
+const MAX_VECTOR_ENVS: usize = 4096;
+/// The most cells a map array handed to `plan` may have (as a scenario's grid).
+const MAX_MAP_CELLS: usize = 16 << 20;
 
 #[pymodule]
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -474,5 +529,9 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(compare, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("MAX_RENDER_WIDTH", gundamq::gym::frame::MAX_RENDER_WIDTH)?;
+    m.add("MAX_RENDER_PIXELS", gundamq::gym::frame::MAX_RENDER_PIXELS)?;
+    m.add("MAX_VECTOR_ENVS", MAX_VECTOR_ENVS)?;
+    m.add("MAX_MAP_CELLS", MAX_MAP_CELLS)?;
     Ok(())
 }

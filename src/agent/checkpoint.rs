@@ -43,8 +43,8 @@ fn model_error(path: &Path, reason: impl std::fmt::Display) -> Error {
 /// Writes the learner and `state` into a fresh folder beside `dir`, then
 /// swaps it in for `dir`.
 pub fn save(dir: &Path, learner: &Learner, state: &serde_json::Value) -> Result<()> {
-    let tmp = dir.with_extension("tmp");
-    let old = dir.with_extension("old");
+    let tmp = beside(dir, "partial");
+    let old = beside(dir, "previous");
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp).map_err(|e| Error::io(&tmp, e))?;
     let f = Files::in_dir(&tmp);
@@ -74,12 +74,20 @@ pub fn save(dir: &Path, learner: &Learner, state: &serde_json::Value) -> Result<
 /// The checkpoint folder to resume from: `dir`, or the previous one kept
 /// beside it when an interruption fell between the two renames of [`save`].
 fn existing(dir: &Path) -> PathBuf {
-    let old = dir.with_extension("old");
+    let old = beside(dir, "previous");
     if !dir.exists() && old.exists() {
         old
     } else {
         dir.to_path_buf()
     }
+}
+
+/// `NAME.checkpoint.SUFFIX` beside the checkpoint `NAME.checkpoint`: a name
+/// only a checkpoint's own save makes, so clearing it loses nobody's file.
+fn beside(dir: &Path, suffix: &str) -> PathBuf {
+    let mut name = dir.file_name().unwrap_or_default().to_os_string();
+    name.push(format!(".{suffix}"));
+    dir.with_file_name(name)
 }
 
 /// The run state saved with the checkpoint in `dir` (read before the
@@ -103,7 +111,15 @@ pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<
     let f = Files::in_dir(&existing(dir));
     let load = |m: GundamQNet, p: &Path| -> Result<GundamQNet> {
         let rec = ModuleRecord::load(p).map_err(|e| model_error(p, e))?;
-        m.try_load_record(rec).map_err(|e| model_error(p, e))
+        let net = m.try_load_record(rec).map_err(|e| model_error(p, e))?;
+        if !crate::agent::network::all_finite(&net) {
+            return Err(model_error(
+                p,
+                "the weights hold non-finite numbers (the run diverged before this checkpoint); \
+                 resuming would train on NaN: start afresh or branch from an earlier run",
+            ));
+        }
+        Ok(net)
     };
     let online = load(learner.online().clone(), &f.online)?;
     let target = load(learner.target.clone(), &f.target)?;
@@ -119,4 +135,60 @@ pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<
         learner.load_replay(&f.replay)?;
     }
     Ok(has_replay)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::agent::dqn::DqnConfig;
+    use crate::agent::network::{Architecture, Variant};
+    use crate::env::ObservationConfig;
+    use burn::module::{ModuleMapper, Param};
+    use burn::prelude::*;
+
+    /// Every weight NaN: what a diverged run leaves.
+    struct Poison;
+    impl ModuleMapper for Poison {
+        fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+            param.map(|t| t.mul_scalar(f32::NAN))
+        }
+    }
+
+    #[test]
+    fn a_checkpoint_with_non_finite_weights_is_refused_on_resume() {
+        let mut cfg = DqnConfig::new(Variant::Full, 100);
+        cfg.observation = ObservationConfig {
+            window: 8,
+            history: 4,
+            coarse: 2,
+            ..Default::default()
+        };
+        cfg.architecture = Architecture {
+            conv1: 4,
+            conv2: 8,
+            embed: 16,
+            hidden: 16,
+            heads: 2,
+            ..Default::default()
+        };
+        cfg.batch_size = 4;
+        cfg.replay.capacity = 16;
+        let device = Device::flex();
+        let mut learner = Learner::new(cfg.clone(), &device).unwrap();
+        let dir = tempfile::tempdir().unwrap();
+        let checkpoint = dir.path().join("run.checkpoint");
+        save(&checkpoint, &learner, &serde_json::json!({})).unwrap();
+        let mut fresh = Learner::new(cfg.clone(), &device).unwrap();
+        restore(&checkpoint, &mut fresh, 0).unwrap();
+        learner.target = learner.target.clone().map(&mut Poison);
+        save(&checkpoint, &learner, &serde_json::json!({})).unwrap();
+        let err = restore(&checkpoint, &mut fresh, 0).unwrap_err().to_string();
+        assert!(err.contains("target.bpk") && err.contains("non-finite"), "{err}");
+        // Saving left nothing beside the checkpoint.
+        let beside: Vec<_> = std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(beside, ["run.checkpoint"]);
+    }
 }

@@ -210,17 +210,6 @@ pub struct Policy {
     pub origin: PathBuf,
 }
 
-/// FNV-1a 64 over byte slices, in hex.
-fn fnv1a(parts: &[&[u8]]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for part in parts {
-        for &b in *part {
-            h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
-        }
-    }
-    format!("{h:016x}")
-}
-
 impl Policy {
     /// Loads `FILE.bpk` and its `FILE.json`; errors name the file and say what is wrong.
     pub fn load(path: &Path) -> Result<Policy> {
@@ -255,7 +244,7 @@ impl Policy {
             .network
             .init(&super::compute_device())
             .map_err(|e| Error::model_file(&card_file, format!("network: {e}")))?;
-        let fingerprint = fnv1a(&[card_json.as_bytes(), &weights]);
+        let fingerprint = crate::io::fnv1a(&[card_json.as_bytes(), &weights]);
         let record = ModuleRecord::from_bytes(burn::tensor::Bytes::from_bytes_vec(weights))
             .map_err(|e| Error::model_file(origin, format!("not a burnpack model file: {e}")))?;
         let net = net.try_load_record(record).map_err(|e| {

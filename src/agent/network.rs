@@ -403,6 +403,22 @@ pub enum TemporalBlock<'a> {
     Plain(&'a Lstm),
 }
 
+/// Whether every weight of `module` is a finite number (a diverged run
+/// leaves NaN or ∞ behind; a loader refuses such weights).
+pub fn all_finite<M: Module>(module: &M) -> bool {
+    struct Finite(bool);
+    impl burn::module::ModuleVisitor for Finite {
+        fn visit_float<const D: usize>(&mut self, param: &burn::module::Param<Tensor<D>>) {
+            if self.0 {
+                self.0 = param.val().is_finite().all().into_scalar::<bool>();
+            }
+        }
+    }
+    let mut check = Finite(true);
+    module.visit(&mut check);
+    check.0
+}
+
 impl GundamQNet {
     /// The network's temporal block.
     pub fn temporal_block(&self) -> TemporalBlock<'_> {

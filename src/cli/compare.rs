@@ -30,7 +30,8 @@ pub struct CompareArgs {
     /// Seeds 0..N per scenario, algorithm and mode.
     #[arg(long, default_value_t = 5)]
     pub seeds: u64,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; at most 4 per core: more only wait for a core and hold
+    /// their episodes' memory).
     #[arg(long)]
     pub jobs: Option<usize>,
     /// Output folder.
@@ -96,9 +97,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     if args.seeds == 0 {
         anyhow::bail!("--seeds must be at least 1");
     }
-    if args.jobs == Some(0) {
-        anyhow::bail!("--jobs must be at least 1 (leave it out to use every core)");
-    }
+    let jobs = super::worker_threads(args.jobs)?;
     let mut cfg = CompareConfig {
         algos: args.algos.clone().unwrap_or_else(Method::all),
         modes: args.modes.clone(),
@@ -130,11 +129,9 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let keys = run_keys(&specs, &cfg)?;
     check_file_names(&specs)?;
     // Refuses a folder of someone else's files before any work.
-    let mut set = OutputSet::create(&args.out)?;
+    let mut set = OutputSet::create(&args.out, &super::run_inputs(&specs, args.model.as_deref()))?;
     let bar = super::Progress::new(keys.len(), "episodes");
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()?;
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).build()?;
     let t0 = Instant::now();
     let records = pool.install(|| run_compare(&specs, &cfg, &|| bar.inc()))?;
     bar.finish();

@@ -143,7 +143,12 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         ..Default::default()
     };
     let keys = run_keys(&specs, &cfg)?;
-    let set = args.out.as_deref().map(OutputSet::create).transpose()?;
+    let inputs = super::run_inputs(&specs, args.model.as_deref());
+    let set = args
+        .out
+        .as_deref()
+        .map(|out| OutputSet::create(out, &inputs))
+        .transpose()?;
     let bar = super::Progress::new(keys.len(), "episodes");
     let records = run_compare(&specs, &cfg, &|| bar.inc())?;
     bar.finish();

@@ -22,7 +22,9 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     let (run, records) = merge(&args.shards)?;
     let specs = run.specs()?;
     let cfg = run.config()?;
-    let mut set = OutputSet::create(&args.out)?;
+    let mut inputs = args.shards.clone();
+    inputs.extend(specs.iter().flat_map(|s| s.input_files()));
+    let mut set = OutputSet::create(&args.out, &inputs)?;
     write_outputs(&mut set, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
     if run.command == "eval" {
         let summary = gundamq::experiment::outputs::eval_summary(&specs, &records, &cfg);

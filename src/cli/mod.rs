@@ -209,6 +209,39 @@ impl Progress {
 
 /// The model `--model` names, or the shipped default compiled into the binary;
 /// `revisit_penalty` overrides its card's loop-escape constant.
+/// How many worker threads a run may start per core.
+pub const JOBS_PER_CORE: usize = 4;
+
+/// `--jobs` as the thread count: every core when not given, at most
+/// [`JOBS_PER_CORE`] per core (capping says so).
+pub fn worker_threads(jobs: Option<usize>) -> anyhow::Result<usize> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    match jobs {
+        None => Ok(cores),
+        Some(0) => anyhow::bail!("--jobs must be at least 1 (leave it out to use every core)"),
+        Some(n) if n > JOBS_PER_CORE * cores => {
+            let cap = JOBS_PER_CORE * cores;
+            errln!("--jobs {n}: capped at {cap} ({JOBS_PER_CORE} per core on this machine's {cores})");
+            Ok(cap)
+        }
+        Some(n) => Ok(n),
+    }
+}
+
+/// The files a comparison run reads its episodes from: the scenarios' own
+/// and the model's, which its output folder must keep apart from.
+pub fn run_inputs(
+    specs: &[gundamq::experiment::suite::ScenarioSpec],
+    model: Option<&std::path::Path>,
+) -> Vec<std::path::PathBuf> {
+    let mut inputs: Vec<std::path::PathBuf> = specs.iter().flat_map(|s| s.input_files()).collect();
+    if let Some(model) = model {
+        inputs.push(model.to_path_buf());
+        inputs.push(gundamq::agent::model::card_path(model));
+    }
+    inputs
+}
+
 pub fn load_policy(
     model: Option<&std::path::Path>,
     epsilon: f64,

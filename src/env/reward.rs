@@ -125,7 +125,41 @@ pub fn second_difference(a: [[f64; 2]; 3]) -> f64 {
     (a[2][0] - 2.0 * a[1][0] + a[0][0]).hypot(a[2][1] - 2.0 * a[1][1] + a[0][1])
 }
 
+/// The largest reward magnitude a setting may have: past it, returns
+/// leave the range where an `f32` network learns anything.
+pub const MAX_REWARD: f64 = 1e6;
+
 impl RewardConfig {
+    /// Every setting finite and in range (weights in [0, 1], intensities
+    /// ≥ 0, rewards within ±[`MAX_REWARD`]); the error names the field.
+    pub fn validate(&self) -> crate::Result<()> {
+        let bad = |field: &str, why: String| Err(crate::Error::invalid(format!("reward.{field}"), why));
+        for (field, v) in [
+            ("omega_p", self.omega_p),
+            ("omega_c", self.omega_c),
+            ("omega_s", self.omega_s),
+        ] {
+            if !(0.0..=1.0).contains(&v) {
+                return bad(field, format!("must be in [0, 1], got {v}"));
+            }
+        }
+        for (field, v) in [("eta", self.eta), ("beta", self.beta)] {
+            if !(v.is_finite() && (0.0..=MAX_REWARD).contains(&v)) {
+                return bad(field, format!("must be a finite number in [0, {MAX_REWARD}], got {v}"));
+            }
+        }
+        for (field, v) in [
+            ("collision", self.collision),
+            ("goal", self.goal),
+            ("movement", self.movement),
+        ] {
+            if !(v.is_finite() && v.abs() <= MAX_REWARD) {
+                return bad(field, format!("must be a finite number within ±{MAX_REWARD}, got {v}"));
+            }
+        }
+        Ok(())
+    }
+
     /// The reward of a step that moved the distance `d` from
     /// `d_before` to `d_after` (cells), with the last three `a` samples.
     pub fn step(&self, d_before: f64, d_after: f64, a: [[f64; 2]; 3], collided: bool, reached: bool) -> RewardTerms {

@@ -8,7 +8,7 @@
 //! `timings.csv` and in the summary's time column.
 
 use super::records::{std_dev, Records};
-use super::shard::Shard;
+use super::slice::Shard;
 use super::suite::ScenarioSpec;
 use crate::agent::model::Policy;
 use crate::env::Mode;
@@ -115,6 +115,9 @@ pub struct CompareConfig {
     /// Every scenario's phase rule replaced by this one (`--phases`);
     /// `None`: each scenario's own ([`crate::scenario::Phases`]).
     pub phases: Option<Phases>,
+    /// Set (by a signal handler, say) to stop the run between episodes:
+    /// the episodes not yet started are not run, and the run fails.
+    pub cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl Default for CompareConfig {
@@ -131,6 +134,7 @@ impl Default for CompareConfig {
             all_trajectories: false,
             greedy_revisit_penalty: crate::agent::greedy::GREEDY_REVISIT_PENALTY,
             phases: None,
+            cancel: None,
         }
     }
 }
@@ -167,6 +171,13 @@ pub fn run_compare(
     super::memory::check_budget(largest, workers, jobs.len() as u64, cfg.memory_budget_gib)?;
     jobs.par_iter()
         .map(|&(si, method, mode, seed)| {
+            if cfg
+                .cancel
+                .as_ref()
+                .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+            {
+                return Err(Error::invalid("run", "interrupted before all its episodes ran"));
+            }
             let spec = &specs[si];
             let scenario = spec.scenario_with(seed, cfg.phases)?;
             let mut record = match method {
@@ -226,6 +237,17 @@ pub fn check_run(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<()> {
         return Err(Error::invalid(
             "seeds",
             format!("{total} episodes in one run is more than {MAX_EPISODES}; split it into smaller runs (fewer seeds or scenarios)"),
+        ));
+    }
+    if cfg.first_seed.checked_add(cfg.seeds).is_none() {
+        return Err(Error::invalid(
+            "seeds",
+            format!(
+                "{} seeds from seed {} run past the largest seed, {}",
+                cfg.seeds,
+                cfg.first_seed,
+                u64::MAX
+            ),
         ));
     }
     if let Some(m) = first_repeat(&cfg.algos) {

@@ -17,6 +17,7 @@ pub mod records;
 pub mod reproduce;
 pub mod scen;
 pub mod shard;
+pub mod slice;
 pub mod suite;
 pub mod sweep;
 pub mod training;

@@ -182,19 +182,7 @@ pub fn results_json(records: &[EpisodeRecord]) -> serde_json::Value {
     )
 }
 
-/// A file name from a scenario name: ASCII letters, digits, `-` and `_`
-/// kept, everything else `_`.
-pub fn file_safe(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
-}
+pub use crate::io::file_safe;
 
 /// Refuses scenarios whose pictures would overwrite each other (names
 /// that differ only outside ASCII letters and digits; equal names are

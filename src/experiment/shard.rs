@@ -8,10 +8,13 @@
 //! is heavy in one place still balance. A shard folder holds the usual
 //! outputs of its slice plus `shard.json` (the [`Manifest`]: the
 //! normalized arguments, N, K, the episode keys it holds, the gundamq
-//! version and the model's fingerprint) and `episodes.json` (its full
-//! records, trajectories and timings included), which the merge reads.
-//! Every episode is deterministic given its key, so the merged
-//! deterministic outputs are byte-identical to an unsharded run.
+//! version, the model's fingerprint and the digest of every input file
+//! that defines its episodes) and `episodes.json` (its full records,
+//! trajectories and timings included), which the merge reads. Every
+//! episode is deterministic given its key and inputs, so the merged
+//! deterministic outputs are byte-identical to an unsharded run; shards
+//! whose inputs differ (a world file edited between them), or whose
+//! records are not the episodes they claim, are refused.
 
 use super::compare::{CompareConfig, Method};
 use super::suite::{default_suite, ScenarioSpec};
@@ -21,41 +24,13 @@ use crate::io::OutputSet;
 use crate::scenario::Phases;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+pub use super::slice::{Shard, MAX_SHARDS};
+
 /// The format tag of [`Manifest`].
-pub const SHARD_FORMAT: &str = "gundamq-shard/1";
-
-/// Slice `index` of `count`: the episodes whose index is `index` mod `count`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Shard {
-    pub index: usize,
-    pub count: usize,
-}
-
-impl Shard {
-    /// Whether episode `i` of the canonical list is this shard's.
-    pub fn owns(&self, i: usize) -> bool {
-        i % self.count == self.index
-    }
-}
-
-impl std::str::FromStr for Shard {
-    type Err = Error;
-    /// `K/N` with `K` in `0..N`.
-    fn from_str(s: &str) -> Result<Shard> {
-        let bad = |why: &str| Error::invalid("shard", format!("`{s}`: {why}"));
-        let (k, n) = s.split_once('/').ok_or_else(|| bad("expected K/N, e.g. 0/4"))?;
-        let (index, count): (usize, usize) = (
-            k.trim().parse().map_err(|_| bad("K must be a whole number"))?,
-            n.trim().parse().map_err(|_| bad("N must be a whole number"))?,
-        );
-        if count == 0 || index >= count {
-            return Err(bad("K must be in 0..N and N at least 1"));
-        }
-        Ok(Shard { index, count })
-    }
-}
+pub const SHARD_FORMAT: &str = "gundamq-shard/2";
 
 /// The arguments that decide a run's episodes and outputs, normalized
 /// (file scenarios as absolute paths, every default written out), so two
@@ -222,7 +197,34 @@ pub fn write_shard_files(
     let Some(shard) = cfg.shard else { return Ok(()) };
     let args = RunArgs::new(command, scenarios, cfg)?;
     let model = cfg.policy.as_ref().map(|p| p.fingerprint.clone());
-    write_shard(set, &Manifest::new(args, shard, model, keys), records)
+    let mut manifest = Manifest::new(args, shard, model, keys);
+    manifest.inputs = input_digests(&manifest.args.specs()?)?;
+    write_shard(set, &manifest, records)
+}
+
+/// The digest of every input that defines the scenarios' episodes, by
+/// what names it: each world file as loaded (its obstacles, scripts,
+/// goal, timing) and each robot as loaded from its description and
+/// controller parameters. Digests of what was loaded, not of the bytes on
+/// disk, so a shipped world digests the same from any folder.
+pub fn input_digests(specs: &[ScenarioSpec]) -> Result<BTreeMap<String, String>> {
+    let mut digests = BTreeMap::new();
+    for spec in specs {
+        let (ScenarioSpec::Fixed(s) | ScenarioSpec::DynamicWorld(s)) = spec else {
+            continue;
+        };
+        let world = format!("{s:?}");
+        digests.insert(
+            format!("world {}", s.path.display()),
+            crate::io::fnv1a(&[world.as_bytes()]),
+        );
+        let robot = serde_json::to_string(&s.robot.load()?).expect("a robot serializes");
+        digests.insert(
+            format!("robot {}", s.robot.urdf.display()),
+            crate::io::fnv1a(&[robot.as_bytes()]),
+        );
+    }
+    Ok(digests)
 }
 
 /// What a shard folder holds, in `shard.json`.
@@ -235,6 +237,9 @@ pub struct Manifest {
     /// The model's fingerprint ([`crate::agent::model::Policy::fingerprint`]),
     /// when the run has GundamQ episodes.
     pub model: Option<String>,
+    /// The digests of the input files the episodes were run from, by
+    /// path ([`input_digests`]).
+    pub inputs: BTreeMap<String, String>,
     /// The episodes of this shard, in the order of `episodes.json`.
     pub episodes: Vec<EpisodeKey>,
 }
@@ -247,21 +252,44 @@ impl Manifest {
             args,
             shard,
             model,
+            inputs: BTreeMap::new(),
             episodes,
         }
     }
 
-    /// Whether two shards are slices of the same run.
-    fn same_run(&self, other: &Manifest) -> bool {
-        (&self.format, &self.version, &self.args, self.shard.count, &self.model)
-            == (
-                &other.format,
-                &other.version,
-                &other.args,
-                other.shard.count,
-                &other.model,
-            )
+    /// What makes two shards slices of different runs, in words (empty:
+    /// the same run).
+    fn differences(&self, other: &Manifest) -> Vec<String> {
+        let mut out = Vec::new();
+        if self.version != other.version {
+            out.push(format!("gundamq version {} against {}", self.version, other.version));
+        }
+        if self.args != other.args {
+            out.push("the run's arguments".into());
+        }
+        if self.shard.count != other.shard.count {
+            out.push(format!(
+                "shard count {} against {}",
+                self.shard.count, other.shard.count
+            ));
+        }
+        if self.model != other.model {
+            out.push("the model".into());
+        }
+        out.extend(input_differences(&self.inputs, &other.inputs));
+        out
     }
+}
+
+/// The input files whose digests differ between two shards (or between
+/// the shards and the files as they are now).
+fn input_differences(a: &BTreeMap<String, String>, b: &BTreeMap<String, String>) -> Vec<String> {
+    let files: std::collections::BTreeSet<&String> = a.keys().chain(b.keys()).collect();
+    files
+        .into_iter()
+        .filter(|f| a.get(*f) != b.get(*f))
+        .map(|f| format!("the {f}"))
+        .collect()
 }
 
 /// Writes a shard's `episodes.json` and, last, its `shard.json` (a folder
@@ -275,25 +303,36 @@ fn pretty<T: Serialize + ?Sized>(v: &T) -> String {
     serde_json::to_string_pretty(v).expect("shard files serialize")
 }
 
-/// A shard folder read back.
-struct ShardDir {
-    dir: PathBuf,
-    manifest: Manifest,
-    records: Vec<EpisodeRecord>,
+/// A shard folder read back: its manifest and its records.
+#[derive(Clone, Debug)]
+pub struct ShardDir {
+    pub dir: PathBuf,
+    pub manifest: Manifest,
+    pub records: Vec<EpisodeRecord>,
+}
+
+/// A shard's `shard.json` read from `text` (`file` names it in errors):
+/// the format checked, and the shard's `K/N` within bounds.
+pub fn parse_manifest(text: &str, file: &Path) -> Result<Manifest> {
+    let bad = |e: String| Error::format(file, 0, "shard", e);
+    let manifest: Manifest = serde_json::from_str(text).map_err(|e| bad(format!("not a shard manifest: {e}")))?;
+    if manifest.format != SHARD_FORMAT {
+        return Err(bad(format!(
+            "format `{}` is not {SHARD_FORMAT} (a shard of an older gundamq: run it again)",
+            manifest.format
+        )));
+    }
+    manifest
+        .shard
+        .check()
+        .map_err(|why| bad(format!("field `shard`: {why}")))?;
+    Ok(manifest)
 }
 
 fn read_shard(dir: &Path) -> Result<ShardDir> {
     let file = dir.join("shard.json");
     let bad = |f: &Path, e: String| Error::format(f, 0, "shard", e);
-    let text = crate::io::read_text(&file)?;
-    let manifest: Manifest =
-        serde_json::from_str(&text).map_err(|e| bad(&file, format!("not a shard manifest: {e}")))?;
-    if manifest.format != SHARD_FORMAT {
-        return Err(bad(
-            &file,
-            format!("format `{}` is not {SHARD_FORMAT}", manifest.format),
-        ));
-    }
+    let manifest = parse_manifest(&crate::io::read_text(&file)?, &file)?;
     let file = dir.join("episodes.json");
     let text = crate::io::read_text(&file)?;
     let records: Vec<EpisodeRecord> =
@@ -305,6 +344,29 @@ fn read_shard(dir: &Path) -> Result<ShardDir> {
                 "{} records for the {} episodes of shard.json",
                 records.len(),
                 manifest.episodes.len()
+            ),
+        ));
+    }
+    if let Some((i, (key, record))) = manifest
+        .episodes
+        .iter()
+        .zip(&records)
+        .enumerate()
+        .find(|(_, (k, r))| (&k.scenario, k.method, k.mode, k.seed) != (&r.scenario, r.method, r.mode, r.seed))
+    {
+        return Err(bad(
+            &file,
+            format!(
+                "record {i} is {} {} {} seed {}, but shard.json lists episode {} there as {} {} {} seed {}",
+                record.scenario,
+                record.method,
+                record.mode,
+                record.seed,
+                key.index,
+                key.scenario,
+                key.method,
+                key.mode,
+                key.seed
             ),
         ));
     }
@@ -320,21 +382,28 @@ fn read_shard(dir: &Path) -> Result<ShardDir> {
 /// folders: manifests that disagree (another run, N or model), a shard
 /// missing or given twice, an episode missing or held twice.
 pub fn merge(dirs: &[PathBuf]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
+    merge_read(&dirs.iter().map(|d| read_shard(d)).collect::<Result<Vec<_>>>()?)
+}
+
+/// [`merge`] of shard folders already read (each manifest parsed with
+/// [`parse_manifest`], its records as many as its episodes).
+pub fn merge_read(shards: &[ShardDir]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
     let bad = |reason: String| Error::invalid("merge", reason);
-    let shards = dirs.iter().map(|d| read_shard(d)).collect::<Result<Vec<_>>>()?;
     let first = shards.first().ok_or_else(|| bad("no shard folders given".into()))?;
     for s in &shards[1..] {
-        if !first.manifest.same_run(&s.manifest) {
+        let differ = first.manifest.differences(&s.manifest);
+        if !differ.is_empty() {
             return Err(bad(format!(
-                "{} and {} are not shards of the same run (arguments, shard count, version or model differ)",
+                "{} and {} are not shards of the same run: {} differ",
                 first.dir.display(),
-                s.dir.display()
+                s.dir.display(),
+                differ.join(", ")
             )));
         }
     }
     let n = first.manifest.shard.count;
     let mut holder: Vec<Option<&Path>> = vec![None; n];
-    for s in &shards {
+    for s in shards {
         let k = s.manifest.shard.index;
         if let Some(other) = holder[k].replace(&s.dir) {
             return Err(bad(format!(
@@ -350,9 +419,22 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
         )));
     }
     let args = first.manifest.args.clone();
-    let keys = episode_keys(&args.specs()?, &args.config()?);
+    let specs = args.specs()?;
+    // The merge draws the pictures from the files as they are now.
+    let changed = input_differences(&first.manifest.inputs, &input_digests(&specs)?);
+    if !changed.is_empty() {
+        return Err(bad(format!(
+            "the shards were run on other inputs than those on disk now: {} changed since (run the shards again)",
+            changed.join(", ")
+        )));
+    }
+    let cfg = args.config()?;
+    // Counts in a shard file are the user's input too: bounded before use.
+    super::compare::check_run(&specs, &cfg)
+        .map_err(|e| bad(format!("{}: {e}", first.dir.join("shard.json").display())))?;
+    let keys = episode_keys(&specs, &cfg);
     let mut slots: Vec<Option<(EpisodeRecord, &Path)>> = vec![None; keys.len()];
-    for s in &shards {
+    for s in shards {
         for (key, record) in s.manifest.episodes.iter().zip(&s.records) {
             let expected = keys.get(key.index).filter(|k| *k == key).ok_or_else(|| {
                 bad(format!(
@@ -386,19 +468,4 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
         records.push(record);
     }
     Ok((args, records))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::Shard;
-
-    #[test]
-    fn shards_parse_and_partition() {
-        let s: Shard = "2/3".parse().unwrap();
-        assert_eq!(s, Shard { index: 2, count: 3 });
-        assert_eq!((0..9).filter(|&i| s.owns(i)).collect::<Vec<_>>(), [2, 5, 8]);
-        for bad in ["3/3", "1/0", "a/2", "2", "-1/3"] {
-            assert!(bad.parse::<Shard>().is_err(), "{bad}");
-        }
-    }
 }

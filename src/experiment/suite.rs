@@ -103,6 +103,20 @@ impl ScenarioSpec {
         }
     }
 
+    /// The files that define this scenario's episodes (its world file, the
+    /// robot's description and controller parameters), for an output
+    /// folder to keep apart from; a generated scenario has none.
+    pub fn input_files(&self) -> Vec<std::path::PathBuf> {
+        match self {
+            ScenarioSpec::Fixed(s) | ScenarioSpec::DynamicWorld(s) => {
+                let mut files = vec![s.path.clone(), s.robot.urdf.clone()];
+                files.extend(s.robot.options.controller.clone());
+                files
+            }
+            _ => Vec::new(),
+        }
+    }
+
     pub fn name(&self) -> String {
         match self {
             ScenarioSpec::Fixed(s) => s.name.clone(),

@@ -93,6 +93,7 @@ impl TrainConfig {
     /// Checks the values against their ranges; the error names the field.
     pub fn validate(&self) -> Result<()> {
         self.dqn.validate()?;
+        self.reward.validate()?;
         if self.total_steps == 0 {
             return Err(Error::invalid("total_steps", "must be at least 1"));
         }
@@ -429,6 +430,18 @@ impl Run<'_> {
             obs.clone_from(next);
             ret += info.reward;
             if let Some(loss) = self.learner.learn(self.state.step, &mut self.rng) {
+                if !loss.is_finite() {
+                    // Before any later checkpoint: the last one on disk is good.
+                    return Err(Error::invalid(
+                        "training",
+                        format!(
+                            "the loss turned {loss} at step {} (diverged: try a smaller --lr or reward scale); \
+                             the last checkpoint, {}, is kept as it was",
+                            self.state.step,
+                            self.files.checkpoint.display()
+                        ),
+                    ));
+                }
                 losses = (losses.0 + loss, losses.1 + 1);
                 self.last_loss = loss;
             }

@@ -18,11 +18,41 @@ pub struct RgbFrame {
     pub rgb: Vec<u8>,
 }
 
-/// The world now, about `width` pixels wide: static obstacles, the moving
+/// The widest frame drawn, pixels.
+pub const MAX_RENDER_WIDTH: u32 = 4096;
+/// The most pixels one frame may have (a tall world's frame is taller
+/// than it is wide).
+pub const MAX_RENDER_PIXELS: u64 = 4096 * 4096;
+
+/// The frame size of a `size` m world drawn `width` px wide, or the error
+/// naming `render_width` and the limit it passes.
+pub fn frame_size(size: [f64; 2], width: u32) -> Result<(u32, u64)> {
+    if !(16..=MAX_RENDER_WIDTH).contains(&width) {
+        return Err(crate::Error::invalid(
+            "render_width",
+            format!("must be in 16..={MAX_RENDER_WIDTH} pixels, got {width}"),
+        ));
+    }
+    let height = (f64::from(width) * size[1] / size[0]).ceil().max(1.0) as u64;
+    if u64::from(width) * height > MAX_RENDER_PIXELS {
+        return Err(crate::Error::invalid(
+            "render_width",
+            format!(
+                "{width} px wide makes a {width}×{height} frame of this {}×{} m world, more than \
+                 {MAX_RENDER_PIXELS} pixels; give a smaller render_width",
+                size[0], size[1]
+            ),
+        ));
+    }
+    Ok((width, height))
+}
+
+/// The world now, about `width` pixels wide (see [`frame_size`]): static obstacles, the moving
 /// obstacles where they are, the robot's footprint and heading, its trail
 /// this episode, the start and the goal.
 pub fn render_rgb(env: &GymEnv, width: u32) -> Result<RgbFrame> {
     let scenario = env.scenario();
+    frame_size(scenario.size, width)?;
     let moving = env.moving_obstacles();
     let trails = [Trail {
         points: env.path(),

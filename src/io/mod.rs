@@ -5,11 +5,27 @@
 
 mod allocator;
 mod output_set;
+mod ownership;
+mod yaml;
 pub use allocator::keep_freed_memory;
 pub use output_set::OutputSet;
+pub use ownership::{file_safe, ADOPTABLE_NAMES, MANIFEST};
+pub use yaml::{load_yaml, MAX_YAML_BYTES, MAX_YAML_NODES};
 
 use crate::{Error, Result};
 use std::path::Path;
+
+/// FNV-1a 64 over byte slices, in hex: enough to notice that an input or
+/// an output changed (not a guard against forgery).
+pub fn fnv1a(parts: &[&[u8]]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for part in parts {
+        for &b in *part {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    format!("{h:016x}")
+}
 
 /// Reads a whole text file, naming it in the error.
 pub fn read_text(path: &Path) -> Result<String> {

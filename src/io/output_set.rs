@@ -7,15 +7,18 @@
 //! set or this run's, never a mix. An interrupt before the swap leaves
 //! the previous set as it was, and files of the previous run that this run
 //! does not write (an SVG of a scenario no longer run) are gone after it.
+//! Only a folder of gundamq's own is ever replaced ([`super::ownership`]).
 
+use super::ownership::{
+    check_apart_from_inputs, check_replaceable, file_digest, plain_relative, MANIFEST, MANIFEST_FORMAT,
+};
 use crate::{Error, Result};
-use std::path::{Component, Path, PathBuf};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
 
-/// Hidden file naming the set's files. It marks a folder gundamq may replace.
-pub const MANIFEST: &str = ".gundamq-outputs.json";
-const MANIFEST_FORMAT: &str = "gundamq-outputs/1";
-/// What a folder written before manifests existed may hold.
-const OWN_EXTENSIONS: [&str; 6] = ["csv", "json", "md", "svg", "png", "txt"];
+/// Marks a staging folder as this module's, so that only such folders are
+/// ever cleared as stale.
+const STAGING_MARK: &str = ".gundamq-staging";
 
 /// Files being written for `target`, swapped in whole by [`OutputSet::commit`].
 /// Dropped without commit, the staging folder is removed and `target` is
@@ -24,7 +27,7 @@ const OWN_EXTENSIONS: [&str; 6] = ["csv", "json", "md", "svg", "png", "txt"];
 /// ```
 /// let dir = tempfile::tempdir().unwrap();
 /// let out = dir.path().join("results");
-/// let mut set = gundamq::io::OutputSet::create(&out).unwrap();
+/// let mut set = gundamq::io::OutputSet::create(&out, &[]).unwrap();
 /// set.write("a.csv", b"x\n").unwrap();
 /// assert!(!out.exists()); // nothing is visible before the commit
 /// set.commit().unwrap();
@@ -35,13 +38,16 @@ pub struct OutputSet {
     target: PathBuf,
     staging: PathBuf,
     files: Vec<String>,
+    digests: BTreeMap<String, String>,
     committed: bool,
 }
 
 impl OutputSet {
     /// Starts a set for the folder `target`. It fails before any work when
-    /// `target` exists and holds files gundamq did not write.
-    pub fn create(target: &Path) -> Result<OutputSet> {
+    /// `target` exists and holds files gundamq did not write, or when it
+    /// is, contains or lies inside one of the run's `inputs`.
+    pub fn create(target: &Path, inputs: &[PathBuf]) -> Result<OutputSet> {
+        check_apart_from_inputs(target, inputs)?;
         let target = resolve(target)?;
         check_replaceable(&target)?;
         let (parent, name) = split(&target)?;
@@ -52,10 +58,12 @@ impl OutputSet {
             std::fs::remove_dir_all(&staging).map_err(|e| Error::io(&staging, e))?;
         }
         std::fs::create_dir(&staging).map_err(|e| Error::io(&staging, e))?;
+        std::fs::write(staging.join(STAGING_MARK), b"").map_err(|e| Error::io(&staging, e))?;
         Ok(OutputSet {
             target,
             staging,
             files: Vec::new(),
+            digests: BTreeMap::new(),
             committed: false,
         })
     }
@@ -85,6 +93,7 @@ impl OutputSet {
         }
         std::fs::write(&path, bytes).map_err(|e| Error::io(self.final_path(rel), e))?;
         self.files.push(rel.to_string());
+        self.digests.insert(rel.to_string(), file_digest(bytes));
         Ok(())
     }
 
@@ -108,16 +117,28 @@ impl OutputSet {
 
     /// Writes the manifest and swaps the set in for the previous one.
     pub fn commit(mut self) -> Result<()> {
-        let manifest = serde_json::json!({ "format": MANIFEST_FORMAT, "files": self.files });
+        let manifest = serde_json::json!({ "format": MANIFEST_FORMAT, "files": self.files, "digests": self.digests });
         let manifest_path = self.staging.join(MANIFEST);
         let text = serde_json::to_string_pretty(&manifest).expect("a list of names serializes");
         std::fs::write(&manifest_path, text).map_err(|e| Error::io(self.target.join(MANIFEST), e))?;
+        let mark = self.staging.join(STAGING_MARK);
+        std::fs::remove_file(&mark).map_err(|e| Error::io(&mark, e))?;
         // The target may have changed while the run worked.
         check_replaceable(&self.target)?;
         if self.target.exists() {
             exchange(&self.staging, &self.target)?;
-            // The staging path now holds the previous set.
-            let _ = std::fs::remove_dir_all(&self.staging);
+            // The staging path now holds the previous set; a file that came
+            // into it since the check above is kept, the set with it.
+            match check_replaceable(&self.staging) {
+                Ok(()) => {
+                    let _ = std::fs::remove_dir_all(&self.staging);
+                }
+                Err(e) => eprintln!(
+                    "warning: the previous {} was kept at {}: {e}",
+                    self.target.display(),
+                    self.staging.display()
+                ),
+            }
         } else {
             std::fs::rename(&self.staging, &self.target).map_err(|e| Error::io(&self.target, e))?;
         }
@@ -135,7 +156,7 @@ impl Drop for OutputSet {
 }
 
 fn check_relative(rel: &str, target: &Path) -> Result<()> {
-    if rel.is_empty() || !Path::new(rel).components().all(|c| matches!(c, Component::Normal(_))) {
+    if !plain_relative(rel) || rel == MANIFEST || rel == STAGING_MARK {
         return Err(Error::invalid(
             "output file",
             format!("`{rel}` is not a plain relative path inside {}", target.display()),
@@ -167,59 +188,6 @@ fn split(target: &Path) -> Result<(PathBuf, String)> {
     Ok((parent, name))
 }
 
-/// A folder may be replaced when it does not exist, carries the manifest,
-/// or holds only what an older gundamq wrote (results, tables, figures).
-fn check_replaceable(target: &Path) -> Result<()> {
-    let Ok(meta) = std::fs::symlink_metadata(target) else {
-        return Ok(());
-    };
-    if !meta.is_dir() {
-        return Err(Error::invalid(
-            "output folder",
-            format!("{} exists and is not a folder; give a folder path", target.display()),
-        ));
-    }
-    if target.join(MANIFEST).is_file() {
-        return Ok(());
-    }
-    match foreign_file(target)? {
-        None => Ok(()),
-        Some(file) => Err(Error::invalid(
-            "output folder",
-            format!(
-                "{} holds {}, which gundamq did not write; refusing to replace the folder (give a new or empty folder)",
-                target.display(),
-                file.display()
-            ),
-        )),
-    }
-}
-
-/// The first entry under `dir` that is not an output of ours.
-fn foreign_file(dir: &Path) -> Result<Option<PathBuf>> {
-    for entry in std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))? {
-        let entry = entry.map_err(|e| Error::io(dir, e))?;
-        let path = entry.path();
-        let kind = entry.file_type().map_err(|e| Error::io(&path, e))?;
-        if kind.is_dir() {
-            if let Some(found) = foreign_file(&path)? {
-                return Ok(Some(found));
-            }
-            continue;
-        }
-        let name = entry.file_name().to_string_lossy().into_owned();
-        // Temporaries of an interrupted atomic write.
-        let temporary = name.starts_with('.') && name.contains(".tmp");
-        let own = path
-            .extension()
-            .is_some_and(|e| OWN_EXTENSIONS.contains(&e.to_string_lossy().as_ref()));
-        if !(kind.is_file() && (own || temporary)) {
-            return Ok(Some(path));
-        }
-    }
-    Ok(None)
-}
-
 /// Removes staging folders for `name` left by processes that no longer run
 /// (an interrupted run never reaches its own clean-up).
 fn remove_stale_staging(parent: &Path, name: &str) {
@@ -232,7 +200,7 @@ fn remove_stale_staging(parent: &Path, name: &str) {
         let Some(pid) = file.strip_prefix(&prefix).and_then(|p| p.parse::<u32>().ok()) else {
             continue;
         };
-        if !process_runs(pid) {
+        if !process_runs(pid) && entry.path().join(STAGING_MARK).is_file() {
             let _ = std::fs::remove_dir_all(entry.path());
         }
     }
@@ -291,12 +259,12 @@ mod tests {
     fn a_commit_replaces_the_whole_previous_set() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("out");
-        let mut first = OutputSet::create(&out).unwrap();
+        let mut first = OutputSet::create(&out, &[]).unwrap();
         first.write("results.csv", b"old").unwrap();
         first.write("old-scenario.svg", b"<svg/>").unwrap();
         first.write("figures/a.png", b"png").unwrap();
         first.commit().unwrap();
-        let mut second = OutputSet::create(&out).unwrap();
+        let mut second = OutputSet::create(&out, &[]).unwrap();
         second.write("results.csv", b"new").unwrap();
         // Until the commit, readers see the first set whole.
         assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), b"old");
@@ -311,11 +279,11 @@ mod tests {
     fn a_set_dropped_before_commit_leaves_the_target_untouched() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("out");
-        let mut first = OutputSet::create(&out).unwrap();
+        let mut first = OutputSet::create(&out, &[]).unwrap();
         first.write("results.csv", b"old").unwrap();
         first.commit().unwrap();
         {
-            let mut failed = OutputSet::create(&out).unwrap();
+            let mut failed = OutputSet::create(&out, &[]).unwrap();
             failed.write("results.csv", b"half").unwrap();
         }
         assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), b"old");
@@ -328,11 +296,11 @@ mod tests {
         let out = dir.path().join("mine");
         std::fs::create_dir(&out).unwrap();
         std::fs::write(out.join("thesis.tex"), "do not lose me").unwrap();
-        let err = OutputSet::create(&out).unwrap_err().to_string();
+        let err = OutputSet::create(&out, &[]).unwrap_err().to_string();
         assert!(err.contains("thesis.tex") && err.contains("did not write"), "{err}");
         let file = dir.path().join("a-file");
         std::fs::write(&file, "x").unwrap();
-        let err = OutputSet::create(&file).unwrap_err().to_string();
+        let err = OutputSet::create(&file, &[]).unwrap_err().to_string();
         assert!(err.contains("not a folder"), "{err}");
     }
 
@@ -340,10 +308,11 @@ mod tests {
     fn a_folder_of_an_older_gundamq_is_replaced() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("report");
-        std::fs::create_dir_all(out.join("figures")).unwrap();
+        std::fs::create_dir_all(&out).unwrap();
         std::fs::write(out.join("table1.md"), "old").unwrap();
-        std::fs::write(out.join("figures/x.svg"), "old").unwrap();
-        let mut set = OutputSet::create(&out).unwrap();
+        std::fs::write(out.join("results.csv"), "scenario,algo\ndynamic:0.25,bfs\n").unwrap();
+        std::fs::write(out.join("dynamic_0_25.svg"), "old").unwrap();
+        let mut set = OutputSet::create(&out, &[]).unwrap();
         set.write("table1.md", b"new").unwrap();
         set.commit().unwrap();
         assert_eq!(listing(&out), vec![MANIFEST, "table1.md"]);
@@ -355,11 +324,16 @@ mod tests {
         // No process has pid u32::MAX - 1 (Linux caps pids at 2^22).
         let stale = dir.path().join(format!(".out.partial-{}", u32::MAX - 1));
         std::fs::create_dir(&stale).unwrap();
-        let mut set = OutputSet::create(&dir.path().join("out")).unwrap();
+        std::fs::write(stale.join(STAGING_MARK), "").unwrap();
+        // A look-alike without the mark is someone else's.
+        let lookalike = dir.path().join(format!(".out.partial-{}", u32::MAX - 2));
+        std::fs::create_dir(&lookalike).unwrap();
+        let mut set = OutputSet::create(&dir.path().join("out"), &[]).unwrap();
         if cfg!(target_os = "linux") {
             assert!(!stale.exists());
         }
-        for bad in ["", "../x.csv", "/etc/x.csv", "a/../../b"] {
+        assert!(lookalike.exists());
+        for bad in ["", "../x.csv", "/etc/x.csv", "a/../../b", MANIFEST, STAGING_MARK] {
             assert!(set.write(bad, b"x").is_err(), "{bad}");
         }
         set.write("a.csv", b"1").unwrap();

@@ -16,7 +16,7 @@
 use super::limits::LimitOverrides;
 use crate::{Error, Result};
 use std::path::Path;
-use yaml_rust2::{Yaml, YamlLoader};
+use yaml_rust2::Yaml;
 
 /// What a controller file states.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -104,6 +104,10 @@ fn parameters(doc: &Yaml) -> Option<&Yaml> {
         [
             "wheel_separation",
             "wheel_radius",
+            "wheel_separation_multiplier",
+            "wheel_radius_multiplier",
+            "left_wheel_radius_multiplier",
+            "right_wheel_radius_multiplier",
             "linear",
             "angular",
             "left_wheel_names",
@@ -147,8 +151,7 @@ impl ControllerParams {
 
     /// Parses controller parameters; `path` names the file in errors.
     pub fn parse(text: &str, path: &Path) -> Result<ControllerParams> {
-        let docs = YamlLoader::load_from_str(text)
-            .map_err(|e| Error::format(path, e.marker().line(), "yaml", e.to_string()))?;
+        let docs = crate::io::load_yaml(text, path)?;
         let params = docs.iter().find_map(parameters).ok_or_else(|| {
             Error::format(
                 path,
@@ -171,9 +174,9 @@ impl ControllerParams {
                 Some(v) if v.is_finite() && v > 0.0 => Ok(v),
                 _ => Err(Error::format(
                     path,
-                    0,
+                    line_of(text, key),
                     key.as_str(),
-                    format!("must be a positive number, got {value:?}"),
+                    format!("must be a finite number > 0, got {}", scalar_text(value)),
                 )),
             };
             match key.as_str() {
@@ -194,12 +197,12 @@ impl ControllerParams {
                     if off(&format!("{axis}.has_{kind}_limits")) {
                         p.notes.push(format!("{k} = {v} is off (has_{kind}_limits: false)"));
                     } else if !p.limits.set(k, v) {
-                        return Err(unknown(path, key));
+                        return Err(unknown(path, text, key));
                     }
                 }
                 k if k.ends_with(".has_velocity_limits") || k.ends_with(".has_acceleration_limits") => {}
                 k if IGNORED.contains(&k.rsplit('.').next().unwrap_or(k)) => {}
-                _ => return Err(unknown(path, key)),
+                _ => return Err(unknown(path, text, key)),
             }
         }
         if !radius_multipliers.is_empty() {
@@ -219,10 +222,35 @@ impl ControllerParams {
     }
 }
 
-fn unknown(path: &Path, key: &str) -> Error {
+/// A scalar as the file writes it, for messages.
+fn scalar_text(y: &Yaml) -> String {
+    match y {
+        Yaml::Real(s) | Yaml::String(s) => s.clone(),
+        Yaml::Integer(i) => i.to_string(),
+        Yaml::Boolean(b) => b.to_string(),
+        Yaml::Null => "nothing (null)".into(),
+        Yaml::Array(_) => "a list".into(),
+        Yaml::Hash(_) => "a mapping".into(),
+        other => format!("{other:?}"),
+    }
+}
+
+/// The first line (1-based) that names the dotted key's last part, 0 when
+/// none does.
+fn line_of(text: &str, key: &str) -> usize {
+    let last = key.rsplit(['.', '/']).next().unwrap_or(key);
+    text.lines()
+        .position(|l| {
+            let l = l.trim_start().trim_start_matches("- ");
+            l.starts_with(&format!("{last}:")) || l.contains(&format!(".{last}:")) || l.contains(&format!("/{last}:"))
+        })
+        .map_or(0, |i| i + 1)
+}
+
+fn unknown(path: &Path, text: &str, key: &str) -> Error {
     Error::format(
         path,
-        0,
+        line_of(text, key),
         key,
         "not a diff_drive_controller parameter gundamq knows (limits: linear.x.max_velocity, \
          linear.x.max_acceleration, angular.z.max_velocity, angular.z.max_acceleration; kinematics: \
@@ -281,11 +309,16 @@ mod tests {
         );
         bad(
             "d:\n  ros__parameters:\n    wheel_radius: fast\n",
-            "wheel_radius: must be a positive number",
+            "ctl.yaml:3: wheel_radius: must be a finite number > 0, got fast",
         );
         bad(
             "d:\n  ros__parameters:\n    wheel_separation: -0.2\n",
-            "wheel_separation: must be a positive number",
+            "wheel_separation: must be a finite number > 0, got -0.2",
+        );
+        // A file whose only parameter is bad names it, not "no parameters".
+        bad(
+            "wheel_separation_multiplier: 0\n",
+            "ctl.yaml:1: wheel_separation_multiplier: must be a finite number > 0, got 0",
         );
         bad("a: [1, 2\n", "yaml");
         bad("just: text\n", "no diff_drive_controller parameters");

@@ -111,6 +111,16 @@ fn default_turn_every() -> f64 {
     2.0
 }
 
+/// The slowest a waypoint or random-walk script may move, m/s: slower is
+/// a `still` obstacle (and a cycle of years, which no episode meets).
+pub const MIN_SCRIPT_SPEED: f64 = 1e-3;
+/// The most physics steps a script's phase is stepped in before the episode
+/// starts; a waypoint script further into its cycle is placed in closed form.
+pub const MAX_PREROLL_STEPS: usize = 1 << 20;
+/// The shortest time between a random walk's turns, s (a physics step or
+/// longer: a shorter one only draws headings no step uses).
+pub const MIN_TURN_EVERY: f64 = 0.01;
+
 impl Script {
     /// Where the obstacle starts.
     pub fn start(&self) -> [f64; 2] {
@@ -240,12 +250,25 @@ impl ScriptState {
         state
     }
 
-    /// Runs the script `phase` seconds ahead in steps of at most `dt`
-    /// (the world's physics step, as the episode will step it), so the
-    /// episode starts there; `blocked` as in [`Self::advance`].
+    /// Runs the script `phase` seconds ahead, so the episode starts there:
+    /// in steps of at most `dt` (the world's physics step, as the episode
+    /// will step it), a waypoint script in closed form past
+    /// [`MAX_PREROLL_STEPS`] steps (a slow script's cycle can be hours;
+    /// one last step of `dt` gives its velocity). A bouncing script's phase
+    /// is within the time limit, so within the episode's own step count;
+    /// `blocked` as in [`Self::advance`].
     pub fn preroll(&mut self, script: &Script, phase: f64, dt: f64, blocked: &mut dyn FnMut([f64; 2]) -> bool) {
         if phase <= 0.0 {
             return;
+        }
+        if let Script::Waypoints { points, speed, mode } = script {
+            if phase / dt > MAX_PREROLL_STEPS as f64 {
+                let last = dt.min(phase);
+                self.time = phase - last;
+                self.position = waypoint_position(points, *speed, *mode, self.time);
+                self.advance(script, last, blocked);
+                return;
+            }
         }
         let steps = (phase / dt).ceil().max(1.0);
         for _ in 0..steps as usize {
@@ -311,6 +334,33 @@ mod tests {
                                                              // Loop closes the triangle: perimeter 4 + 2√2.
         let p = at(WaypointMode::Loop, 4.0 + 8f64.sqrt() + 1.0);
         assert!((p[0] - 1.0).abs() < 1e-12 && p[1].abs() < 1e-12, "{p:?}");
+    }
+
+    #[test]
+    fn a_slow_scripts_phase_is_placed_in_closed_form_where_stepping_would_not_end() {
+        let points = vec![[0.0, 0.0], [16.0, 0.0]];
+        let script = Script::Waypoints {
+            points: points.clone(),
+            speed: MIN_SCRIPT_SPEED,
+            mode: WaypointMode::Loop,
+        };
+        let dt = 0.01;
+        // Far past MAX_PREROLL_STEPS steps of dt; stepped, this is 2.5 billion steps.
+        let phase = 25_000_000.0 * 0.999;
+        let mut state = ScriptState::new(&script, 0);
+        state.preroll(&script, phase, dt, &mut |_| false);
+        let expected = waypoint_position(&points, MIN_SCRIPT_SPEED, WaypointMode::Loop, phase);
+        assert!((state.position[0] - expected[0]).abs() < 1e-9 && state.position[1] == 0.0);
+        assert!((state.time - phase).abs() < 1e-6);
+        // Below the bound it steps as before: the same as stepping by hand.
+        let short = 3.7;
+        let (mut a, mut b) = (ScriptState::new(&script, 0), ScriptState::new(&script, 0));
+        a.preroll(&script, short, dt, &mut |_| false);
+        let steps = (short / dt).ceil();
+        for _ in 0..steps as usize {
+            b.advance(&script, short / steps, &mut |_| false);
+        }
+        assert_eq!((a.position, a.velocity, a.time), (b.position, b.velocity, b.time));
     }
 
     #[test]

@@ -4,7 +4,7 @@
 
 use super::builder::grid_boxes;
 use super::file_schema::{MapSection, MovingSpec, RobotSection, ScenarioFile, ShapeSpec, StaticSpec, TimingSection};
-use super::script::Script;
+use super::script::{Script, MIN_SCRIPT_SPEED, MIN_TURN_EVERY};
 use super::shapes::{is_convex_ccw, polygon_area, PlacedShape, Shape};
 use super::world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};
 use super::{load_map, random_map, static_map, RandomMapConfig, StaticMap};
@@ -52,6 +52,13 @@ impl Validator<'_> {
 
     fn err(&self, field: impl Into<String>, reason: impl Into<String>) -> Error {
         Error::format(self.path, 0, field, reason)
+    }
+
+    fn at_least(&self, field: &str, v: f64, min: f64, why: &str) -> Result<f64> {
+        if v < min {
+            return Err(self.err(field, format!("{v:e} is less than {min}, {why}")));
+        }
+        Ok(v)
     }
 
     fn positive(&self, field: &str, v: f64) -> Result<f64> {
@@ -405,8 +412,21 @@ impl Validator<'_> {
         self.at_most(field, v, MAX_SPEED, "faster than gundamq simulates (m/s)")
     }
 
-    /// An obstacle script's points inside the world, speeds positive and
-    /// at most [`MAX_SPEED`].
+    /// A waypoint or random-walk speed in [`MIN_SCRIPT_SPEED`]..=[`MAX_SPEED`].
+    fn script_speed(&self, field: &str, v: f64) -> Result<f64> {
+        let v = self.positive(field, v)?;
+        self.at_least(
+            field,
+            v,
+            MIN_SCRIPT_SPEED,
+            "too slow to move (m/s); use kind = \"still\"",
+        )?;
+        self.obstacle_speed(field, v)
+    }
+
+    /// An obstacle script's points inside the world, speeds in
+    /// [`MIN_SCRIPT_SPEED`]..=[`MAX_SPEED`], turns no closer than
+    /// [`MIN_TURN_EVERY`].
     fn script(&self, s: &str, script: &Script, size: [f64; 2]) -> Result<()> {
         match script {
             Script::Waypoints { points, speed, .. } => {
@@ -416,8 +436,7 @@ impl Validator<'_> {
                 for (k, p) in points.iter().enumerate() {
                     self.inside(&format!("{s}.points[{k}]"), *p, size)?;
                 }
-                let field = format!("{s}.speed");
-                self.obstacle_speed(&field, self.positive(&field, *speed)?)?;
+                self.script_speed(&format!("{s}.speed"), *speed)?;
             }
             Script::Bounce { start, velocity } => {
                 self.inside(&format!("{s}.start"), *start, size)?;
@@ -430,9 +449,14 @@ impl Validator<'_> {
                 turn_every,
             } => {
                 self.inside(&format!("{s}.start"), *start, size)?;
-                let field = format!("{s}.speed");
-                self.obstacle_speed(&field, self.positive(&field, *speed)?)?;
-                self.positive(&format!("{s}.turn_every"), *turn_every)?;
+                self.script_speed(&format!("{s}.speed"), *speed)?;
+                let field = format!("{s}.turn_every");
+                self.at_least(
+                    &field,
+                    self.positive(&field, *turn_every)?,
+                    MIN_TURN_EVERY,
+                    "shorter than a physics step (s)",
+                )?;
             }
             Script::Still { position } => self.inside(&format!("{s}.position"), *position, size)?,
         }

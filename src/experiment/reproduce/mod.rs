@@ -156,7 +156,7 @@ impl Run<'_> {
 pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<ReproduceReport> {
     let t_all = Instant::now();
     let mut run = Run {
-        set: OutputSet::create(&cfg.out)?,
+        set: OutputSet::create(&cfg.out, std::slice::from_ref(&cfg.models))?,
         cfg,
         seeds: Seeds::new(cfg.quick),
         report: ReproduceReport::default(),
