@@ -4,6 +4,7 @@
 pub mod builder;
 mod file_schema;
 pub mod generators;
+mod load;
 pub mod map_io;
 pub mod rect_merge;
 pub mod script;

@@ -4,14 +4,12 @@
 //! Every error names the file, the field (as a TOML path such as
 //! `moving[2].script.speed`) and the reason; unknown fields are rejected.
 
-use super::file_schema::ScenarioFile;
 use super::script::{Phases, Script};
 use super::shapes::{PlacedShape, Shape};
-use super::validate::Validator;
 use crate::robot::urdf::UrdfOptions;
 use crate::Result;
 use serde::{Deserialize, Serialize};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// How a moving obstacle's body behaves.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, Serialize)]
@@ -128,19 +126,10 @@ pub struct Scenario {
     pub moving: Vec<MovingObstacle>,
 }
 
+/// Reading a scenario file ([`Scenario::load`], [`Scenario::from_toml`])
+/// lives in `load.rs`, above the file schema and the validator, which
+/// build this type.
 impl Scenario {
-    /// Reads and validates a scenario file.
-    pub fn load(path: &Path) -> Result<Scenario> {
-        let text = crate::io::read_text(path)?;
-        Self::from_toml(&text, path)
-    }
-
-    /// Parses scenario text; `path` names the file and anchors relative paths.
-    pub fn from_toml(text: &str, path: &Path) -> Result<Scenario> {
-        let file: ScenarioFile = toml::from_str(text).map_err(|e| crate::io::toml_error(path, text, e))?;
-        Validator { path }.scenario(file)
-    }
-
     /// Grid size in cells (the world rounded up to whole cells).
     pub fn grid_size(&self) -> (usize, usize) {
         (

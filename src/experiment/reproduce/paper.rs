@@ -42,6 +42,18 @@ pub const TABLE3: [(Method, [f64; 4]); 4] = [
 /// The obstacle density of Table III's dynamic environment.
 pub const TABLE3_DENSITY: f64 = 0.15;
 
+/// Table III's methods, in its row order (D* Lite is ours, beside the
+/// paper's Adaptive A*), then the greedy baselines.
+pub const TABLE3_METHODS: [Method; 7] = [
+    Method::GundamQ,
+    Method::Planner(Algorithm::Astar),
+    Method::Planner(Algorithm::Rrt),
+    Method::Planner(Algorithm::AdaptiveAstar),
+    Method::Planner(Algorithm::DstarLite),
+    Method::Greedy,
+    Method::GreedyEscape,
+];
+
 /// Table IV's methods, in its column order ("Ours" is GundamQ).
 pub const TABLE4_METHODS: [Method; 3] = [GUNDAMQ, ASTAR, RRT];
 

@@ -15,17 +15,8 @@ use crate::plan::Algorithm;
 use crate::{Error, Result};
 use std::fmt::Write;
 
-/// Table III's methods, in its row order (D* Lite is ours, beside the
-/// paper's Adaptive A*), then the greedy baselines.
-pub const METHODS: [Method; 7] = [
-    Method::GundamQ,
-    Method::Planner(Algorithm::Astar),
-    Method::Planner(Algorithm::Rrt),
-    Method::Planner(Algorithm::AdaptiveAstar),
-    Method::Planner(Algorithm::DstarLite),
-    Method::Greedy,
-    Method::GreedyEscape,
-];
+/// Table III's methods ([`paper::TABLE3_METHODS`]).
+pub use super::paper::TABLE3_METHODS as METHODS;
 
 /// The measured Table III.
 pub struct Table3 {

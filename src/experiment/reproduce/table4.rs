@@ -27,7 +27,7 @@ impl Table4 {
         let mut runs = Vec::new();
         for (density, _) in paper::TABLE4 {
             let methods: Vec<Method> = if density == TABLE3_DENSITY {
-                super::table3::METHODS.to_vec()
+                paper::TABLE3_METHODS.to_vec()
             } else {
                 TABLE4_METHODS.iter().chain(&BASELINES).copied().collect()
             };
