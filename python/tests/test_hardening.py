@@ -14,6 +14,7 @@ import pytest
 
 import gundamq
 from gundamq import _native
+from gundamq.vector import NavVectorEnv
 
 
 def test_render_sizes_are_checked_before_anything_is_allocated():
@@ -29,7 +30,7 @@ def test_render_sizes_are_checked_before_anything_is_allocated():
 
 def test_vector_env_counts_and_map_arrays_have_limits():
     with pytest.raises(ValueError, match=f"num_envs must be in 1..={_native.MAX_VECTOR_ENVS}"):
-        gundamq.NavVectorEnv(10**7, scenario="empty")
+        NavVectorEnv(10**7, scenario="empty")
     too_big = np.zeros((4100, 4100), dtype=bool)
     with pytest.raises(ValueError, match="more than the 16777216 cells"):
         gundamq.plan(too_big, (0, 0), (1, 1))
