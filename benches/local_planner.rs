@@ -6,9 +6,10 @@
 //! A* + pure pursuit as the reference), printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gundamq::control::dwa::{Dwa, DwaConfig, Track};
+use gundamq::control::dwa::{Dwa, DwaConfig};
 use gundamq::control::periodic::{History, PeriodicConfig, Pose};
 use gundamq::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
+use gundamq::control::track::Track;
 use gundamq::control::Follower;
 use gundamq::env::Mode;
 use gundamq::episode::navigate::{run_navigation, NavConfig};

@@ -16,7 +16,10 @@ fn modules(root: &Path, dir: &Path, out: &mut Vec<(Vec<String>, PathBuf)>) {
             modules(root, &path, out);
         } else if path.extension().is_some_and(|e| e == "rs") {
             let rel = path.strip_prefix(root).unwrap().with_extension("");
-            let mut parts: Vec<String> = rel.components().map(|c| c.as_os_str().to_string_lossy().into_owned()).collect();
+            let mut parts: Vec<String> = rel
+                .components()
+                .map(|c| c.as_os_str().to_string_lossy().into_owned())
+                .collect();
             if parts.last().is_some_and(|p| p == "mod" || p == "lib" || p == "main") {
                 parts.pop();
             }
@@ -67,7 +70,9 @@ fn no_folder_has_files_that_import_each_other() {
     // Edges between sibling files: the folder's module path → (from, to).
     let mut edges: BTreeMap<Vec<String>, BTreeSet<(String, String)>> = BTreeMap::new();
     for (module, path) in &files {
-        let Some((me, folder)) = module.split_last() else { continue };
+        let Some((me, folder)) = module.split_last() else {
+            continue;
+        };
         let text = std::fs::read_to_string(path).unwrap();
         for line in text.lines().map(str::trim_start).filter(|l| !l.starts_with("//")) {
             // A `use super::{a, b}` group names each sibling in it.
@@ -81,7 +86,8 @@ fn no_folder_has_files_that_import_each_other() {
                 }
             }
             for p in named {
-                if p.len() == module.len() && p[..p.len() - 1] == *folder && p.last() != Some(me) && known.contains(&p) {
+                if p.len() == module.len() && p[..p.len() - 1] == *folder && p.last() != Some(me) && known.contains(&p)
+                {
                     edges
                         .entry(folder.to_vec())
                         .or_default()

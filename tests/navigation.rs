@@ -203,7 +203,7 @@ fn the_periodic_forecast_replays_what_the_world_then_does() {
             for k in 1..=60 {
                 let dt = k as f64 * 0.1;
                 forecast.push((world.time() + dt, tracks[0].pose_at(dt).0));
-                let extrapolated = gundamq::control::dwa::Track {
+                let extrapolated = gundamq::control::track::Track {
                     replay: None,
                     ..tracks[0].clone()
                 };
@@ -248,7 +248,7 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     assert_eq!(hit.contacts().len(), hit.collision_events());
     for c in hit.contacts() {
         assert!((c.at[0] - 5.0).abs() < 0.05 && (c.at[1] - 5.0).abs() < 0.05, "{c:?}");
-        assert_eq!((c.with.as_str(), c.kind()), ("moving-0", ContactKind::Struck), "{c:?}");
+        assert_eq!((c.with.name(), c.kind()), ("moving-0", ContactKind::Struck), "{c:?}");
         assert!(
             c.robot_closing.abs() < 0.01 && (c.obstacle_closing - 0.6).abs() < 0.05,
             "{c:?}"
@@ -268,7 +268,7 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     assert_eq!(drove.collision_events_while_stopped(), 0);
     let first = &drove.contacts()[0];
     assert_eq!(
-        (first.with.as_str(), first.kind()),
+        (first.with.name(), first.kind()),
         ("static", ContactKind::DroveIn),
         "{first:?}"
     );
@@ -295,7 +295,7 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
             w.control_step();
         }
         let c = &w.contacts()[0];
-        assert_eq!((c.with.as_str(), c.kind()), ("walker", kind), "{walker}: {c:?}");
+        assert_eq!((c.with.name(), c.kind()), ("walker", kind), "{walker}: {c:?}");
         assert_eq!(w.collision_events_while_stopped(), 0, "{walker}");
         // The walker's closing speed is its scripted speed (it moves along the normal).
         let speed: f64 = walker.rsplit("= ").next().unwrap().parse().unwrap();
@@ -322,7 +322,7 @@ fn obstacles_that_appear_on_the_robot_are_told_apart() {
         w.set_wheel_speeds(WheelSpeeds::default());
         w.control_step();
     }
-    let kinds: Vec<(&str, ContactKind)> = w.contacts().iter().map(|c| (c.with.as_str(), c.kind())).collect();
+    let kinds: Vec<(&str, ContactKind)> = w.contacts().iter().map(|c| (c.with.name(), c.kind())).collect();
     assert!(kinds.contains(&("visitor", ContactKind::Appeared)), "{kinds:?}");
     assert!(kinds.contains(&("late-walker", ContactKind::Struck)), "{kinds:?}");
     let s = common::worlds::scenario("kobuki.urdf", [5.0, 5.0, 0.0], body);
@@ -330,7 +330,7 @@ fn obstacles_that_appear_on_the_robot_are_told_apart() {
     g.advance(0.9);
     g.advance(0.2); // across the visitor's appearance
     let c = g.contact_at([5.0, 5.0], [0.0, 0.0]);
-    assert_eq!((c.with.as_str(), c.kind()), ("visitor", ContactKind::Appeared), "{c:?}");
+    assert_eq!((c.with.name(), c.kind()), ("visitor", ContactKind::Appeared), "{c:?}");
     g.advance(0.2);
     assert_eq!(g.contact_at([5.0, 5.0], [0.0, 0.0]).kind(), ContactKind::Struck);
 }
@@ -353,7 +353,7 @@ fn grid_contacts_name_the_nearest_active_obstacle() {
     let mut g = GridWorld::new(&s, 0.2, 0).unwrap();
     g.advance(3.5); // the runner at (5.5, 5.0), heading west
     let c = g.contact_at([5.0, 5.0], [0.3, 0.0]);
-    assert_eq!((c.with.as_str(), c.kind()), ("runner", ContactKind::Met), "{c:?}");
+    assert_eq!((c.with.name(), c.kind()), ("runner", ContactKind::Met), "{c:?}");
     assert!(
         (c.robot_closing - 0.3).abs() < 1e-9 && (c.obstacle_closing - 1.0).abs() < 1e-6,
         "{c:?}"
@@ -628,7 +628,7 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
     );
     let s = Scenario::from_toml(&text, std::path::Path::new("hallway.toml")).unwrap();
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
-    let with = |brake_after: [f64; 2], ramped_escape: bool| NavConfig {
+    let with = |brake_after: [Option<f64>; 2], ramped_escape: bool| NavConfig {
         dwa: DwaConfig {
             brake_after,
             ramped_escape,
@@ -636,7 +636,7 @@ fn the_local_planner_side_steps_to_the_wall_and_waits_for_a_walker() {
         },
         ..NavConfig::default()
     };
-    let (brakes, no_brakes) = ([0.5, 1.0], [-1.0, -1.0]);
+    let (brakes, no_brakes) = ([Some(0.5), Some(1.0)], [None, None]);
     assert_eq!(DwaConfig::default().brake_after, brakes);
     for algo in [Algorithm::Dijkstra, Algorithm::DstarLite] {
         for (cfg, what) in [

@@ -8,6 +8,7 @@ pub mod periodic;
 pub mod pure_pursuit;
 pub mod safety;
 pub mod shield;
+pub mod track;
 pub mod tracker;
 
 pub use goal_seek::GoalSeek;

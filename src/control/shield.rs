@@ -20,8 +20,9 @@
 //! (`--follower pure-pursuit`) only the emergency stop remains, as for the
 //! planners.
 
-use super::dwa::{toward, Dwa, DwaConfig, Track};
+use super::dwa::{toward, Dwa, DwaConfig};
 use super::safety::imminent_collision;
+use super::track::Track;
 use super::tracker::{Forecast, Tracker};
 use crate::grid::DistanceField;
 use crate::robot::{DiffDrive, WheelSpeeds};

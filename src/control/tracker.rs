@@ -9,8 +9,8 @@
 //! forecast by replaying it ([`super::periodic`]); the rest are still
 //! extrapolated at their estimated velocity.
 
-use super::dwa::Track;
 use super::periodic::{History, PeriodicConfig, Pose};
+use super::track::Track;
 use crate::sim::PhysicsWorld;
 use crate::{Error, Result};
 

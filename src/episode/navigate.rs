@@ -34,9 +34,10 @@
 use super::method::Method;
 use super::planner::{NavPlanner, SamplingConfig};
 use super::record::{cells_to_points, move_contact, move_ticks, record, Episode, EpisodeRecord, Outcome, Reference};
-use crate::control::dwa::{Dwa, DwaConfig, Track};
+use crate::control::dwa::{Dwa, DwaConfig};
 use crate::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use crate::control::safety::{imminent_collision, path_blocked, pose};
+use crate::control::track::Track;
 use crate::control::tracker::{Forecast, Tracker};
 use crate::control::Follower;
 use crate::env::Mode;

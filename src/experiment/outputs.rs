@@ -81,7 +81,7 @@ fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
             .filter(|e| e.method == r.method && e.mode == r.mode)
             .flat_map(|e| &e.contacts)
         {
-            *with.entry(&c.with).or_default() += 1;
+            *with.entry(c.with.name()).or_default() += 1;
         }
         let mut with: Vec<(&str, usize)> = with.into_iter().collect();
         with.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));

@@ -144,9 +144,9 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
                     ContactKind::Met => "met head-on",
                     ContactKind::Struck => "struck by",
                 },
-                escape(&c.with),
+                escape(c.with.name()),
                 c.robot_closing,
-                escape(&c.with),
+                escape(c.with.name()),
                 c.obstacle_closing
             );
             let _ = if c.kind() == ContactKind::DroveIn {

@@ -486,6 +486,12 @@ impl Validator<'_> {
             (BodyKind::Kinematic, None) => 0.0,
             (BodyKind::Dynamic, mass) => self.positive(&format!("{field}.mass"), mass.unwrap_or(5.0))?,
         };
+        if m.name.as_deref() == Some(super::world_file::STATIC_NAME) {
+            return Err(self.err(
+                format!("{field}.name"),
+                "`static` names contacts with static obstacles in the records; give the obstacle another name",
+            ));
+        }
         Ok(MovingObstacle {
             name: m.name.unwrap_or_else(|| format!("moving-{index}")),
             shape,

@@ -68,6 +68,10 @@ pub struct Goal {
     pub tolerance: f64,
 }
 
+/// The name no moving obstacle may take: the records name contacts with
+/// static obstacles and the world's border so ([`crate::sim::Touched`]).
+pub const STATIC_NAME: &str = "static";
+
 /// One scripted obstacle.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MovingObstacle {

@@ -21,8 +21,54 @@
 
 use serde::{Deserialize, Serialize};
 
-/// What a contact touched that is not a moving obstacle.
-pub const STATIC: &str = "static";
+/// What a contact touched: something static (an obstacle or the world's
+/// border) or a moving obstacle by its name. Written as the name, or
+/// `static`; the validator keeps `static` from naming a moving obstacle.
+#[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Touched {
+    Static,
+    Moving(String),
+}
+
+impl Touched {
+    /// What the records and pictures call it.
+    pub fn name(&self) -> &str {
+        match self {
+            Touched::Static => STATIC_NAME,
+            Touched::Moving(name) => name,
+        }
+    }
+}
+
+pub use crate::scenario::world_file::STATIC_NAME;
+
+impl std::fmt::Display for Touched {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Touched {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl From<&str> for Touched {
+    fn from(name: &str) -> Self {
+        Touched::from(name.to_string())
+    }
+}
+
+impl From<String> for Touched {
+    fn from(name: String) -> Self {
+        if name == STATIC_NAME {
+            Touched::Static
+        } else {
+            Touched::Moving(name)
+        }
+    }
+}
 
 /// Below this closing speed the robot counts as not closing, m/s (the
 /// same as a standing robot's [`crate::sim::physics::STILL_SPEED`]).
@@ -42,9 +88,8 @@ pub enum ContactKind {
 pub struct Contact {
     /// Where the robot was, m.
     pub at: [f64; 2],
-    /// The moving obstacle's name, or [`STATIC`] for a static obstacle or
-    /// the world's border.
-    pub with: String,
+    /// What it touched.
+    pub with: Touched,
     /// How fast the robot closed the gap, m/s (negative: moving away).
     pub robot_closing: f64,
     /// How fast the obstacle closed it, m/s.
@@ -56,7 +101,13 @@ pub struct Contact {
 impl Contact {
     /// A contact at `at` with `with`, from the two velocities and the unit
     /// normal `n` from the robot toward what it touched.
-    pub fn new(at: [f64; 2], with: String, robot_velocity: [f64; 2], obstacle_velocity: [f64; 2], n: [f64; 2]) -> Self {
+    pub fn new(
+        at: [f64; 2],
+        with: Touched,
+        robot_velocity: [f64; 2],
+        obstacle_velocity: [f64; 2],
+        n: [f64; 2],
+    ) -> Self {
         let dot = |a: [f64; 2], b: [f64; 2]| a[0] * b[0] + a[1] * b[1];
         Contact {
             at,
@@ -122,14 +173,14 @@ impl<'de> Deserialize<'de> for Contact {
         Ok(match Either::deserialize(d)? {
             Either::Full(f) => Contact {
                 at: f.at,
-                with: f.with,
+                with: f.with.into(),
                 robot_closing: f.robot_closing,
                 obstacle_closing: f.obstacle_closing,
                 appeared: f.appeared,
             },
             Either::Position(at) => Contact {
                 at,
-                with: "unknown".into(),
+                with: Touched::Moving("unknown".into()),
                 robot_closing: 0.0,
                 obstacle_closing: 0.0,
                 appeared: false,
@@ -145,21 +196,45 @@ mod tests {
     #[test]
     fn closing_speeds_say_who_drove_in() {
         // The robot at 0.5 m/s east into a walker standing east of it.
-        let c = Contact::new([0.0, 0.0], "w".into(), [0.5, 0.0], [0.0, 0.0], [1.0, 0.0]);
+        let c = Contact::new(
+            [0.0, 0.0],
+            Touched::Moving("w".into()),
+            [0.5, 0.0],
+            [0.0, 0.0],
+            [1.0, 0.0],
+        );
         assert_eq!((c.robot_closing, c.obstacle_closing), (0.5, 0.0));
         assert!(c.robot_drove_in());
         assert_eq!(c.kind(), ContactKind::DroveIn);
         // A cyclist at 2 m/s from behind catching a robot at 0.3 m/s.
-        let c = Contact::new([0.0, 0.0], "c".into(), [0.3, 0.0], [2.0, 0.0], [-1.0, 0.0]);
+        let c = Contact::new(
+            [0.0, 0.0],
+            Touched::Moving("c".into()),
+            [0.3, 0.0],
+            [2.0, 0.0],
+            [-1.0, 0.0],
+        );
         assert!((c.robot_closing + 0.3).abs() < 1e-12 && (c.obstacle_closing - 2.0).abs() < 1e-12);
         assert!(!c.robot_drove_in());
         assert_eq!(c.kind(), ContactKind::Struck);
         // Head-on with a faster runner: they met.
-        let c = Contact::new([0.0, 0.0], "r".into(), [0.2, 0.0], [-0.7, 0.0], [1.0, 0.0]);
+        let c = Contact::new(
+            [0.0, 0.0],
+            Touched::Moving("r".into()),
+            [0.2, 0.0],
+            [-0.7, 0.0],
+            [1.0, 0.0],
+        );
         assert!(!c.robot_drove_in());
         assert_eq!(c.kind(), ContactKind::Met);
         // Head-on with a slower one: the robot drove in.
-        let c = Contact::new([0.0, 0.0], "r".into(), [0.7, 0.0], [-0.2, 0.0], [1.0, 0.0]);
+        let c = Contact::new(
+            [0.0, 0.0],
+            Touched::Moving("r".into()),
+            [0.7, 0.0],
+            [-0.2, 0.0],
+            [1.0, 0.0],
+        );
         assert_eq!(c.kind(), ContactKind::DroveIn);
         // A walker crossing square to the robot's heading, hit on its side:
         // its velocity is along the normal, the robot's is not.
@@ -179,7 +254,7 @@ mod tests {
     fn old_records_read_as_positions() {
         let old: Vec<Contact> = serde_json::from_str("[[1.5, 2.0]]").unwrap();
         assert_eq!(old[0].at, [1.5, 2.0]);
-        assert_eq!(old[0].with, "unknown");
+        assert_eq!(old[0].with.name(), "unknown");
         let c = Contact::new([1.0, 2.0], "cart".into(), [0.5, 0.0], [0.0, 0.0], [1.0, 0.0]);
         let back: Contact = serde_json::from_str(&serde_json::to_string(&c).unwrap()).unwrap();
         assert_eq!(back, c);

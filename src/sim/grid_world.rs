@@ -15,7 +15,7 @@
 //!   different paths in the two modes; waypoint scripts are identical.
 //! - A collision is the robot's cell entering the inflated moving layer.
 
-use super::contact::{unit_toward, Contact, STATIC};
+use super::contact::{unit_toward, Contact, Touched};
 use super::geometry::{past_border, pose, shared_shape};
 use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
@@ -272,10 +272,10 @@ impl GridWorld {
                 let n = unit_toward(at, o.state.position, [1.0, 0.0]);
                 Contact {
                     appeared: m.appeared_within(self.time, self.last_advance),
-                    ..Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
+                    ..Contact::new(at, Touched::Moving(m.name.clone()), robot_velocity, o.state.velocity, n)
                 }
             }
-            None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], [1.0, 0.0]),
+            None => Contact::new(at, Touched::Static, robot_velocity, [0.0, 0.0], [1.0, 0.0]),
         }
     }
 

@@ -15,7 +15,7 @@ pub mod grid_world;
 pub mod physics;
 pub mod rasterizer;
 
-pub use contact::{Contact, ContactKind};
+pub use contact::{Contact, ContactKind, Touched};
 pub use grid_world::GridWorld;
 pub use physics::{PhysicsWorld, RobotState};
 pub use rasterizer::{Rasterizer, Window};

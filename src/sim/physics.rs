@@ -21,7 +21,7 @@
 //!   in contact during the period. Collision *events* (contact starts) come
 //!   from rapier's event handler.
 
-use super::contact::{unit_toward, Contact, STATIC};
+use super::contact::{unit_toward, Contact, Touched};
 use super::geometry::{past_border, placed_pose, pose, shared_shape};
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::script::{obstacle_seed, script_phase};
@@ -465,9 +465,9 @@ impl PhysicsWorld {
                 // This step or the last enabled it (rapier reports the start
                 // of an overlap it finds on enabling at the next step).
                 appeared: m.appeared_within(self.time, self.scenario.timing.dt),
-                ..Contact::new(at, m.name.clone(), robot_velocity, o.state.velocity, n)
+                ..Contact::new(at, Touched::Moving(m.name.clone()), robot_velocity, o.state.velocity, n)
             },
-            None => Contact::new(at, STATIC.into(), robot_velocity, [0.0, 0.0], n),
+            None => Contact::new(at, Touched::Static, robot_velocity, [0.0, 0.0], n),
         }
     }
 
