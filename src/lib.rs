@@ -10,8 +10,11 @@
 //! 3. [`scenario`] (scenario files, scripts, map files, generators, the
 //!    scenario builder) and [`plan`] (grid and sampling planners);
 //! 4. [`sim`] (the Rapier world, the grid world, the rasterizer);
-//! 5. [`control`] (controllers and the continuous stack's safety geometry),
-//!    then [`env`](mod@env) (the RL environment in both modes, [`env::Mode`]);
+//! 5. [`control`] (controllers, the DWA, the tracker and the continuous
+//!    stack's safety geometry), then [`nav`] (the navigation stack: global
+//!    planner, replan policy, local controller, safety filter, recovery, in
+//!    both modes) and [`env`](mod@env) (the RL environment in both modes,
+//!    [`env::Mode`]);
 //! 6. [`agent`] (the GundamQ network, replay, exploration, the learner and
 //!    its checkpoints, models and the policy with its loop escape);
 //! 7. [`episode`] (one episode of a planner or a policy in either mode,
@@ -48,6 +51,7 @@ pub mod grid;
 pub mod gym;
 pub mod io;
 pub mod metrics;
+pub mod nav;
 pub mod plan;
 pub mod render;
 pub mod robot;

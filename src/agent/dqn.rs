@@ -22,235 +22,25 @@
 //! Every hyperparameter is a field of [`DqnConfig`], with the paper's
 //! value as default where the paper gives one.
 
+pub use super::dqn_config::DqnConfig;
 use super::escape::LoopEscape;
-use super::explore::{argmax, masked, select_action, Epsilon, Exploration};
+use super::explore::{argmax, masked, select_action};
 use super::frames::FrameRing;
-use super::lr_anneal::LrAnneal;
-use super::network::{sequence_tensors, Architecture, GundamQNet, NetworkConfig, Variant};
+use super::n_step::NStep;
+pub use super::n_step::{EpisodeStatus, StoredStep};
+use super::network::{sequence_tensors, GundamQNet};
 use super::polyak::polyak_update;
-use super::replay::{cosine_similarity, PrioritizedReplay, ReplayConfig};
+use super::replay::{cosine_similarity, PrioritizedReplay};
 use super::replay_file::{Reader, Writer};
 use crate::env::observation::{free_moves, free_moves_in};
-use crate::env::{Observation, ObservationConfig, ACTIONS, VECTOR};
+use crate::env::{Observation, ACTIONS, VECTOR};
 use crate::grid::Cell;
-use crate::{Error, Result};
+use crate::Result;
 use burn::grad_clipping::GradientClippingConfig;
 use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::prelude::*;
 use rand_chacha::ChaCha8Rng;
-use serde::{Deserialize, Serialize};
-use std::collections::VecDeque;
-
-/// Every hyperparameter of the learner.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DqnConfig {
-    /// The network (GundamQ, an ablation or a baseline).
-    pub variant: Variant,
-    /// Its layer sizes; its input sizes are the observation's.
-    pub architecture: Architecture,
-    pub observation: ObservationConfig,
-    /// Adam learning rate (paper: 1e-3).
-    pub learning_rate: f64,
-    /// Anneal the rate linearly to a final one over the end of training
-    /// ([`LrAnneal`]); `None`, the paper's: constant.
-    #[serde(default)]
-    pub lr_anneal: Option<LrAnneal>,
-    /// Discount γ (paper: 0.99).
-    pub gamma: f64,
-    /// Steps of the return before bootstrapping: 1, the paper's one-step
-    /// targets. Longer returns are an option (a transition near an
-    /// episode's end uses the steps left).
-    pub n_step: usize,
-    /// Sequences per learning step (paper: 64).
-    pub batch_size: usize,
-    /// Rewards are multiplied by this before learning (not in the paper):
-    /// the goal's +200 would put targets far into Huber's linear range.
-    pub reward_scale: f64,
-    /// Huber loss threshold.
-    pub huber_delta: f64,
-    /// Global gradient-norm clip.
-    pub max_grad_norm: f64,
-    /// Steps of experience before the first learning step.
-    pub learning_starts: usize,
-    /// One learning step every this many environment steps.
-    pub train_every: usize,
-    /// Hard target-network update period, in learning steps.
-    pub target_every: usize,
-    /// Act only over the moves the newest frame shows free (invalid-action
-    /// masking, [`free_moves`]), in exploration, in the greedy choice and
-    /// in the Double-DQN target's argmax. Not in the paper: without it ε's
-    /// random moves end most long training episodes against a wall.
-    /// Recorded in the model card; the policy then acts masked in `eval`
-    /// and `compare` too.
-    pub action_mask: bool,
-    /// Polyak averaging ([`super::polyak`]): after each learning step the
-    /// averaged weights move this fraction of the way to the online ones,
-    /// and snapshots (validation, the saved model) are the average. 0, the
-    /// paper's: snapshots are the online weights. Acting in training and
-    /// the targets always use the online network.
-    #[serde(default)]
-    pub polyak_tau: f64,
-    /// Advantage learning (Bellemare, Ostrovski, Guez, Thomas & Munos,
-    /// "Increasing the Action Gap: New Operators for Reinforcement
-    /// Learning", AAAI 2016): the target is lowered by α times the target
-    /// network's gap between the state's best free move and the move taken,
-    /// `y − α (V̄(s_t) − Q̄(s_t, a_t))`. The optimal policy is unchanged
-    /// and the gap between the best and the other moves grows by about
-    /// 1 / (1 − α), so small weight changes flip fewer greedy choices. 0,
-    /// the paper's Bellman target (Bellemare et al. use 0.9 on Atari).
-    #[serde(default)]
-    pub advantage_alpha: f64,
-    pub replay: ReplayConfig,
-    /// Whether a step explores.
-    pub epsilon: Epsilon,
-    /// How an exploring step picks its action.
-    pub exploration: Exploration,
-}
-
-impl DqnConfig {
-    /// The paper's settings for `variant`, scaled to `total_steps`: ε decays
-    /// to ~0.1 by 60 % of training; A3 keeps ε fixed at 0.1 and explores
-    /// uniformly.
-    pub fn new(variant: Variant, total_steps: usize) -> Self {
-        let (epsilon, exploration) = if variant == Variant::A3 {
-            (Epsilon::Fixed(0.1), Exploration::Uniform)
-        } else {
-            let decay = 5.0 / (0.6 * total_steps.max(1) as f64);
-            let epsilon = Epsilon::Exponential {
-                start: 0.9,
-                end: 0.1,
-                decay,
-            };
-            (epsilon, Exploration::default())
-        };
-        DqnConfig {
-            variant,
-            architecture: Architecture::default(),
-            observation: ObservationConfig::default(),
-            learning_rate: 1e-3,
-            lr_anneal: None,
-            gamma: 0.99,
-            n_step: 1,
-            batch_size: 64,
-            reward_scale: 0.1,
-            huber_delta: 1.0,
-            max_grad_norm: 10.0,
-            learning_starts: 1_000.min(total_steps / 10).max(64),
-            train_every: 4,
-            target_every: 250,
-            action_mask: true,
-            polyak_tau: 0.0,
-            advantage_alpha: 0.0,
-            replay: ReplayConfig {
-                capacity: 50_000,
-                beta_steps: total_steps / 4,
-                ..Default::default()
-            },
-            epsilon,
-            exploration,
-        }
-    }
-
-    /// The network this config trains: its layer sizes over the
-    /// observation's frames.
-    pub fn network(&self) -> NetworkConfig {
-        NetworkConfig::new(self.variant, self.architecture, &self.observation)
-    }
-
-    /// Checks the values against their ranges; the error names the field.
-    pub fn validate(&self) -> Result<()> {
-        let bad = |f: &str, r: &str| Err(Error::invalid(f, r));
-        self.network().validate()?;
-        if self.n_step == 0 || self.n_step > 32 {
-            return bad("n_step", "must be in 1..=32");
-        }
-        if self.batch_size == 0 || self.train_every == 0 || self.target_every == 0 {
-            return bad("batch_size / train_every / target_every", "must be positive");
-        }
-        if !(0.0..=1.0).contains(&self.gamma) {
-            return bad("gamma", "must be in [0, 1]");
-        }
-        if !(self.learning_rate.is_finite() && self.learning_rate > 0.0 && self.learning_rate < 1.0) {
-            return bad("learning_rate", "must be in (0, 1)");
-        }
-        if let Some(a) = &self.lr_anneal {
-            a.validate()?;
-        }
-        if !(0.0..=1.0).contains(&self.polyak_tau) {
-            return bad("polyak_tau", "must be in [0, 1] (0: off)");
-        }
-        if !(0.0..1.0).contains(&self.advantage_alpha) {
-            return bad("advantage_alpha", "must be in [0, 1) (0: off)");
-        }
-        if self.replay.capacity < self.batch_size {
-            return bad("replay.capacity", "must hold at least one batch");
-        }
-        Ok(())
-    }
-}
-
-/// One replayed transition: its state's newest frame is `frame` in the
-/// [`FrameRing`], the state it bootstraps from is `horizon` frames later.
-#[derive(Clone, Copy, Debug)]
-pub struct StoredStep {
-    pub frame: u64,
-    pub action: u8,
-    /// The discounted (scaled) return of the `horizon` steps.
-    pub reward: f32,
-    pub horizon: u8,
-    /// The episode ended by goal or collision within the horizon.
-    pub terminated: bool,
-}
-
-/// Turns one-step transitions into `n`-step ones as they arrive.
-struct NStep {
-    n: usize,
-    gamma: f64,
-    pending: VecDeque<(u64, u8, f32)>,
-}
-
-impl NStep {
-    fn new(n: usize, gamma: f64) -> Self {
-        NStep {
-            n,
-            gamma,
-            pending: VecDeque::new(),
-        }
-    }
-
-    /// The transition of the oldest pending step over all pending steps.
-    fn emit(&self, terminated: bool) -> StoredStep {
-        let (frame, action, _) = self.pending[0];
-        let ret = self
-            .pending
-            .iter()
-            .rev()
-            .fold(0.0f64, |acc, &(_, _, r)| r as f64 + self.gamma * acc);
-        StoredStep {
-            frame,
-            action,
-            reward: ret as f32,
-            horizon: self.pending.len() as u8,
-            terminated,
-        }
-    }
-
-    /// Adds a step; appends to `out` the transitions that are complete
-    /// (all of the pending ones when the episode has ended).
-    fn push(&mut self, step: (u64, u8, f32), ended: bool, terminated: bool, out: &mut Vec<StoredStep>) {
-        self.pending.push_back(step);
-        if ended {
-            while !self.pending.is_empty() {
-                out.push(self.emit(terminated));
-                self.pending.pop_front();
-            }
-        } else if self.pending.len() == self.n {
-            out.push(self.emit(false));
-            self.pending.pop_front();
-        }
-    }
-}
 
 /// Reused host buffers of a learning step: `T+1` frames for `(s_t,
 /// s_{t+1})` and `T` frames for the bootstrap state `s_{t+n}`.
@@ -474,16 +264,12 @@ impl Learner {
     }
 
     /// Stores the step `action` → `next` with its (unscaled) `reward`;
-    /// `ended` closes the episode, `terminated` without bootstrapping.
-    pub fn observe(&mut self, action: usize, reward: f64, next: &Observation, ended: bool, terminated: bool) {
+    /// `status` says whether the episode goes on, stops or ends.
+    pub fn observe(&mut self, action: usize, reward: f64, next: &Observation, status: EpisodeStatus) {
         let next_frame = self.frames.push(next.latest(), next.latest_vector(), false);
         let reward = (reward * self.cfg.reward_scale) as f32;
-        self.nstep.push(
-            (self.frame, action as u8, reward),
-            ended,
-            terminated,
-            &mut self.complete,
-        );
+        self.nstep
+            .push((self.frame, action as u8, reward), status, &mut self.complete);
         for s in self.complete.drain(..) {
             self.replay.push(s);
         }
@@ -660,37 +446,9 @@ impl Learner {
 
 #[cfg(test)]
 mod tests {
+    use super::super::network::{Architecture, Variant};
     use super::*;
-
-    #[test]
-    fn n_step_returns_discount_and_shorten_at_the_episode_end() {
-        let mut n = NStep::new(3, 0.5);
-        let mut out = Vec::new();
-        for (k, r) in [1.0f32, 2.0, 4.0, 8.0].into_iter().enumerate() {
-            n.push((10 + k as u64, k as u8, r), false, false, &mut out);
-        }
-        // Two complete 3-step returns: 1 + 0.5·2 + 0.25·4 and 2 + 0.5·4 + 0.25·8.
-        assert_eq!(
-            out.iter().map(|s| (s.frame, s.reward, s.horizon)).collect::<Vec<_>>(),
-            [(10, 3.0, 3), (11, 6.0, 3)]
-        );
-        out.clear();
-        // The episode ends at the goal: the rest are emitted, shorter, terminated.
-        n.push((14, 4, 16.0), true, true, &mut out);
-        let got: Vec<_> = out
-            .iter()
-            .map(|s| (s.frame, s.reward, s.horizon, s.terminated))
-            .collect();
-        assert_eq!(
-            got,
-            [
-                (12, 4.0 + 4.0 + 4.0, 3, true),
-                (13, 8.0 + 8.0, 2, true),
-                (14, 16.0, 1, true)
-            ]
-        );
-        assert!(n.pending.is_empty());
-    }
+    use crate::env::ObservationConfig;
 
     /// Advantage learning's gap must be read in the transition's own state
     /// `s_t` (not `s_{t+1}`, the pair window's newest frame), over the
@@ -739,7 +497,7 @@ mod tests {
             let a = (0..ACTIONS).cycle().skip(k * 3).find(|&a| free[a]).unwrap();
             let (obs, info) = env.step(a);
             assert!(!info.terminated, "the walk stays in the room");
-            learner.observe(a, 0.0, obs, false, false);
+            learner.observe(a, 0.0, obs, EpisodeStatus::Running);
             seen.push(obs.clone());
         }
         assert_eq!(learner.replay.len(), steps);

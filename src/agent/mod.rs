@@ -13,6 +13,7 @@
 pub mod checkpoint;
 pub mod curriculum;
 pub mod dqn;
+pub mod dqn_config;
 pub mod escape;
 pub mod explore;
 pub mod fast;
@@ -20,6 +21,7 @@ pub mod frames;
 pub mod greedy;
 pub mod lr_anneal;
 pub mod model;
+pub mod n_step;
 pub mod network;
 pub mod polyak;
 pub mod replay;

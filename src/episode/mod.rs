@@ -3,7 +3,6 @@
 pub mod learned;
 pub mod method;
 pub mod navigate;
-pub mod planner;
 pub mod record;
 
 pub use method::Method;

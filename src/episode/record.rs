@@ -4,6 +4,7 @@
 
 use super::method::Method;
 use crate::env::Mode;
+pub(crate) use crate::grid::{cells_to_points, move_ticks};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
 use crate::metrics::{mean_second_difference, polyline_length, smoothness, wrap_angle};
 use crate::plan::astar::AStar;
@@ -117,23 +118,6 @@ impl Reference {
             (Some(opt), Some(rem)) if opt > 0.0 => ((opt - rem) / opt).clamp(0.0, 1.0),
             _ => 0.0,
         }
-    }
-}
-
-pub(crate) fn cells_to_points(cells: &[Cell], res: f64) -> Vec<[f64; 2]> {
-    cells
-        .iter()
-        .map(|c| [(c.x as f64 + 0.5) * res, (c.y as f64 + 0.5) * res])
-        .collect()
-}
-
-/// Ticks a move between neighbours `a` and `b` lasts: one straight, √2
-/// diagonally (a stand, `a == b`: one).
-pub(crate) fn move_ticks(a: Cell, b: Cell) -> f64 {
-    if a.x != b.x && a.y != b.y {
-        crate::grid::SQRT_2
-    } else {
-        1.0
     }
 }
 

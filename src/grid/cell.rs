@@ -87,3 +87,21 @@ impl Connectivity {
         }
     }
 }
+
+/// The centres of `cells` of `res` m, in world metres.
+pub fn cells_to_points(cells: &[Cell], res: f64) -> Vec<[f64; 2]> {
+    cells
+        .iter()
+        .map(|c| [(c.x as f64 + 0.5) * res, (c.y as f64 + 0.5) * res])
+        .collect()
+}
+
+/// Ticks a move between neighbours `a` and `b` lasts: one straight, √2
+/// diagonally (a stand, `a == b`: one).
+pub fn move_ticks(a: Cell, b: Cell) -> f64 {
+    if a.x != b.x && a.y != b.y {
+        SQRT_2
+    } else {
+        1.0
+    }
+}

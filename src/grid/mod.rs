@@ -13,7 +13,7 @@ mod line;
 mod occupancy;
 mod reach;
 
-pub use cell::{Cell, Connectivity, Move, MOVES_4, MOVES_8, SQRT_2};
+pub use cell::{cells_to_points, move_ticks, Cell, Connectivity, Move, MOVES_4, MOVES_8, SQRT_2};
 pub use distance::DistanceField;
 pub use line::{supercover, walk};
 pub use occupancy::OccupancyGrid;

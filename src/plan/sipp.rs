@@ -415,7 +415,8 @@ struct State {
     /// The safe interval's end.
     end: f64,
     g: f64,
-    parent: usize,
+    /// The state it was reached from (none for the start).
+    parent: Option<usize>,
     closed: bool,
 }
 
@@ -442,56 +443,78 @@ pub fn sipp(
             cell: start,
         });
     };
-    let mut states = vec![State {
-        cell: start,
-        end: first_end,
-        g: t0,
-        parent: usize::MAX,
-        closed: false,
-    }];
-    // (cell index, interval start bits) → state: an interval is named by its start.
-    let mut ids: HashMap<(usize, u64), usize> = HashMap::new();
-    ids.insert((grid.index(start), t0.to_bits()), 0);
-    let mut heap = BinaryHeap::new();
-    heap.push(Open {
+    let mut search = Search {
+        grid,
+        timeline,
+        cfg,
+        goal,
+        t0,
+        states: vec![State {
+            cell: start,
+            end: first_end,
+            g: t0,
+            parent: None,
+            closed: false,
+        }],
+        ids: HashMap::new(),
+        heap: BinaryHeap::new(),
+    };
+    // Each cell's safe intervals, computed when first reached.
+    let mut intervals_of: HashMap<usize, Vec<(f64, f64)>> = HashMap::new();
+    search.ids.insert((grid.index(start), t0.to_bits()), 0);
+    search.heap.push(Open {
         f: t0 + cfg.heuristic(start, goal),
         g: t0,
         state: 0,
     });
     let mut expansions = 0;
-    let mut intervals_of: HashMap<usize, Vec<(f64, f64)>> = HashMap::new();
-    while let Some(Open { g, state, .. }) = heap.pop() {
-        if states[state].closed || g > states[state].g {
+    while let Some(Open { g, state, .. }) = search.heap.pop() {
+        if search.states[state].closed || g > search.states[state].g {
             continue;
         }
-        states[state].closed = true;
+        search.states[state].closed = true;
         expansions += 1;
-        let (cell, end) = (states[state].cell, states[state].end);
-        if cell == goal {
-            let mut steps = Vec::new();
-            let mut s = state;
-            while s != usize::MAX {
-                steps.push(TimedCell {
-                    cell: states[s].cell,
-                    time: states[s].g,
-                });
-                s = states[s].parent;
-            }
-            steps.reverse();
+        if search.states[state].cell == goal {
             return Ok(TimedPlan {
-                steps,
+                steps: search.steps_to(state),
                 arrival: g,
                 config: *cfg,
                 expansions,
                 time: clock.elapsed(),
             });
         }
+        search.expand(state, g, &mut intervals_of);
+    }
+    Err(PlanError::NoPath { start, goal })
+}
+
+/// One SIPP search's open list and states: a state is a cell in one of
+/// its safe intervals.
+struct Search<'a> {
+    grid: &'a OccupancyGrid,
+    timeline: &'a Timeline,
+    cfg: &'a SippConfig,
+    goal: Cell,
+    t0: f64,
+    states: Vec<State>,
+    /// (cell index, interval start bits) → state: an interval is named by its start.
+    ids: HashMap<(usize, u64), usize>,
+    heap: BinaryHeap<Open>,
+}
+
+impl Search<'_> {
+    /// Opens every safe interval of every neighbour that a move leaving
+    /// `state` (reached at `g`) can arrive in before either interval ends.
+    fn expand(&mut self, state: usize, g: f64, intervals_of: &mut HashMap<usize, Vec<(f64, f64)>>) {
+        let (cell, end) = (self.states[state].cell, self.states[state].end);
         let mut next = Vec::with_capacity(8);
-        grid.for_each_neighbour_xy(cell.x, cell.y, cfg.connectivity, |i, x, y, _| {
-            next.push((i, Cell::new(x, y)))
-        });
+        self.grid
+            .for_each_neighbour_xy(cell.x, cell.y, self.cfg.connectivity, |i, x, y, _| {
+                next.push((i, Cell::new(x, y)))
+            });
         for (index, m) in next {
-            let d = cfg.duration(cell, m);
+            let d = self.cfg.duration(cell, m);
+            let (timeline, t0) = (self.timeline, self.t0);
             let safe = intervals_of
                 .entry(index)
                 .or_insert_with(|| timeline.safe_intervals(m, t0));
@@ -499,35 +522,54 @@ pub fn sipp(
                 if a + d > end {
                     break;
                 }
-                let depart = g.max(a);
-                let arrive = depart + d;
+                let arrive = g.max(a) + d;
                 if arrive > end || arrive >= b {
                     continue;
                 }
-                let key = (index, a.to_bits());
-                let id = *ids.entry(key).or_insert_with(|| {
-                    states.push(State {
-                        cell: m,
-                        end: b,
-                        g: f64::INFINITY,
-                        parent: usize::MAX,
-                        closed: false,
-                    });
-                    states.len() - 1
-                });
-                if arrive < states[id].g {
-                    states[id].g = arrive;
-                    states[id].parent = state;
-                    heap.push(Open {
-                        f: arrive + cfg.heuristic(m, goal),
-                        g: arrive,
-                        state: id,
-                    });
-                }
+                self.reach((index, m), (a, b), arrive, state);
             }
         }
     }
-    Err(PlanError::NoPath { start, goal })
+
+    /// Cell `m` (grid index `index`) in its safe interval `(a, b)` reached
+    /// at `arrive` from `parent`, when that is earlier than known.
+    fn reach(&mut self, (index, m): (usize, Cell), (a, b): (f64, f64), arrive: f64, parent: usize) {
+        let states = &mut self.states;
+        let id = *self.ids.entry((index, a.to_bits())).or_insert_with(|| {
+            states.push(State {
+                cell: m,
+                end: b,
+                g: f64::INFINITY,
+                parent: None,
+                closed: false,
+            });
+            states.len() - 1
+        });
+        if arrive < self.states[id].g {
+            self.states[id].g = arrive;
+            self.states[id].parent = Some(parent);
+            self.heap.push(Open {
+                f: arrive + self.cfg.heuristic(m, self.goal),
+                g: arrive,
+                state: id,
+            });
+        }
+    }
+
+    /// The timed cells from the start to `state`.
+    fn steps_to(&self, state: usize) -> Vec<TimedCell> {
+        let mut steps = Vec::new();
+        let mut s = Some(state);
+        while let Some(k) = s {
+            steps.push(TimedCell {
+                cell: self.states[k].cell,
+                time: self.states[k].g,
+            });
+            s = self.states[k].parent;
+        }
+        steps.reverse();
+        steps
+    }
 }
 
 /// SIPP as a [`GridPlanner`] on a static grid (no collisions known): a

@@ -103,14 +103,10 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
         shape_svg(&mut out, s, k, h, r##"fill="#444""##);
     }
     for track in p.tracks.iter().filter(|t| t.len() > 1) {
-        let pts: Vec<String> = track
-            .iter()
-            .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
-            .collect();
         let _ = writeln!(
             out,
             r##"<polyline points="{}" fill="none" stroke="#ff7f0e" stroke-width="1.5" stroke-opacity="0.3"/>"##,
-            pts.join(" ")
+            points(track, k, h)
         );
     }
     for s in p.moving {
@@ -120,71 +116,108 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
         shape_svg(&mut out, s, k, h, r##"fill="#d62728""##);
     }
     for (i, t) in p.trails.iter().enumerate() {
-        let dash = if t.dashed { r#" stroke-dasharray="6 4""# } else { "" };
-        if t.points.len() > 1 {
-            let pts: Vec<String> = t
-                .points
-                .iter()
-                .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
-                .collect();
-            let _ = writeln!(
-                out,
-                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="0.85" stroke-linejoin="round"{dash}/>"#,
-                pts.join(" "),
-                t.colour
-            );
-        }
-        for c in t.contacts {
-            let (x, y, d) = (c.at[0] * k, (h - c.at[1]) * k, 6.0);
-            let tip = format!(
-                "<title>{}: {} (robot closing {:.2} m/s, {} {:.2} m/s)</title>",
-                match c.kind() {
-                    ContactKind::Appeared => "appeared on it",
-                    ContactKind::DroveIn => "drove into",
-                    ContactKind::Met => "met head-on",
-                    ContactKind::Struck => "struck by",
-                },
-                escape(c.with.name()),
-                c.robot_closing,
-                escape(c.with.name()),
-                c.obstacle_closing
-            );
-            let _ = if c.kind() == ContactKind::DroveIn {
-                writeln!(
-                    out,
-                    r#"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{}" stroke-width="3">{tip}</path>"#,
-                    x - d,
-                    y - d,
-                    x + d,
-                    y + d,
-                    x - d,
-                    y + d,
-                    x + d,
-                    y - d,
-                    t.colour
-                )
-            } else {
-                writeln!(
-                    out,
-                    r#"<circle cx="{x:.2}" cy="{y:.2}" r="{d:.2}" fill="none" stroke="{}" stroke-width="3">{tip}</circle>"#,
-                    t.colour
-                )
-            };
-        }
+        trail_svg(&mut out, t, k, h);
         if p.trails.len() > 1 {
-            let y = 16.0 + 16.0 * i as f64;
-            let _ = writeln!(
-                out,
-                r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="3"{dash}/><text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="12">{}</text>"#,
-                pw + 8.0,
-                pw + 36.0,
-                t.colour,
-                pw + 40.0,
-                y + 4.0,
-                escape(&t.label)
-            );
+            legend_svg(&mut out, t, i, pw);
         }
     }
+    marks_svg(&mut out, p, k, h);
+    let title = escape(p.title);
+    let _ = writeln!(
+        out,
+        r#"<text x="4" y="{:.1}" font-family="sans-serif" font-size="14">{title}</text>"#,
+        ph + 16.0
+    );
+    out.push_str("</svg>\n");
+    out
+}
+
+/// A polyline's `points` attribute (`k` px per m, `h` m high, y up).
+fn points(pts: &[[f64; 2]], k: f64, h: f64) -> String {
+    let list: Vec<String> = pts
+        .iter()
+        .map(|q| format!("{:.2},{:.2}", q[0] * k, (h - q[1]) * k))
+        .collect();
+    list.join(" ")
+}
+
+fn dash(t: &Trail) -> &'static str {
+    if t.dashed {
+        r#" stroke-dasharray="6 4""#
+    } else {
+        ""
+    }
+}
+
+/// A trail's line and its contacts: a cross where the robot drove in, a
+/// ring where it was met, struck or appeared on, each with a tooltip.
+fn trail_svg(out: &mut String, t: &Trail, k: f64, h: f64) {
+    if t.points.len() > 1 {
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="0.85" stroke-linejoin="round"{}/>"#,
+            points(&t.points, k, h),
+            t.colour,
+            dash(t)
+        );
+    }
+    for c in t.contacts {
+        let (x, y, d) = (c.at[0] * k, (h - c.at[1]) * k, 6.0);
+        let tip = format!(
+            "<title>{}: {} (robot closing {:.2} m/s, {} {:.2} m/s)</title>",
+            match c.kind() {
+                ContactKind::Appeared => "appeared on it",
+                ContactKind::DroveIn => "drove into",
+                ContactKind::Met => "met head-on",
+                ContactKind::Struck => "struck by",
+            },
+            escape(c.with.name()),
+            c.robot_closing,
+            escape(c.with.name()),
+            c.obstacle_closing
+        );
+        let _ = if c.kind() == ContactKind::DroveIn {
+            writeln!(
+                out,
+                r#"<path d="M{:.2},{:.2}L{:.2},{:.2}M{:.2},{:.2}L{:.2},{:.2}" stroke="{}" stroke-width="3">{tip}</path>"#,
+                x - d,
+                y - d,
+                x + d,
+                y + d,
+                x - d,
+                y + d,
+                x + d,
+                y - d,
+                t.colour
+            )
+        } else {
+            writeln!(
+                out,
+                r#"<circle cx="{x:.2}" cy="{y:.2}" r="{d:.2}" fill="none" stroke="{}" stroke-width="3">{tip}</circle>"#,
+                t.colour
+            )
+        };
+    }
+}
+
+/// Trail `i`'s legend entry, right of the `pw` px wide world.
+fn legend_svg(out: &mut String, t: &Trail, i: usize, pw: f64) {
+    let y = 16.0 + 16.0 * i as f64;
+    let _ = writeln!(
+        out,
+        r#"<line x1="{:.1}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="{}" stroke-width="3"{}/><text x="{:.1}" y="{:.1}" font-family="sans-serif" font-size="12">{}</text>"#,
+        pw + 8.0,
+        pw + 36.0,
+        t.colour,
+        dash(t),
+        pw + 40.0,
+        y + 4.0,
+        escape(&t.label)
+    );
+}
+
+/// The start, the goal's tolerance ring and the robot's footprint with its heading.
+fn marks_svg(out: &mut String, p: &WorldPicture, k: f64, h: f64) {
     let start = p.scenario.robot.start;
     let g = p.scenario.goal;
     let _ = writeln!(
@@ -210,14 +243,6 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
             y - sn * rad
         );
     }
-    let title = escape(p.title);
-    let _ = writeln!(
-        out,
-        r#"<text x="4" y="{:.1}" font-family="sans-serif" font-size="14">{title}</text>"#,
-        ph + 16.0
-    );
-    out.push_str("</svg>\n");
-    out
 }
 
 #[cfg(test)]
