@@ -124,3 +124,60 @@ fn no_folder_has_files_that_import_each_other() {
     let lines: Vec<&str> = circles.iter().map(|(_, l)| l.as_str()).collect();
     assert!(lines.is_empty(), "files importing each other:\n{}", lines.join("\n"));
 }
+
+/// The longest a source file and a function may be: a file is one
+/// concept, a function one step a reader can hold in mind.
+const MAX_FILE_LINES: usize = 600;
+const MAX_FN_LINES: usize = 80;
+
+#[test]
+fn no_source_file_or_function_is_too_long_to_read() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    modules(&root, &root, &mut files);
+    let mut long = Vec::new();
+    for (_, path) in &files {
+        let text = std::fs::read_to_string(path).unwrap();
+        let lines: Vec<&str> = text.lines().collect();
+        let name = path.strip_prefix(&root).unwrap().display().to_string();
+        if lines.len() > MAX_FILE_LINES {
+            long.push(format!("{name}: {} lines", lines.len()));
+        }
+        for (i, line) in lines.iter().enumerate() {
+            let code = line.trim_start();
+            let indent = &line[..line.len() - code.len()];
+            let is_fn = [
+                "fn ",
+                "pub fn ",
+                "pub(crate) fn ",
+                "pub(super) fn ",
+                "const fn ",
+                "pub const fn ",
+            ]
+            .iter()
+            .any(|p| code.starts_with(p));
+            if !is_fn || code.ends_with(';') {
+                continue;
+            }
+            // The body ends at the first line that closes at the fn's indent.
+            let close = format!("{indent}}}");
+            if let Some(end) = lines[i + 1..].iter().position(|l| *l == close) {
+                if end + 2 > MAX_FN_LINES {
+                    let fn_name: String = code
+                        .split("fn ")
+                        .nth(1)
+                        .unwrap_or("")
+                        .chars()
+                        .take_while(|c| c.is_alphanumeric() || *c == '_')
+                        .collect();
+                    long.push(format!("{name}:{}: fn {fn_name}: {} lines", i + 1, end + 2));
+                }
+            }
+        }
+    }
+    assert!(
+        long.is_empty(),
+        "longer than {MAX_FILE_LINES} lines a file or {MAX_FN_LINES} a function:\n{}",
+        long.join("\n")
+    );
+}

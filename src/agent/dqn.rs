@@ -450,12 +450,9 @@ mod tests {
     use super::*;
     use crate::env::ObservationConfig;
 
-    /// Advantage learning's gap must be read in the transition's own state
-    /// `s_t` (not `s_{t+1}`, the pair window's newest frame), over the
-    /// moves free there: checked against the target network's Q-values of
-    /// the observations the environment gave, one at a time.
-    #[test]
-    fn action_gaps_are_the_target_networks_gaps_in_the_state_acted_in() {
+    /// A small learner (α = 0.9) that has stored `steps` steps of a fixed
+    /// walk of free moves in a 6 m room, with every observation seen.
+    fn learner_after_a_walk(steps: usize, device: &Device) -> (Learner, Vec<Observation>) {
         use crate::env::{Env, GridEnv, RewardConfig};
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let text = format!(
@@ -482,11 +479,9 @@ mod tests {
             ..Default::default()
         };
         cfg.advantage_alpha = 0.9;
-        let steps = 12;
         cfg.batch_size = steps;
         cfg.replay.capacity = 64;
-        let device = Device::flex();
-        let mut learner = Learner::new(cfg.clone(), &device).unwrap();
+        let mut learner = Learner::new(cfg.clone(), device).unwrap();
         let mut env = GridEnv::new(&scenario, &robot, cfg.observation, RewardConfig::default()).unwrap();
         let (obs, _) = env.reset(0);
         learner.begin_episode(obs);
@@ -500,6 +495,18 @@ mod tests {
             learner.observe(a, 0.0, obs, EpisodeStatus::Running);
             seen.push(obs.clone());
         }
+        (learner, seen)
+    }
+
+    /// Advantage learning's gap must be read in the transition's own state
+    /// `s_t` (not `s_{t+1}`, the pair window's newest frame), over the
+    /// moves free there: checked against the target network's Q-values of
+    /// the observations the environment gave, one at a time.
+    #[test]
+    fn action_gaps_are_the_target_networks_gaps_in_the_state_acted_in() {
+        let steps = 12;
+        let device = Device::flex();
+        let (mut learner, seen) = learner_after_a_walk(steps, &device);
         assert_eq!(learner.replay.len(), steps);
         let mut actions = Vec::new();
         for k in 0..steps {

@@ -145,12 +145,22 @@ fn run_decided(
     // The optimum is the world's; the moves are made on the decider's grid.
     let reference = Reference::new(scenario, robot.footprint_radius)?;
     let world = scenario;
-    let scenario = &Scenario {
+    let own = &Scenario {
         resolution: decider.resolution(),
         ..scenario.clone()
     };
-    let obs_cfg = decider.observation();
-    let episode_of = || Episode {
+    let outcome = match mode {
+        Mode::Grid => decided_on_grid((own, world), robot, &decider, seed, nav)?,
+        Mode::Continuous => decided_in_physics((own, world), robot, &decider, seed, nav)?,
+    };
+    // Where the decider's grid has no free cell at the start or the goal
+    // that the world's own grid has, it cannot start: a failed episode,
+    // as a planner's without a free start cell.
+    let outcome = outcome.unwrap_or_else(|| Outcome {
+        trajectory: vec![[world.robot.start[0], world.robot.start[1]]],
+        ..Default::default()
+    });
+    let episode = Episode {
         scenario: world,
         method: decider.method(),
         mode,
@@ -158,83 +168,89 @@ fn run_decided(
         reference: &reference,
         wall,
     };
-    // Where the decider's grid has no free cell at the start or the goal
-    // that the world's own grid has, it cannot start: a failed episode,
-    // as a planner's without a free start cell.
-    let stuck = || Outcome {
-        trajectory: vec![[world.robot.start[0], world.robot.start[1]]],
-        ..Default::default()
+    Ok(record(episode, outcome))
+}
+
+/// A grid-mode episode of `decider` on its `own` grid of `world`, or
+/// `None` when it cannot start there.
+fn decided_on_grid(
+    (own, world): (&Scenario, &Scenario),
+    robot: &DiffDrive,
+    decider: &Decider,
+    seed: u64,
+    nav: &NavConfig,
+) -> Result<Option<Outcome>> {
+    let obs_cfg = decider.observation();
+    let make = |s: &Scenario| GridEnv::new(s, robot, obs_cfg, RewardConfig::default());
+    let Some(mut env) = on_own_grid(make, own, world)? else {
+        return Ok(None);
     };
-    let outcome = match mode {
-        Mode::Grid => {
-            let Some(mut env) = on_own_grid(
-                |s| GridEnv::new(s, robot, obs_cfg, RewardConfig::default()),
-                scenario,
-                world,
-            )?
-            else {
-                return Ok(record(episode_of(), stuck()));
-            };
-            env.set_sweep_mask(nav.prediction);
-            let (cells, info, decisions) = episode(&mut env, &decider, seed, |e, out| out.push(e.cell()))?;
-            Outcome {
-                reached: info.reached,
-                collisions: info.collision as usize,
-                // The collision ends the episode: it struck a robot that
-                // had not moved in its last step.
-                struck_while_stopped: (info.collision
-                    && cells.len() >= 2
-                    && cells[cells.len() - 1] == cells[cells.len() - 2]) as usize,
-                plans: decisions.0,
-                planning: decisions.1,
-                contacts: match (info.collision, cells.as_slice()) {
-                    (true, [.., to]) => {
-                        // The last move (from the cell before; none: it stood).
-                        let from = cells.len().checked_sub(2).map_or(*to, |i| cells[i]);
-                        let dt = env.tick() * move_ticks(from, *to);
-                        vec![move_contact(env.world(), (from, *to), scenario.resolution, dt)]
-                    }
-                    _ => Vec::new(),
-                },
-                ..Outcome::of_cells(&cells, scenario.resolution, info.time)
+    env.set_sweep_mask(nav.prediction);
+    let (cells, info, decisions) = episode(&mut env, decider, seed, |e, out| out.push(e.cell()))?;
+    Ok(Some(Outcome {
+        reached: info.reached,
+        collisions: info.collision as usize,
+        // The collision ends the episode: it struck a robot that
+        // had not moved in its last step.
+        struck_while_stopped: (info.collision && cells.len() >= 2 && cells[cells.len() - 1] == cells[cells.len() - 2])
+            as usize,
+        plans: decisions.0,
+        planning: decisions.1,
+        contacts: match (info.collision, cells.as_slice()) {
+            (true, [.., to]) => {
+                // The last move (from the cell before; none: it stood).
+                let from = cells.len().checked_sub(2).map_or(*to, |i| cells[i]);
+                let dt = env.tick() * move_ticks(from, *to);
+                vec![move_contact(env.world(), (from, *to), own.resolution, dt)]
             }
-        }
-        Mode::Continuous => {
-            let make = |s: &Scenario| {
-                let env = ContinuousEnv::new(s, robot, obs_cfg, RewardConfig::default())?;
-                match env.placeable() {
-                    true => Ok(env),
-                    false => Err(crate::Error::invalid(
-                        "robot.start",
-                        "no free cell of the C-space grid near the start or the goal",
-                    )),
-                }
-            };
-            let Some(mut env) = on_own_grid(make, scenario, world)? else {
-                return Ok(record(episode_of(), stuck()));
-            };
-            if decider.cell_moves() {
-                env.actions = ActionMeaning::CellMove;
-                env.shield = shield(world, nav)?;
-                env.set_sweep_mask(nav.prediction);
-            }
-            let (states, info, decisions) = episode(&mut env, &decider, seed, |e, out| match e.periods() {
-                [] => out.push(e.world().state()),
-                periods => out.extend_from_slice(periods),
-            })?;
-            Outcome {
-                reached: info.reached,
-                collisions: env.world().collision_events(),
-                struck_while_stopped: env.world().collision_events_while_stopped(),
-                contacts: env.world().contacts().to_vec(),
-                plans: decisions.0,
-                planning: decisions.1,
-                sim_time: info.time,
-                ..Outcome::of_states(&states)
-            }
+            _ => Vec::new(),
+        },
+        ..Outcome::of_cells(&cells, own.resolution, info.time)
+    }))
+}
+
+/// A continuous-mode episode of `decider` with its `own` grid's cells in
+/// `world`'s physics, or `None` when it cannot start there.
+fn decided_in_physics(
+    (own, world): (&Scenario, &Scenario),
+    robot: &DiffDrive,
+    decider: &Decider,
+    seed: u64,
+    nav: &NavConfig,
+) -> Result<Option<Outcome>> {
+    let obs_cfg = decider.observation();
+    let make = |s: &Scenario| {
+        let env = ContinuousEnv::new(s, robot, obs_cfg, RewardConfig::default())?;
+        match env.placeable() {
+            true => Ok(env),
+            false => Err(crate::Error::invalid(
+                "robot.start",
+                "no free cell of the C-space grid near the start or the goal",
+            )),
         }
     };
-    Ok(record(episode_of(), outcome))
+    let Some(mut env) = on_own_grid(make, own, world)? else {
+        return Ok(None);
+    };
+    if decider.cell_moves() {
+        env.actions = ActionMeaning::CellMove;
+        env.shield = shield(world, nav)?;
+        env.set_sweep_mask(nav.prediction);
+    }
+    let (states, info, decisions) = episode(&mut env, decider, seed, |e, out| match e.periods() {
+        [] => out.push(e.world().state()),
+        periods => out.extend_from_slice(periods),
+    })?;
+    Ok(Some(Outcome {
+        reached: info.reached,
+        collisions: env.world().collision_events(),
+        struck_while_stopped: env.world().collision_events_while_stopped(),
+        contacts: env.world().contacts().to_vec(),
+        plans: decisions.0,
+        planning: decisions.1,
+        sim_time: info.time,
+        ..Outcome::of_states(&states)
+    }))
 }
 
 /// `make(own)`, or `None` when that fails where `make(world)` (the same

@@ -388,12 +388,39 @@ pub fn merge(dirs: &[PathBuf]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
 /// [`merge`] of shard folders already read (each manifest parsed with
 /// [`parse_manifest`], its records as many as its episodes).
 pub fn merge_read(shards: &[ShardDir]) -> Result<(RunArgs, Vec<EpisodeRecord>)> {
-    let bad = |reason: String| Error::invalid("merge", reason);
-    let first = shards.first().ok_or_else(|| bad("no shard folders given".into()))?;
+    let first = check_one_run(shards)?;
+    let args = first.manifest.args.clone();
+    let specs = args.specs()?;
+    // The merge draws the pictures from the files as they are now.
+    let changed = input_differences(&first.manifest.inputs, &input_digests(&specs)?);
+    if !changed.is_empty() {
+        return Err(merge_error(format!(
+            "the shards were run on other inputs than those on disk now: {} changed since (run the shards again)",
+            changed.join(", ")
+        )));
+    }
+    let cfg = args.config()?;
+    // Counts in a shard file are the user's input too: bounded before use.
+    super::compare::check_run(&specs, &cfg)
+        .map_err(|e| merge_error(format!("{}: {e}", first.dir.join("shard.json").display())))?;
+    let records = place_records(shards, &episode_keys(&specs, &cfg))?;
+    Ok((args, records))
+}
+
+fn merge_error(reason: String) -> Error {
+    Error::invalid("merge", reason)
+}
+
+/// The first shard, when every shard is a slice of its run and each of
+/// the run's `N` slices is given once.
+fn check_one_run(shards: &[ShardDir]) -> Result<&ShardDir> {
+    let first = shards
+        .first()
+        .ok_or_else(|| merge_error("no shard folders given".into()))?;
     for s in &shards[1..] {
         let differ = first.manifest.differences(&s.manifest);
         if !differ.is_empty() {
-            return Err(bad(format!(
+            return Err(merge_error(format!(
                 "{} and {} are not shards of the same run: {} differ",
                 first.dir.display(),
                 s.dir.display(),
@@ -406,7 +433,7 @@ pub fn merge_read(shards: &[ShardDir]) -> Result<(RunArgs, Vec<EpisodeRecord>)> 
     for s in shards {
         let k = s.manifest.shard.index;
         if let Some(other) = holder[k].replace(&s.dir) {
-            return Err(bad(format!(
+            return Err(merge_error(format!(
                 "shard {k}/{n} is given twice: {} and {}",
                 other.display(),
                 s.dir.display()
@@ -414,42 +441,35 @@ pub fn merge_read(shards: &[ShardDir]) -> Result<(RunArgs, Vec<EpisodeRecord>)> 
         }
     }
     if let Some(k) = holder.iter().position(Option::is_none) {
-        return Err(bad(format!(
+        return Err(merge_error(format!(
             "shard {k}/{n} is missing (every K in 0..{n} is needed once)"
         )));
     }
-    let args = first.manifest.args.clone();
-    let specs = args.specs()?;
-    // The merge draws the pictures from the files as they are now.
-    let changed = input_differences(&first.manifest.inputs, &input_digests(&specs)?);
-    if !changed.is_empty() {
-        return Err(bad(format!(
-            "the shards were run on other inputs than those on disk now: {} changed since (run the shards again)",
-            changed.join(", ")
-        )));
-    }
-    let cfg = args.config()?;
-    // Counts in a shard file are the user's input too: bounded before use.
-    super::compare::check_run(&specs, &cfg)
-        .map_err(|e| bad(format!("{}: {e}", first.dir.join("shard.json").display())))?;
-    let keys = episode_keys(&specs, &cfg);
+    Ok(first)
+}
+
+/// Every record of the run's `keys`, from the shard that holds it: each
+/// episode in exactly one shard, and none the run does not have.
+fn place_records(shards: &[ShardDir], keys: &[EpisodeKey]) -> Result<Vec<EpisodeRecord>> {
+    let name = |k: &EpisodeKey| {
+        format!(
+            "episode {} ({} {} {} seed {})",
+            k.index, k.scenario, k.method, k.mode, k.seed
+        )
+    };
     let mut slots: Vec<Option<(EpisodeRecord, &Path)>> = vec![None; keys.len()];
     for s in shards {
         for (key, record) in s.manifest.episodes.iter().zip(&s.records) {
             let expected = keys.get(key.index).filter(|k| *k == key).ok_or_else(|| {
-                bad(format!(
+                merge_error(format!(
                     "{} holds an episode this run does not have: {key:?}",
                     s.dir.display()
                 ))
             })?;
             if let Some((_, other)) = &slots[expected.index] {
-                return Err(bad(format!(
-                    "episode {} ({} {} {} seed {}) is in both {} and {}",
-                    key.index,
-                    key.scenario,
-                    key.method,
-                    key.mode,
-                    key.seed,
+                return Err(merge_error(format!(
+                    "{} is in both {} and {}",
+                    name(key),
                     other.display(),
                     s.dir.display()
                 )));
@@ -457,15 +477,11 @@ pub fn merge_read(shards: &[ShardDir]) -> Result<(RunArgs, Vec<EpisodeRecord>)> 
             slots[expected.index] = Some((record.clone(), &s.dir));
         }
     }
-    let mut records = Vec::with_capacity(keys.len());
-    for (key, slot) in keys.iter().zip(slots) {
-        let (record, _) = slot.ok_or_else(|| {
-            bad(format!(
-                "episode {} ({} {} {} seed {}) is in no shard",
-                key.index, key.scenario, key.method, key.mode, key.seed
-            ))
-        })?;
-        records.push(record);
-    }
-    Ok((args, records))
+    keys.iter()
+        .zip(slots)
+        .map(|(key, slot)| {
+            slot.map(|(record, _)| record)
+                .ok_or_else(|| merge_error(format!("{} is in no shard", name(key))))
+        })
+        .collect()
 }

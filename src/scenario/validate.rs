@@ -113,27 +113,7 @@ impl Validator<'_> {
 
     pub fn scenario(&self, f: ScenarioFile) -> Result<Scenario> {
         let size = f.world.size;
-        for (i, side) in size.iter().enumerate() {
-            let field = format!("world.size[{i}]");
-            self.positive(&field, *side)?;
-            self.at_most(
-                &field,
-                *side,
-                bounds::WORLD_SIZE,
-                "the largest world gundamq simulates (m)",
-            )?;
-        }
-        let resolution = self.positive("world.resolution", f.world.resolution)?;
-        let cells = (size[0] / resolution).ceil() * (size[1] / resolution).ceil();
-        if cells > 16e6 {
-            return Err(self.err(
-                "world.resolution",
-                format!(
-                    "{cells} cells is too fine a grid (at most 16 million: each grid layer and its rasterized copies \
-                     are held per episode, times --jobs)"
-                ),
-            ));
-        }
+        let resolution = self.world(size, f.world.resolution)?;
         let timing = self.timing(f.timing.unwrap_or_default())?;
         let seed = f.seed.unwrap_or(0);
 
@@ -146,27 +126,8 @@ impl Validator<'_> {
         }
 
         let robot = self.robot(f.robot, &statics, size)?;
-
-        self.inside("goal.position", f.goal.position, size)?;
-        if statics.iter().any(|s| s.contains(f.goal.position)) {
-            return Err(self.err("goal.position", "is inside a static obstacle"));
-        }
-        let goal = Goal {
-            position: f.goal.position,
-            tolerance: self.positive("goal.tolerance", f.goal.tolerance.unwrap_or(0.2))?,
-        };
-        let cell = |p: [f64; 2]| [(p[0] / resolution).floor(), (p[1] / resolution).floor()];
-        let (start, to_goal) = ([robot.start[0], robot.start[1]], goal.position);
-        let apart = (start[0] - to_goal[0]).hypot(start[1] - to_goal[1]);
-        if cell(start) == cell(to_goal) && apart > goal.tolerance {
-            return Err(self.err(
-                "world.resolution",
-                format!(
-                    "{resolution} m cells put the start and the goal, {apart:.2} m apart, in one cell: grid mode \
-                     would count the episode done at once; use cells finer than the distance"
-                ),
-            ));
-        }
+        let goal = self.goal(&f.goal, &statics, size)?;
+        self.start_and_goal_apart(&robot, &goal, resolution)?;
 
         let mut moving = Vec::new();
         for (i, m) in f.moving.into_iter().enumerate() {
@@ -191,6 +152,63 @@ impl Validator<'_> {
             statics,
             moving,
         })
+    }
+
+    /// The world's size within bounds and its resolution, whose grid is
+    /// at most 16 million cells.
+    fn world(&self, size: [f64; 2], resolution: f64) -> Result<f64> {
+        for (i, side) in size.iter().enumerate() {
+            let field = format!("world.size[{i}]");
+            self.positive(&field, *side)?;
+            self.at_most(
+                &field,
+                *side,
+                bounds::WORLD_SIZE,
+                "the largest world gundamq simulates (m)",
+            )?;
+        }
+        let resolution = self.positive("world.resolution", resolution)?;
+        let cells = (size[0] / resolution).ceil() * (size[1] / resolution).ceil();
+        if cells > 16e6 {
+            return Err(self.err(
+                "world.resolution",
+                format!(
+                    "{cells} cells is too fine a grid (at most 16 million: each grid layer and its rasterized copies \
+                     are held per episode, times --jobs)"
+                ),
+            ));
+        }
+        Ok(resolution)
+    }
+
+    /// The goal inside the world and outside every static obstacle.
+    fn goal(&self, g: &super::file_schema::GoalSection, statics: &[PlacedShape], size: [f64; 2]) -> Result<Goal> {
+        self.inside("goal.position", g.position, size)?;
+        if statics.iter().any(|s| s.contains(g.position)) {
+            return Err(self.err("goal.position", "is inside a static obstacle"));
+        }
+        Ok(Goal {
+            position: g.position,
+            tolerance: self.positive("goal.tolerance", g.tolerance.unwrap_or(0.2))?,
+        })
+    }
+
+    /// Start and goal in different cells unless within the tolerance: in
+    /// one cell, grid mode would count the episode done at once.
+    fn start_and_goal_apart(&self, robot: &RobotSetup, goal: &Goal, resolution: f64) -> Result<()> {
+        let cell = |p: [f64; 2]| [(p[0] / resolution).floor(), (p[1] / resolution).floor()];
+        let (start, to_goal) = ([robot.start[0], robot.start[1]], goal.position);
+        let apart = (start[0] - to_goal[0]).hypot(start[1] - to_goal[1]);
+        if cell(start) == cell(to_goal) && apart > goal.tolerance {
+            return Err(self.err(
+                "world.resolution",
+                format!(
+                    "{resolution} m cells put the start and the goal, {apart:.2} m apart, in one cell: grid mode \
+                     would count the episode done at once; use cells finer than the distance"
+                ),
+            ));
+        }
+        Ok(())
     }
 
     fn timing(&self, t: TimingSection) -> Result<Timing> {
