@@ -19,11 +19,9 @@ use crate::env::{Env, Observation, ACTIONS};
 use crate::grid::{Cell, MOVES_8};
 
 /// The loop escape's constant for the greedy baseline, tuned as a model's
-/// is (`gundamq tune-escape --greedy`: the same candidates and
-/// tuning maps, the most successes, the smaller on a tie). Successes of
-/// 140 (maze and complex layouts 2000–2019, random 15 % maps 2000–2099,
-/// grid mode): 0.3 → 113, 1 → 127, 2 → 134, 3 → 133, 5 → 135, 7 → 135,
-/// 10 → 134, **15 → 136**, 20 → 135, 30 → 134.
+/// is (`gundamq tune-escape --greedy`: the same candidates and tuning
+/// maps, the most successes, the smaller on a tie; the scores per
+/// candidate are in docs/design-log.md, "Why the defaults are what they are").
 pub const GREEDY_REVISIT_PENALTY: f32 = 15.0;
 
 /// The greedy rule for one episode.

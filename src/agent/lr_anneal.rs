@@ -2,9 +2,8 @@
 //! paper, whose Adam rate is constant).
 //!
 //! Why: late in training the greedy policy of a constant-rate DQN swings
-//! between snapshots (one seed's 20-map validation: 15 % → 50 % → 75 % →
-//! 45 % within 30 000 steps), so the snapshot kept is a draw from that
-//! swing. Lowering the step size at the end is the usual remedy: the
+//! between snapshots (a validation curve in docs/design-log.md), so the
+//! snapshot kept is a draw from that swing. Lowering the step size at the end is the usual remedy: the
 //! weights then settle instead of wandering.
 //!
 //! ```

@@ -18,8 +18,8 @@ use crate::sim::RobotState;
 use crate::{Error, Result};
 
 /// What drives the robot along a global path in continuous mode. The DWA
-/// is the default: on the default suite every grid planner succeeds more
-/// often in continuous mode with it (89–100 % against 78–89 %).
+/// is the default: every grid planner succeeds more often with it on the
+/// default suite (docs/design-log.md, "Why the defaults are what they are").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Follower {
     /// Regulated pure pursuit ([`pure_pursuit`]) with the emergency stop.

@@ -19,10 +19,9 @@ use crate::{Error, Result};
 type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
 
 /// How the tracker forecasts a moving obstacle. The periodic forecast is
-/// the default: measured once against constant velocity (2026-12-22,
-/// seeds 0–9, the eight tracked planners, both modes), it gained on the
-/// eighteen held-out worlds (continuous 1 077 → 1 117 of 1 440, grid
-/// 905 → 915) and changed no outcome on the default suite (seeds 0–24).
+/// the default: against constant velocity it gained on the held-out worlds
+/// and changed no outcome on the default suite (docs/design-log.md, "Why
+/// the defaults are what they are").
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Forecast {
     /// At its estimated velocity, heading held.

@@ -37,7 +37,8 @@ pub enum ActionMeaning {
     /// the safety layer against tracked moving obstacles. Why: a grid-trained policy means "one cell"
     /// by an action; held for one period, a heading moves the robot a third
     /// of a cell and arcs across the corners the grid move (and its mask)
-    /// ruled out: 68 of 100 held-out episodes ended in a collision.
+    /// ruled out, and most held-out episodes ended in a collision
+    /// (docs/design-log.md).
     CellMove,
 }
 

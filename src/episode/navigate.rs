@@ -34,7 +34,7 @@
 use super::method::Method;
 use super::record::{move_contact, record, Episode, EpisodeRecord, Outcome, Reference};
 use crate::env::Mode;
-use crate::nav::{ContinuousStack, GridStack, PlanTarget};
+use crate::nav::{ContinuousStack, GridStack, PlanTarget, PlannerChoice};
 use crate::plan::Algorithm;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
@@ -61,11 +61,7 @@ pub fn run_navigation(
 
 /// Where the stack plans to, from the episode's C-space reference.
 fn target(reference: &Reference, scenario: &Scenario) -> PlanTarget {
-    let free_cells = reference.grid.len() - reference.grid.blocked_count();
-    PlanTarget {
-        goal: reference.goal,
-        free_area: free_cells as f64 * scenario.resolution.powi(2),
-    }
+    PlanTarget::in_grid(&reference.grid, scenario)
 }
 
 fn continuous(
@@ -78,13 +74,8 @@ fn continuous(
     let wall = Instant::now();
     let reference = Reference::new(scenario, robot.footprint_radius)?;
     let mut world = PhysicsWorld::new(scenario, robot, seed)?;
-    let mut stack = ContinuousStack::new(
-        (scenario, &world),
-        (algo, seed),
-        robot,
-        cfg,
-        target(&reference, scenario),
-    )?;
+    let choice = PlannerChoice { algo, seed };
+    let mut stack = ContinuousStack::new(scenario, &world, choice, robot, cfg, target(&reference, scenario))?;
     let goal = scenario.goal;
     let dist = |x: f64, y: f64| (x - goal.position[0]).hypot(y - goal.position[1]);
     let mut states = vec![world.state()];
@@ -142,7 +133,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         };
         return Ok(record(episode(&reference), outcome));
     };
-    let mut stack = GridStack::new((algo, seed), goal, (radius, tick), cfg);
+    let mut stack = GridStack::new(PlannerChoice { algo, seed }, goal, radius, tick, cfg);
     let mut here = start;
     let mut cells = vec![here];
     let (mut collisions, mut touching) = (0usize, false);

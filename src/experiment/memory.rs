@@ -15,9 +15,8 @@ pub const DEFAULT_BUDGET_GIB: f64 = 8.0;
 
 /// Bytes one episode holds per grid cell at its peak: the occupancy,
 /// C-space and moving layers, the planners' cost, parent and heap arrays
-/// and the rasterizer's scratch. Measured: a 16 M-cell world (4000 × 4000)
-/// peaks at 0.41–0.54 GB resident in one A* or D* Lite episode (26–34 B/cell),
-/// and a 64 M-cell one was seen at 4.9 GB (77 B/cell): 80 is the upper estimate.
+/// and the rasterizer's scratch: an upper estimate over the largest worlds
+/// measured (docs/design-log.md, "Why the defaults are what they are").
 pub const BYTES_PER_CELL: u64 = 80;
 
 /// Upper estimate of one episode's peak memory, bytes: its grid, and its

@@ -6,10 +6,34 @@
 //! emergency stop) have the last word. After the world steps,
 //! [`ContinuousStack::observe_step`] checks whether a moving obstacle
 //! swept into the path ahead, which triggers the next replan.
+//!
+//! ```
+//! use gundamq::experiment::suite::ScenarioSpec;
+//! use gundamq::nav::{ContinuousStack, NavConfig, PlanTarget, PlannerChoice};
+//! use gundamq::plan::Algorithm;
+//! use gundamq::sim::PhysicsWorld;
+//! let scenario = ScenarioSpec::parse("simple").unwrap().scenario(0).unwrap();
+//! let robot = scenario.robot.load().unwrap();
+//! let mut world = PhysicsWorld::new(&scenario, &robot, 0).unwrap();
+//! let (cfg, target) = (NavConfig::default(), PlanTarget::of(&scenario, robot.footprint_radius).unwrap());
+//! let astar = PlannerChoice { algo: Algorithm::Astar, seed: 0 };
+//! let mut stack = ContinuousStack::new(&scenario, &world, astar, &robot, &cfg, target).unwrap();
+//! let to_goal = |x: f64, y: f64| (x - scenario.goal.position[0]).hypot(y - scenario.goal.position[1]);
+//! let mut s = world.state();
+//! let before = to_goal(s.x, s.y);
+//! for _ in 0..50 {
+//!     let cmd = stack.command(&world, &s);
+//!     world.set_wheel_speeds(cmd);
+//!     s = world.control_step();
+//!     stack.observe_step(&world, &s);
+//! }
+//! assert!(stack.plans() >= 1 && stack.last_failure.is_none());
+//! assert!(to_goal(s.x, s.y) < before - 1.0, "five seconds on, the robot is on its way");
+//! ```
 
 use super::global_path::{schedule_hold, GlobalPlanner, PlanFailure, PlanTarget};
 use super::replan::ReplanPolicy;
-use super::NavConfig;
+use super::{NavConfig, PlannerChoice};
 use crate::control::dwa::Dwa;
 use crate::control::pure_pursuit::PurePursuit;
 use crate::control::safety::{imminent_collision, path_blocked};
@@ -66,13 +90,15 @@ impl<'a> ContinuousStack<'a> {
     /// The stack of `algo` in `world` (its static shapes), planning toward
     /// `target`.
     pub fn new(
-        (scenario, world): (&'a Scenario, &PhysicsWorld),
-        (algo, seed): (Algorithm, u64),
+        scenario: &'a Scenario,
+        world: &PhysicsWorld,
+        choice: PlannerChoice,
         robot: &'a DiffDrive,
         cfg: &'a NavConfig,
         target: PlanTarget,
     ) -> Result<Self> {
-        let global = GlobalPlanner::new((scenario, world), (algo, seed), robot, cfg, target)?;
+        let algo = choice.algo;
+        let global = GlobalPlanner::new(scenario, world, choice, robot, cfg, target)?;
         let body_space = ContinuousSpace::new(
             [0.0, 0.0],
             scenario.size,

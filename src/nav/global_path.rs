@@ -9,7 +9,7 @@
 
 use super::planner::NavPlanner;
 use super::timeline::forecast_timeline;
-use super::NavConfig;
+use super::{NavConfig, PlannerChoice};
 use crate::control::safety::pose;
 use crate::control::track::Track;
 use crate::grid::{cells_to_points, Cell};
@@ -55,6 +55,24 @@ pub struct PlanTarget {
     pub free_area: f64,
 }
 
+impl PlanTarget {
+    /// The target of `scenario` for a robot of footprint `radius`: the
+    /// free cell nearest the goal and the free area of the static C-space.
+    pub fn of(scenario: &Scenario, radius: f64) -> Result<Self> {
+        let raster = Rasterizer::new(scenario, radius)?;
+        Ok(PlanTarget::in_grid(raster.static_grid(), scenario))
+    }
+
+    /// The same from the static C-space `grid` of `scenario`.
+    pub fn in_grid(grid: &crate::grid::OccupancyGrid, scenario: &Scenario) -> Self {
+        let free_cells = grid.len() - grid.blocked_count();
+        PlanTarget {
+            goal: grid.nearest_free(grid.clamped_cell(scenario.goal.position)),
+            free_area: free_cells as f64 * scenario.resolution.powi(2),
+        }
+    }
+}
+
 /// How the continuous stack makes a path: the planner and the spaces it
 /// plans in.
 pub struct GlobalPlanner<'a> {
@@ -74,8 +92,9 @@ impl<'a> GlobalPlanner<'a> {
     /// The planner of `algo` in `world`: it plans with the footprint plus
     /// the planner's clearance.
     pub fn new(
-        (scenario, world): (&'a Scenario, &PhysicsWorld),
-        (algo, seed): (Algorithm, u64),
+        scenario: &'a Scenario,
+        world: &PhysicsWorld,
+        PlannerChoice { algo, seed }: PlannerChoice,
         robot: &DiffDrive,
         cfg: &'a NavConfig,
         target: PlanTarget,

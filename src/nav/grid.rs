@@ -4,12 +4,36 @@
 //! in time with grid search as its fallback), take the next cell of the
 //! path unless the moving layer blocks it (the grid stepper), and when
 //! held where something is coming, step aside ([`super::recovery`]).
+//!
+//! ```
+//! use gundamq::experiment::suite::ScenarioSpec;
+//! use gundamq::nav::{GridStack, NavConfig, PlanTarget, PlannerChoice};
+//! use gundamq::plan::Algorithm;
+//! use gundamq::sim::GridWorld;
+//! let scenario = ScenarioSpec::parse("crossing").unwrap().scenario(0).unwrap();
+//! let robot = scenario.robot.load().unwrap();
+//! let radius = robot.footprint_radius;
+//! let mut world = GridWorld::new(&scenario, radius, 0).unwrap();
+//! let tick = world.tick(robot.limits.max_linear_speed).unwrap();
+//! let goal = PlanTarget::of(&scenario, radius).unwrap().goal.unwrap();
+//! let cfg = NavConfig::default();
+//! let sipp = PlannerChoice { algo: Algorithm::Sipp, seed: 0 };
+//! let mut stack = GridStack::new(sipp, goal, radius, tick, &cfg);
+//! let start = world.static_grid.clamped_cell([scenario.robot.start[0], scenario.robot.start[1]]);
+//! let mut here = world.static_grid.nearest_free(start).unwrap();
+//! while here != goal && world.time() < scenario.timing.time_limit {
+//!     let mv = stack.decide(&world, here);
+//!     here = mv.to;
+//!     world.advance(mv.dt);
+//! }
+//! assert_eq!(here, goal);
+//! ```
 
 use super::planner::NavPlanner;
 use super::recovery::{evasive_cell, EVADE_LOOK_AHEAD};
 use super::replan::ReplanPolicy;
 use super::timeline::{forecast_timeline, scripted_timeline};
-use super::{NavConfig, ORACLE_REPLAN};
+use super::{NavConfig, PlannerChoice, ORACLE_REPLAN};
 use crate::control::track::Track;
 use crate::control::tracker::Tracker;
 use crate::grid::{move_ticks, walk, Cell, OccupancyGrid};
@@ -50,8 +74,15 @@ pub struct GridStack<'a> {
 }
 
 impl<'a> GridStack<'a> {
-    /// The stack of `algo` toward `goal`, moving a straight cell per `tick` s.
-    pub fn new((algo, seed): (Algorithm, u64), goal: Cell, (radius, tick): (f64, f64), cfg: &'a NavConfig) -> Self {
+    /// The stack of `choice` toward `goal` for a robot of footprint
+    /// `radius`, moving a straight cell per `tick` s.
+    pub fn new(
+        PlannerChoice { algo, seed }: PlannerChoice,
+        goal: Cell,
+        radius: f64,
+        tick: f64,
+        cfg: &'a NavConfig,
+    ) -> Self {
         let period = if algo == Algorithm::Sipp && cfg.sipp_oracle.is_some() {
             ORACLE_REPLAN
         } else {
@@ -105,7 +136,7 @@ impl<'a> GridStack<'a> {
             // Standing in a moving obstacle's inflated cells must not
             // stop the planner from finding the way out.
             occupancy.set_blocked(here, false);
-            self.replan(gw, here, (&occupancy, &tracks), blocked);
+            self.replan(gw, here, &occupancy, &tracks, blocked);
         }
         let mv = self.step_along(gw, here, &occupancy);
         if mv.to == here && threatened && self.cfg.replanning {
@@ -128,7 +159,7 @@ impl<'a> GridStack<'a> {
     }
 
     /// A new plan from `here`; `blocked`: the path's next move was.
-    fn replan(&mut self, gw: &GridWorld, here: Cell, (occupancy, tracks): (&OccupancyGrid, &[Track]), blocked: bool) {
+    fn replan(&mut self, gw: &GridWorld, here: Cell, occupancy: &OccupancyGrid, tracks: &[Track], blocked: bool) {
         let previous = self.schedule.take();
         let t0 = Instant::now();
         let found = if self.algo == Algorithm::Sipp {

@@ -35,3 +35,10 @@ pub use global_path::{GlobalPath, GlobalPlanner, PlanFailure, PlanTarget};
 pub use grid::{GridMove, GridStack};
 pub use planner::{NavPlanner, SamplingConfig};
 pub use replan::ReplanPolicy;
+
+/// The planner an episode's stack runs, and the seed its sampling draws from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlannerChoice {
+    pub algo: crate::plan::Algorithm,
+    pub seed: u64,
+}

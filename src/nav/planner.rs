@@ -34,7 +34,29 @@ impl Default for SamplingConfig {
     }
 }
 
-/// A planner with memory across replans.
+/// A planner with memory across replans: D* Lite and Adaptive A* are
+/// told which cells changed since the last call, the others plan afresh;
+/// RRT and RRT* draw a new seed each time.
+///
+/// On a grid of one's own:
+///
+/// ```
+/// use gundamq::grid::{Cell, OccupancyGrid};
+/// use gundamq::nav::NavPlanner;
+/// use gundamq::plan::Algorithm;
+/// let mut grid = OccupancyGrid::new(10, 10, 1.0).unwrap();
+/// for y in 0..8 {
+///     grid.set_blocked(Cell::new(5, y), true);
+/// }
+/// let mut planner = NavPlanner::new(Algorithm::DstarLite, 0);
+/// let (start, goal) = (Cell::new(0, 0), Cell::new(9, 0));
+/// let plan = planner.plan_grid(&grid, start, goal).unwrap();
+/// assert!(plan.cells.iter().all(|&c| grid.is_free(c)));
+/// // The wall grows: the incremental planner repairs its path round it.
+/// grid.set_blocked(Cell::new(5, 8), true);
+/// let again = planner.plan_grid(&grid, start, goal).unwrap();
+/// assert!(again.cells.contains(&Cell::new(5, 9)) && again.cost > plan.cost);
+/// ```
 pub struct NavPlanner {
     pub algo: Algorithm,
     seed: u64,
