@@ -5,7 +5,7 @@ use clap::Args;
 use gundamq::env::Mode;
 use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method};
 use gundamq::experiment::outputs::{check_file_names, table, write_outputs};
-use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
+use gundamq::experiment::shard::{run_keys, write_shard_files, RunCommand, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
 use gundamq::io::OutputSet;
 use gundamq::plan::Algorithm;
@@ -137,7 +137,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     bar.finish();
     let wall = t0.elapsed().as_secs_f64();
     write_outputs(&mut set, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
-    write_shard_files(&mut set, ("compare", &args.scenarios), &cfg, keys, &records)?;
+    write_shard_files(&mut set, (RunCommand::Compare, &args.scenarios), &cfg, keys, &records)?;
     set.commit()?;
     let rows = summarize(&records, &cfg);
     if args.json {

@@ -8,7 +8,7 @@ use gundamq::episode::EpisodeRecord;
 use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method, SeedRange};
 use gundamq::experiment::outputs::{eval_summary, table, write_outputs};
 use gundamq::experiment::reproduce::MAPS;
-use gundamq::experiment::shard::{run_keys, write_shard_files, Shard};
+use gundamq::experiment::shard::{run_keys, write_shard_files, RunCommand, Shard};
 use gundamq::experiment::suite::ScenarioSpec;
 use gundamq::io::OutputSet;
 use gundamq::scenario::StaticMap;
@@ -154,7 +154,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
     bar.finish();
     if let Some(mut set) = set {
         write_outputs(&mut set, &specs, &records, &cfg)?;
-        write_shard_files(&mut set, ("eval", &specs_args(&args)), &cfg, keys, &records)?;
+        write_shard_files(&mut set, (RunCommand::Eval, &specs_args(&args)), &cfg, keys, &records)?;
         set.commit()?;
     }
     print_results(args.json, &specs, &records, &cfg)

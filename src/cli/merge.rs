@@ -26,7 +26,7 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     inputs.extend(specs.iter().flat_map(|s| s.input_files()));
     let mut set = OutputSet::create(&args.out, &inputs)?;
     write_outputs(&mut set, &specs, &records, &cfg).with_context(|| format!("writing {}", args.out.display()))?;
-    if run.command == "eval" {
+    if run.command == gundamq::experiment::shard::RunCommand::Eval {
         let summary = gundamq::experiment::outputs::eval_summary(&specs, &records, &cfg);
         set.write("eval.json", serde_json::to_string_pretty(&summary)?.as_bytes())?;
     }

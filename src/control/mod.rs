@@ -20,7 +20,8 @@ use crate::{Error, Result};
 /// What drives the robot along a global path in continuous mode. The DWA
 /// is the default: every grid planner succeeds more often with it on the
 /// default suite (docs/design-log.md, "Why the defaults are what they are").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Follower {
     /// Regulated pure pursuit ([`pure_pursuit`]) with the emergency stop.
     PurePursuit,

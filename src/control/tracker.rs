@@ -22,7 +22,8 @@ type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
 /// the default: against constant velocity it gained on the held-out worlds
 /// and changed no outcome on the default suite (docs/design-log.md, "Why
 /// the defaults are what they are").
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Forecast {
     /// At its estimated velocity, heading held.
     ConstantVelocity,

@@ -18,6 +18,8 @@
 
 use super::compare::{CompareConfig, Method};
 use super::suite::{default_suite, ScenarioSpec};
+use crate::control::tracker::Forecast;
+use crate::control::Follower;
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
 use crate::io::OutputSet;
@@ -35,10 +37,17 @@ pub const SHARD_FORMAT: &str = "gundamq-shard/2";
 /// The arguments that decide a run's episodes and outputs, normalized
 /// (file scenarios as absolute paths, every default written out), so two
 /// shards of one run have equal `RunArgs`.
+/// The command a sharded run was made by.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum RunCommand {
+    Compare,
+    Eval,
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunArgs {
-    /// `compare` or `eval`.
-    pub command: String,
+    pub command: RunCommand,
     pub scenarios: Vec<String>,
     pub methods: Vec<Method>,
     pub modes: Vec<Mode>,
@@ -46,10 +55,10 @@ pub struct RunArgs {
     pub seeds: u64,
     pub replanning: bool,
     pub smooth: bool,
-    /// The continuous-mode follower's name (shards written before it
-    /// existed ran pure pursuit).
+    /// The continuous-mode follower (shards written before it existed ran
+    /// pure pursuit).
     #[serde(default = "pure_pursuit")]
-    pub follower: String,
+    pub follower: Follower,
     /// GundamQ's evaluation ε and loop escape (when it runs).
     pub epsilon: f64,
     pub revisit_penalty: f32,
@@ -60,10 +69,10 @@ pub struct RunArgs {
     /// The oracle's horizon when SIPP planned on the scripts (`--oracle`).
     #[serde(default)]
     pub sipp_oracle: Option<f64>,
-    /// The tracker's forecast's name (shards written before it existed
-    /// ran constant velocity).
+    /// The tracker's forecast (shards written before it existed ran
+    /// constant velocity).
     #[serde(default = "constant_velocity")]
-    pub forecast: String,
+    pub forecast: Forecast,
     /// The phase rule that replaced the scenarios' own (`--phases`; shards
     /// written before it existed ran each scenario's own).
     #[serde(default)]
@@ -73,14 +82,14 @@ pub struct RunArgs {
 impl RunArgs {
     /// The normalized arguments of a run of `cfg` over scenario arguments
     /// `scenarios` (empty: the default suite).
-    pub fn new(command: &str, scenarios: &[String], cfg: &CompareConfig) -> Result<RunArgs> {
+    pub fn new(command: RunCommand, scenarios: &[String], cfg: &CompareConfig) -> Result<RunArgs> {
         let names = if scenarios.is_empty() {
             default_suite()?.iter().map(|s| s.name()).collect()
         } else {
             scenarios.iter().map(|s| normalize(s)).collect()
         };
         Ok(RunArgs {
-            command: command.into(),
+            command,
             scenarios: names,
             methods: cfg.algos.clone(),
             modes: cfg.modes.clone(),
@@ -88,12 +97,12 @@ impl RunArgs {
             seeds: cfg.seeds,
             replanning: cfg.nav.replanning,
             smooth: cfg.nav.smooth,
-            follower: cfg.nav.local.name().into(),
+            follower: cfg.nav.local,
             epsilon: cfg.policy.as_ref().map_or(0.0, |p| p.epsilon),
             revisit_penalty: cfg.policy.as_ref().map_or(0.0, |p| p.revisit_penalty),
             greedy_revisit_penalty: cfg.greedy_revisit_penalty,
             sipp_oracle: cfg.nav.sipp_oracle,
-            forecast: cfg.nav.forecast.name().into(),
+            forecast: cfg.nav.forecast,
             phases: cfg.phases,
         })
     }
@@ -114,25 +123,25 @@ impl RunArgs {
         };
         cfg.nav.replanning = self.replanning;
         cfg.nav.smooth = self.smooth;
-        cfg.nav.local = self.follower.parse()?;
+        cfg.nav.local = self.follower;
         cfg.nav.sipp_oracle = self.sipp_oracle;
-        cfg.nav.forecast = self.forecast.parse()?;
+        cfg.nav.forecast = self.forecast;
         cfg.phases = self.phases;
         cfg.greedy_revisit_penalty = self.greedy_revisit_penalty;
         Ok(cfg)
     }
 }
 
-fn constant_velocity() -> String {
-    "constant-velocity".into()
+fn constant_velocity() -> Forecast {
+    Forecast::ConstantVelocity
 }
 
 fn greedy_before_tuning() -> f32 {
     1.0
 }
 
-fn pure_pursuit() -> String {
-    crate::control::Follower::PurePursuit.name().into()
+fn pure_pursuit() -> Follower {
+    Follower::PurePursuit
 }
 
 /// A scenario argument with a file path made absolute (`dynamic:PATH` too).
@@ -189,7 +198,7 @@ pub fn run_keys(specs: &[ScenarioSpec], cfg: &CompareConfig) -> Result<Vec<Episo
 /// episodes and `records` their records in the same order.
 pub fn write_shard_files(
     set: &mut OutputSet,
-    (command, scenarios): (&str, &[String]),
+    (command, scenarios): (RunCommand, &[String]),
     cfg: &CompareConfig,
     keys: Vec<EpisodeKey>,
     records: &[EpisodeRecord],
