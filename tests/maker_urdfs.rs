@@ -431,3 +431,96 @@ fn a_scenario_and_the_cli_load_the_xacro_robot_with_its_controller_file() {
         "{err}"
     );
 }
+
+/// TurtleBot3's Gazebo Classic LDS block as ROBOTIS ships it (in
+/// `turtlebot3_burger.gazebo.xacro`, expanded).
+const LDS_BLOCK: &str = r#"<gazebo reference="base_scan"><material>Gazebo/FlatBlack</material>
+  <sensor type="ray" name="lds_lfcd_sensor"><pose>0 0 0 0 0 0</pose><visualize>false</visualize><update_rate>5</update_rate>
+    <ray><scan><horizontal><samples>360</samples><resolution>1</resolution><min_angle>0.0</min_angle><max_angle>6.28319</max_angle></horizontal></scan>
+      <range><min>0.120</min><max>3.5</max><resolution>0.015</resolution></range>
+      <noise><type>gaussian</type><mean>0.0</mean><stddev>0.01</stddev></noise></ray>
+    <plugin name="turtlebot3_laserscan" filename="libgazebo_ros_ray_sensor.so"><ros><remapping>~/out:=scan</remapping></ros><output_type>sensor_msgs/LaserScan</output_type><frame_name>base_scan</frame_name></plugin>
+  </sensor></gazebo>
+"#;
+
+#[test]
+fn the_lidar_frame_and_its_gazebo_numbers_come_from_the_description() {
+    use gundamq::robot::lidar::LidarSource;
+    let dir = tempfile::tempdir().unwrap();
+    // The frame alone: base_scan, 0.032 m behind the axle, default numbers.
+    let r = DiffDrive::from_urdf(&write(dir.path(), "b.urdf", &burger([0.033; 2], 0))).unwrap();
+    let l = r.lidar.expect("base_scan names a lidar");
+    assert_eq!(
+        (l.frame.as_str(), l.sources.frame, l.sources.numbers),
+        ("base_scan", LidarSource::Urdf, LidarSource::Default)
+    );
+    assert!(
+        (l.config.mount[0] + 0.032).abs() < 1e-9 && l.config.mount[1].abs() < 1e-9,
+        "{:?}",
+        l.config.mount
+    );
+    assert_eq!((l.config.beams, l.config.range_max), (360, 3.5));
+    // ROBOTIS's Gazebo block: its numbers, its full circle.
+    let text = burger([0.033; 2], 0).replace("</robot>", &format!("{LDS_BLOCK}</robot>"));
+    let l = DiffDrive::from_urdf(&write(dir.path(), "g.urdf", &text))
+        .unwrap()
+        .lidar
+        .unwrap();
+    assert_eq!(
+        (l.sources.frame, l.sources.numbers),
+        (LidarSource::Gazebo, LidarSource::Gazebo)
+    );
+    assert_eq!(
+        (l.config.beams, l.config.fov, l.config.range_min),
+        (360, std::f64::consts::TAU, 0.12)
+    );
+    assert_eq!((l.config.rate, l.config.noise_std), (5.0, 0.01));
+    // A Gazebo Sim gpu_lidar on a link no name rule knows, a 160° field.
+    let sim = r#"<joint name="front_joint" type="fixed"><parent link="base_link"/><child link="front_sensor"/><origin xyz="0.05 0 0.2" rpy="0 0 0.5"/></joint>
+<link name="front_sensor"/>
+<gazebo reference="front_sensor"><sensor name="front" type="gpu_lidar"><update_rate>10</update_rate>
+  <lidar><scan><horizontal><samples>640</samples><min_angle>-1.396263</min_angle><max_angle>1.396263</max_angle></horizontal></scan>
+  <range><min>0.08</min><max>10.0</max></range></lidar></sensor></gazebo>
+</robot>"#;
+    let text = burger([0.033; 2], 0)
+        .replace("base_scan", "top_plate")
+        .replace("</robot>", sim);
+    let l = DiffDrive::from_urdf(&write(dir.path(), "s.urdf", &text))
+        .unwrap()
+        .lidar
+        .unwrap();
+    assert_eq!(l.frame, "front_sensor");
+    assert_eq!((l.config.beams, l.config.rate, l.config.noise_std), (640, 10.0, 0.0));
+    assert!((l.config.fov - 2.792526).abs() < 1e-9 && (l.config.mount[2] - 0.5).abs() < 1e-9);
+    // A bad number names the element and its line.
+    let bad = burger([0.033; 2], 0).replace(
+        "</robot>",
+        &format!("{}</robot>", LDS_BLOCK.replace("<samples>360", "<samples>many")),
+    );
+    let e = DiffDrive::from_urdf(&write(dir.path(), "x.urdf", &bad))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("x.urdf") && e.contains("samples") && e.contains("`many` is not a number"),
+        "{e}"
+    );
+    // No lidar frame, no lidar; the CLI reports both.
+    let plain = burger([0.033; 2], 0).replace("base_scan", "top_plate");
+    assert!(DiffDrive::from_urdf(&write(dir.path(), "p.urdf", &plain))
+        .unwrap()
+        .lidar
+        .is_none());
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(["robot", dir.path().join("g.urdf").to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["lidar"]["frame"], "base_scan");
+    assert_eq!(v["lidar"]["sources"]["numbers"], "gazebo");
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_gundamq"))
+        .args(["robot", dir.path().join("p.urdf").to_str().unwrap(), "--json"])
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["lidar"].is_null());
+}

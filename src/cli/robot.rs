@@ -67,6 +67,17 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
             "left_wheels": r.left_wheels,
             "right_wheels": r.right_wheels,
             "sources": r.sources,
+            "lidar": r.lidar.as_ref().map(|l| serde_json::json!({
+                "frame": l.frame,
+                "beams": l.config.beams,
+                "fov": l.config.fov,
+                "range_min": l.config.range_min,
+                "range_max": l.config.range_max,
+                "rate": l.config.rate,
+                "noise_std": l.config.noise_std,
+                "mount": l.config.mount,
+                "sources": l.sources,
+            })),
             "notes": r.notes,
         });
         outln!("{v}")?;
@@ -101,8 +112,36 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
         l.max_angular_acceleration,
         source(s.max_angular_acceleration)
     )?;
+    match &r.lidar {
+        Some(lidar) => {
+            let c = lidar.config;
+            outln!(
+                "lidar             {} ({}): {} beams over {:.0}°, {}–{} m, {} Hz, σ {} m ({})",
+                lidar.frame,
+                lidar_source(lidar.sources.frame),
+                c.beams,
+                c.fov.to_degrees(),
+                c.range_min,
+                c.range_max,
+                c.rate,
+                c.noise_std,
+                lidar_source(lidar.sources.numbers)
+            )?;
+        }
+        None => outln!("lidar             none (no lidar frame in the description)")?,
+    }
     for note in &r.notes {
         outln!("note              {note}")?;
     }
     Ok(())
+}
+
+fn lidar_source(s: gundamq::robot::lidar::LidarSource) -> &'static str {
+    use gundamq::robot::lidar::LidarSource;
+    match s {
+        LidarSource::Urdf => "URDF link name",
+        LidarSource::Gazebo => "Gazebo sensor block",
+        LidarSource::Scenario => "scenario",
+        LidarSource::Default => "gundamq default, TurtleBot3 LDS-01-like",
+    }
 }

@@ -156,7 +156,7 @@ fn trail_svg(out: &mut String, t: &Trail, k: f64, h: f64) {
         let _ = writeln!(
             out,
             r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="2" stroke-opacity="0.85" stroke-linejoin="round"{}/>"#,
-            points(&t.points, k, h),
+            points(t.points, k, h),
             t.colour,
             dash(t)
         );

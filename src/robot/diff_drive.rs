@@ -39,6 +39,8 @@ pub struct DiffDrive {
     /// What the reader decided and the user should know (xacro expanded,
     /// wheel radii averaged, meshes skipped, controller and URDF disagreeing).
     pub notes: Vec<String>,
+    /// Its laser scanner, when its description names one ([`super::lidar`]).
+    pub lidar: Option<super::lidar::RobotLidar>,
 }
 
 /// Where one number of a [`DiffDrive`] came from.
@@ -130,6 +132,7 @@ mod tests {
             sources: Default::default(),
             notes: vec![],
             limits: Limits::default(),
+            lidar: None,
         }
     }
 

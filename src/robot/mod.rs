@@ -7,6 +7,7 @@ pub mod bounds;
 pub mod controller_params;
 mod diff_drive;
 mod footprint;
+pub mod lidar;
 pub mod limits;
 pub mod shipped;
 pub mod urdf;

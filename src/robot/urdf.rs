@@ -150,6 +150,8 @@ fn parse_checked(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffD
         ));
     }
     let mass = total_mass(&robot, &err)?;
+    let link_names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    let lidar = super::lidar::detect(text, path, &link_names, |l| tree.offset_from(l, wheels.axle))?;
     let all_wheels: Vec<&urdf_rs::Joint> = wheels.left.iter().chain(&wheels.right).copied().collect();
     let (limits, [v, w, a, al]) = LimitOverrides::layered(&[
         (Source::Scenario, options.limits),
@@ -176,6 +178,7 @@ fn parse_checked(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffD
         limits,
         sources,
         notes,
+        lidar,
     })
 }
 
@@ -306,6 +309,15 @@ impl<'r> LinkTree<'r> {
             rigid,
             root,
         })
+    }
+
+    /// A link's pose relative to the wheel axle at `axle` (x, y in the
+    /// root frame): x, y and yaw.
+    fn offset_from(&self, link: &str, axle: [f64; 2]) -> Option<[f64; 3]> {
+        let p = self.pose.get(link)?;
+        let t = p.translation.vector;
+        let (_, _, yaw) = p.rotation.euler_angles();
+        Some([t.x - axle[0], t.y - axle[1], yaw])
     }
 
     /// The pose of a joint's child link.

@@ -12,6 +12,7 @@
 pub mod contact;
 pub mod geometry;
 pub mod grid_world;
+pub mod lidar;
 pub mod physics;
 pub mod rasterizer;
 

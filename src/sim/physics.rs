@@ -532,6 +532,18 @@ impl PhysicsWorld {
         self.statics.iter().map(|(s, p, _)| (s.clone(), *p)).collect()
     }
 
+    /// Every collider a sensor can see, with its pose now: the static
+    /// shapes (border walls included) and the active moving obstacles;
+    /// never the robot itself.
+    pub fn visible_shapes(&self, mut f: impl FnMut(&SharedShape, &rapier2d::math::Pose)) {
+        for (shape, pose, _) in &self.statics {
+            f(shape, pose);
+        }
+        for o in self.obstacles.iter().filter(|o| o.active) {
+            f(&o.shape, self.rapier.colliders[o.collider].position());
+        }
+    }
+
     /// The robot's footprint shape and pose now (for rasterizing).
     pub fn robot_shape(&self) -> (SharedShape, rapier2d::math::Pose) {
         let c = &self.rapier.colliders[self.robot_collider];
