@@ -524,3 +524,74 @@ fn the_lidar_frame_and_its_gazebo_numbers_come_from_the_description() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!(v["lidar"].is_null());
 }
+
+#[test]
+fn a_scenario_adds_overrides_or_removes_the_lidar() {
+    use gundamq::robot::lidar::LidarSource;
+    use gundamq::scenario::Scenario;
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "burger.urdf", &burger([0.033; 2], 0));
+    write(
+        dir.path(),
+        "plain.urdf",
+        &burger([0.033; 2], 0).replace("base_scan", "top_plate"),
+    );
+    let load = |urdf: &str, table: &str| {
+        let text = format!(
+            "[world]\nsize = [10.0, 10.0]\nresolution = 0.1\n[robot]\nurdf = \"{urdf}\"\nstart = [1.0, 1.0, 0.0]\n{table}[goal]\nposition = [8.0, 8.0]\n"
+        );
+        let file = write(dir.path(), "w.toml", &text);
+        Scenario::load(&file).and_then(|s| s.robot.load())
+    };
+    // Off, although the description names base_scan.
+    assert!(load("burger.urdf", "[robot.lidar]\nenabled = false\n")
+        .unwrap()
+        .lidar
+        .is_none());
+    // Added to a robot without one, on a link of its own, with numbers of its own.
+    let l = load(
+        "plain.urdf",
+        "[robot.lidar]\nframe = \"top_plate\"\nbeams = 720\nrange_max = 12.0\n",
+    )
+    .unwrap()
+    .lidar
+    .unwrap();
+    assert_eq!(
+        (l.frame.as_str(), l.config.beams, l.config.range_max),
+        ("top_plate", 720, 12.0)
+    );
+    assert_eq!(
+        (l.sources.frame, l.sources.numbers),
+        (LidarSource::Scenario, LidarSource::Scenario)
+    );
+    assert!(
+        (l.config.mount[0] + 0.032).abs() < 1e-9,
+        "top_plate sits where base_scan did"
+    );
+    // The description's frame, the scenario's noise.
+    let l = load("burger.urdf", "[robot.lidar]\nnoise_std = 0.0\n")
+        .unwrap()
+        .lidar
+        .unwrap();
+    assert_eq!(
+        (l.frame.as_str(), l.config.noise_std, l.sources.frame),
+        ("base_scan", 0.0, LidarSource::Urdf)
+    );
+    // Bad numbers and frames name the field.
+    let e = load("burger.urdf", "[robot.lidar]\nbeams = 0\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("w.toml") && e.contains("robot.lidar.beams"), "{e}");
+    let e = load("burger.urdf", "[robot.lidar]\nfov = -1.0\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("robot.lidar.fov"), "{e}");
+    let e = load("burger.urdf", "[robot.lidar]\nframe = \"nowhere\"\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("robot.lidar.frame") && e.contains("nowhere"), "{e}");
+    let e = load("burger.urdf", "[robot.lidar]\nbeems = 10\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("beems"), "{e}");
+}

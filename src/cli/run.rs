@@ -3,10 +3,11 @@
 use anyhow::Context;
 use clap::Args;
 use gundamq::control::parse_controller;
-use gundamq::episode::{check_finite, run_episode, trace_csv, Episode};
+use gundamq::episode::{check_finite, run_episode_observed, trace_csv, Episode};
 use gundamq::io::write_file_atomic;
 use gundamq::render::world_svg::{draw_world_svg, Trail, WorldPicture};
 use gundamq::scenario::{PlacedShape, Scenario};
+use gundamq::sim::lidar::{scans_csv, Lidar, Scan};
 use gundamq::sim::PhysicsWorld;
 use std::path::PathBuf;
 
@@ -28,10 +29,12 @@ pub struct RunArgs {
     /// `goal-seek` or `wheels:LEFT,RIGHT` (constant wheel speeds, rad/s).
     #[arg(long, default_value = "goal-seek")]
     pub controller: String,
-    /// Write the measured trace, one CSV row per control step.
+    /// Write the measured trace, one CSV row per control step; with a robot that has a lidar, its
+    /// scans go beside it into FILE.scans.csv (one row per scan, a column per beam).
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
-    /// Write an SVG picture of the world and the driven path.
+    /// Write an SVG picture of the world and the driven path (and the last scan's hits, with a
+    /// lidar).
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
     /// Print exactly one JSON object with the summary.
@@ -49,14 +52,31 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let mut controller = parse_controller(&args.controller).context("--controller")?;
     let seed = args.seed.unwrap_or(scenario.seed);
     let mut world = PhysicsWorld::new(&scenario, &robot, seed)?;
-    let episode = run_episode(&mut world, controller.as_mut());
+    // Scans are cast only when something records them.
+    let mut lidar = match args.trace.is_some() || args.svg.is_some() {
+        true => Lidar::of_robot(&robot, seed)?,
+        false => None,
+    };
+    let mut scans: Vec<Scan> = Vec::new();
+    let mut next_scan = 0.0;
+    let episode = run_episode_observed(&mut world, controller.as_mut(), &mut |w| {
+        if let Some(lidar) = lidar.as_mut().filter(|_| w.time() >= next_scan - 1e-9) {
+            scans.push(lidar.scan(w));
+            next_scan += lidar.period();
+        }
+    });
     check_finite(&episode)?;
     if let Some(path) = &args.trace {
         write_file_atomic(path, trace_csv(&episode.states).as_bytes()).context("writing the trace")?;
+        if !scans.is_empty() {
+            let file = path.with_extension("scans.csv");
+            write_file_atomic(&file, scans_csv(&scans).as_bytes()).context("writing the scans")?;
+        }
     }
     let s = &episode.summary;
     if let Some(path) = &args.svg {
-        let picture = picture(&scenario, &world, &episode, &robot.name, &controller.name());
+        let hits = scans.last().map(Scan::points).unwrap_or_default();
+        let picture = picture(&scenario, &world, (&episode, &hits), &robot.name, &controller.name());
         write_file_atomic(path, picture.as_bytes())?;
     }
     if args.json {
@@ -107,7 +127,13 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
 
 /// The world, the obstacles where they ended and the driven path with its
 /// contacts, as SVG.
-fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: &str, controller: &str) -> String {
+fn picture(
+    scenario: &Scenario,
+    world: &PhysicsWorld,
+    (episode, hits): (&Episode, &[[f64; 2]]),
+    robot: &str,
+    controller: &str,
+) -> String {
     let trail: Vec<[f64; 2]> = episode.states.iter().map(|st| [st.x, st.y]).collect();
     let moving: Vec<PlacedShape> = world
         .obstacles()
@@ -138,6 +164,7 @@ fn picture(scenario: &Scenario, world: &PhysicsWorld, episode: &Episode, robot: 
         appeared: &[],
         tracks: &[],
         robot: None,
+        scan_hits: hits,
         title: &title,
     })
 }

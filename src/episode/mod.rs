@@ -53,17 +53,29 @@ pub struct Episode {
 
 /// Runs `controller` until the goal is reached or the time limit passes.
 pub fn run_episode(world: &mut PhysicsWorld, controller: &mut dyn Controller) -> Episode {
+    run_episode_observed(world, controller, &mut |_| {})
+}
+
+/// [`run_episode`], showing `observe` the world at the start and after
+/// every control step (a sensor's reading, a recording).
+pub fn run_episode_observed(
+    world: &mut PhysicsWorld,
+    controller: &mut dyn Controller,
+    observe: &mut dyn FnMut(&PhysicsWorld),
+) -> Episode {
     let t0 = Instant::now();
     let goal = world.scenario.goal;
     let limit = world.scenario.timing.time_limit;
     let mut states = vec![world.state()];
     let dist = |s: &RobotState| (s.x - goal.position[0]).hypot(s.y - goal.position[1]);
     let mut reached = dist(&states[0]) <= goal.tolerance;
+    observe(world);
     while !reached && world.time() < limit - 1e-9 {
         let s = *states.last().expect("non-empty");
         let cmd = controller.command(&s, goal.position, &world.robot);
         world.set_wheel_speeds(cmd);
         let next = world.control_step();
+        observe(world);
         reached = dist(&next) <= goal.tolerance;
         states.push(next);
     }

@@ -68,6 +68,7 @@ pub fn scenario_svg(
         .fold(0.0, f64::max);
     let tracks = obstacle_tracks(&scenario, seed, until)?;
     Ok(draw_world_svg(&WorldPicture {
+        scan_hits: &[],
         scenario: &scenario,
         trails: &trails,
         moving: &[],

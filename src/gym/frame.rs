@@ -67,6 +67,7 @@ pub fn render_rgb(env: &GymEnv, width: u32) -> Result<RgbFrame> {
     };
     let title = format!("{} · {} · t = {info_time:.1} s", scenario.name, env.mode());
     let svg = draw_world_svg(&WorldPicture {
+        scan_hits: &[],
         scenario,
         trails: &trails,
         moving: &moving,

@@ -39,6 +39,8 @@ pub struct WorldPicture<'a> {
     pub tracks: &'a [Vec<[f64; 2]>],
     /// The robot now: its footprint and a heading line.
     pub robot: Option<RobotMark>,
+    /// Where the last laser scan's beams hit, drawn as small dots.
+    pub scan_hits: &'a [[f64; 2]],
     pub title: &'a str,
 }
 
@@ -120,6 +122,14 @@ pub fn draw_world_svg(p: &WorldPicture) -> String {
         if p.trails.len() > 1 {
             legend_svg(&mut out, t, i, pw);
         }
+    }
+    for q in p.scan_hits {
+        let _ = writeln!(
+            out,
+            r##"<circle cx="{:.2}" cy="{:.2}" r="1.5" fill="#d62728"/>"##,
+            q[0] * k,
+            (h - q[1]) * k
+        );
     }
     marks_svg(&mut out, p, k, h);
     let title = escape(p.title);
@@ -268,6 +278,7 @@ mod tests {
         }];
         let tracks = [vec![[5.0, 0.5], [5.0, 4.5]]];
         let svg = draw_world_svg(&WorldPicture {
+            scan_hits: &[],
             scenario: &scenario,
             trails: &trails,
             moving: &[],

@@ -241,3 +241,94 @@ fn gazebo_sensor(text: &str, path: &Path) -> Result<Option<(String, LidarConfig)
     c.rate = number(&["update_rate"])?.unwrap_or(d.rate);
     Ok(Some((reference, c)))
 }
+
+/// A scenario's `[robot.lidar]` table: every field optional. `enabled =
+/// false` takes the description's lidar away; any other field adds a
+/// lidar to a robot whose description has none, or overrides the
+/// description's numbers (then `sources.numbers` is the scenario).
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LidarOverrides {
+    pub enabled: Option<bool>,
+    /// The link the scanner is mounted on (its offset from the axle is
+    /// the mount unless `mount` is given).
+    pub frame: Option<String>,
+    pub beams: Option<usize>,
+    /// Field of view, rad.
+    pub fov: Option<f64>,
+    pub range_min: Option<f64>,
+    pub range_max: Option<f64>,
+    pub rate: Option<f64>,
+    pub noise_std: Option<f64>,
+    pub dropout: Option<f64>,
+    /// x, y (m), yaw (rad) in the robot's base frame.
+    pub mount: Option<[f64; 3]>,
+}
+
+impl LidarOverrides {
+    /// Whether the table sets any number (beyond switching on or off).
+    fn sets_numbers(&self) -> bool {
+        self.beams.is_some()
+            || self.fov.is_some()
+            || self.range_min.is_some()
+            || self.range_max.is_some()
+            || self.rate.is_some()
+            || self.noise_std.is_some()
+            || self.dropout.is_some()
+            || self.mount.is_some()
+    }
+
+    /// `config` with this table's numbers over it.
+    pub fn over(&self, config: LidarConfig) -> LidarConfig {
+        LidarConfig {
+            beams: self.beams.unwrap_or(config.beams),
+            fov: self.fov.unwrap_or(config.fov),
+            range_min: self.range_min.unwrap_or(config.range_min),
+            range_max: self.range_max.unwrap_or(config.range_max),
+            rate: self.rate.unwrap_or(config.rate),
+            noise_std: self.noise_std.unwrap_or(config.noise_std),
+            dropout: self.dropout.unwrap_or(config.dropout),
+            mount: self.mount.unwrap_or(config.mount),
+        }
+    }
+
+    /// The robot's lidar with this table applied to the `described` one;
+    /// `offset` gives a link's pose from the axle (`None`: no such link).
+    pub fn apply(
+        &self,
+        described: Option<RobotLidar>,
+        offset: impl Fn(&str) -> Option<[f64; 3]>,
+        path: &Path,
+    ) -> Result<Option<RobotLidar>> {
+        if self.enabled == Some(false) {
+            return Ok(None);
+        }
+        let adds = self.enabled == Some(true) || self.frame.is_some() || self.sets_numbers();
+        let Some(mut lidar) = described.or_else(|| {
+            adds.then(|| RobotLidar {
+                frame: String::new(),
+                config: LidarConfig::default(),
+                sources: LidarSources {
+                    frame: LidarSource::Scenario,
+                    numbers: LidarSource::Default,
+                },
+            })
+        }) else {
+            return Ok(None);
+        };
+        if let Some(frame) = &self.frame {
+            lidar.config.mount = offset(frame).ok_or_else(|| {
+                Error::invalid("robot.lidar.frame", format!("no link `{frame}` in {}", path.display()))
+            })?;
+            (lidar.frame, lidar.sources.frame) = (frame.clone(), LidarSource::Scenario);
+        }
+        if self.sets_numbers() {
+            lidar.config = self.over(lidar.config);
+            lidar.sources.numbers = LidarSource::Scenario;
+        }
+        if lidar.frame.is_empty() {
+            lidar.frame = "base (the axle)".into();
+        }
+        Ok(Some(lidar))
+    }
+}

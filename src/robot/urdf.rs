@@ -55,6 +55,8 @@ pub struct UrdfOptions {
     pub footprint_radius: Option<f64>,
     /// How to expand the file when it is xacro.
     pub xacro: XacroOptions,
+    /// The scenario's `[robot.lidar]` over the description's scanner.
+    pub lidar: super::lidar::LidarOverrides,
 }
 
 impl DiffDrive {
@@ -151,7 +153,9 @@ fn parse_checked(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffD
     }
     let mass = total_mass(&robot, &err)?;
     let link_names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
-    let lidar = super::lidar::detect(text, path, &link_names, |l| tree.offset_from(l, wheels.axle))?;
+    let offset = |l: &str| tree.offset_from(l, wheels.axle);
+    let described = super::lidar::detect(text, path, &link_names, offset)?;
+    let lidar = options.lidar.apply(described, offset, path)?;
     let all_wheels: Vec<&urdf_rs::Joint> = wheels.left.iter().chain(&wheels.right).copied().collect();
     let (limits, [v, w, a, al]) = LimitOverrides::layered(&[
         (Source::Scenario, options.limits),

@@ -58,6 +58,9 @@ pub(super) struct RobotSection {
     /// Directories searched for a xacro robot's packages, relative to the scenario.
     #[serde(default)]
     pub(super) package_dirs: Vec<String>,
+    /// The robot's laser scanner over its description's (or in place of none).
+    #[serde(default)]
+    pub(super) lidar: crate::robot::lidar::LidarOverrides,
 }
 
 #[derive(Deserialize)]

@@ -281,6 +281,15 @@ impl Validator<'_> {
         if let Some(f) = r.footprint_radius {
             self.positive("robot.footprint_radius", f)?;
         }
+        // The scanner's numbers are checked here, over the defaults, so the
+        // error names the scenario's field.
+        r.lidar
+            .over(crate::robot::lidar::LidarConfig::default())
+            .validate()
+            .map_err(|e| match e {
+                crate::Error::Invalid { field, reason } => self.err(format!("robot.{field}"), reason),
+                other => other,
+            })?;
         let robot = RobotSetup {
             urdf: base.join(&r.urdf),
             start: [x, y, theta],
@@ -294,6 +303,7 @@ impl Validator<'_> {
                     args: r.xacro_args.into_iter().collect(),
                     package_dirs: r.package_dirs.iter().map(|d| base.join(d)).collect(),
                 },
+                lidar: r.lidar,
             },
         };
         let lim = robot.options.limits;

@@ -69,6 +69,31 @@ impl Scan {
     }
 }
 
+/// Scans as CSV, one row per scan: `t,x,y,heading,angle_min,angle_increment`
+/// and one column per beam (`r0`, `r1`, …; `inf` and `-inf` as REP 117).
+pub fn scans_csv(scans: &[Scan]) -> String {
+    use std::fmt::Write;
+    let beams = scans.first().map_or(0, |s| s.ranges.len());
+    let mut out = String::from("t,x,y,heading,angle_min,angle_increment");
+    for j in 0..beams {
+        let _ = write!(out, ",r{j}");
+    }
+    out.push('\n');
+    for s in scans {
+        let [x, y, th] = s.origin;
+        let _ = write!(
+            out,
+            "{:.4},{x:.6},{y:.6},{th:.6},{:.9},{:.9}",
+            s.time, s.angle_min, s.angle_increment
+        );
+        for r in &s.ranges {
+            let _ = write!(out, ",{r}");
+        }
+        out.push('\n');
+    }
+    out
+}
+
 /// A scanner with its own noise stream and clock.
 #[derive(Clone, Debug)]
 pub struct Lidar {
@@ -100,6 +125,11 @@ impl Lidar {
             directions,
             shapes: Vec::new(),
         })
+    }
+
+    /// The scanner `robot`'s description (or scenario) gives it, if any.
+    pub fn of_robot(robot: &crate::robot::DiffDrive, seed: u64) -> Result<Option<Lidar>> {
+        robot.lidar.as_ref().map(|l| Lidar::new(l.config, seed)).transpose()
     }
 
     /// The time between scans, s.
