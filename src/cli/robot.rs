@@ -51,38 +51,11 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
         ..Default::default()
     };
     let r = DiffDrive::from_urdf_with(&args.file, &options)?;
-    let (l, s) = (r.limits, r.sources);
     if args.json {
-        let v = serde_json::json!({
-            "name": r.name,
-            "wheel_radius": r.wheel_radius,
-            "wheel_separation": r.wheel_separation,
-            "footprint_radius": r.footprint_radius,
-            "footprint": r.footprint,
-            "max_linear_speed": l.max_linear_speed,
-            "max_angular_speed": l.max_angular_speed,
-            "max_linear_acceleration": l.max_linear_acceleration,
-            "max_angular_acceleration": l.max_angular_acceleration,
-            "mass": r.mass,
-            "left_wheels": r.left_wheels,
-            "right_wheels": r.right_wheels,
-            "sources": r.sources,
-            "lidar": r.lidar.as_ref().map(|l| serde_json::json!({
-                "frame": l.frame,
-                "beams": l.config.beams,
-                "fov": l.config.fov,
-                "range_min": l.config.range_min,
-                "range_max": l.config.range_max,
-                "rate": l.config.rate,
-                "noise_std": l.config.noise_std,
-                "mount": l.config.mount,
-                "sources": l.sources,
-            })),
-            "notes": r.notes,
-        });
-        outln!("{v}")?;
+        outln!("{}", json_report(&r))?;
         return Ok(());
     }
+    let (l, s) = (r.limits, r.sources);
     outln!("robot             {}", r.name)?;
     outln!("wheels            left {:?}, right {:?}", r.left_wheels, r.right_wheels)?;
     outln!("wheel radius      {:.4} m ({})", r.wheel_radius, source(s.wheel_radius))?;
@@ -112,28 +85,31 @@ pub fn run(args: RobotArgs) -> anyhow::Result<()> {
         l.max_angular_acceleration,
         source(s.max_angular_acceleration)
     )?;
-    match &r.lidar {
-        Some(lidar) => {
-            let c = lidar.config;
-            outln!(
-                "lidar             {} ({}): {} beams over {:.0}°, {}–{} m, {} Hz, σ {} m ({})",
-                lidar.frame,
-                lidar_source(lidar.sources.frame),
-                c.beams,
-                c.fov.to_degrees(),
-                c.range_min,
-                c.range_max,
-                c.rate,
-                c.noise_std,
-                lidar_source(lidar.sources.numbers)
-            )?;
-        }
-        None => outln!("lidar             none (no lidar frame in the description)")?,
-    }
+    outln!("lidar             {}", lidar_line(&r))?;
     for note in &r.notes {
         outln!("note              {note}")?;
     }
     Ok(())
+}
+
+/// The robot's scanner in one line.
+fn lidar_line(r: &DiffDrive) -> String {
+    let Some(lidar) = &r.lidar else {
+        return "none (no lidar frame in the description)".into();
+    };
+    let c = lidar.config;
+    format!(
+        "{} ({}): {} beams over {:.0}°, {}–{} m, {} Hz, σ {} m ({})",
+        lidar.frame,
+        lidar_source(lidar.sources.frame),
+        c.beams,
+        c.fov.to_degrees(),
+        c.range_min,
+        c.range_max,
+        c.rate,
+        c.noise_std,
+        lidar_source(lidar.sources.numbers)
+    )
 }
 
 fn lidar_source(s: gundamq::robot::lidar::LidarSource) -> &'static str {
@@ -144,4 +120,36 @@ fn lidar_source(s: gundamq::robot::lidar::LidarSource) -> &'static str {
         LidarSource::Scenario => "scenario",
         LidarSource::Default => "gundamq default, TurtleBot3 LDS-01-like",
     }
+}
+
+/// `robot --json`'s object.
+fn json_report(r: &DiffDrive) -> serde_json::Value {
+    let l = r.limits;
+    serde_json::json!({
+        "name": r.name,
+        "wheel_radius": r.wheel_radius,
+        "wheel_separation": r.wheel_separation,
+        "footprint_radius": r.footprint_radius,
+        "footprint": r.footprint,
+        "max_linear_speed": l.max_linear_speed,
+        "max_angular_speed": l.max_angular_speed,
+        "max_linear_acceleration": l.max_linear_acceleration,
+        "max_angular_acceleration": l.max_angular_acceleration,
+        "mass": r.mass,
+        "left_wheels": r.left_wheels,
+        "right_wheels": r.right_wheels,
+        "sources": r.sources,
+        "lidar": r.lidar.as_ref().map(|l| serde_json::json!({
+            "frame": l.frame,
+            "beams": l.config.beams,
+            "fov": l.config.fov,
+            "range_min": l.config.range_min,
+            "range_max": l.config.range_max,
+            "rate": l.config.rate,
+            "noise_std": l.config.noise_std,
+            "mount": l.config.mount,
+            "sources": l.sources,
+        })),
+        "notes": r.notes,
+    })
 }

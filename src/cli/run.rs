@@ -53,18 +53,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let seed = args.seed.unwrap_or(scenario.seed);
     let mut world = PhysicsWorld::new(&scenario, &robot, seed)?;
     // Scans are cast only when something records them.
-    let mut lidar = match args.trace.is_some() || args.svg.is_some() {
+    let lidar = match args.trace.is_some() || args.svg.is_some() {
         true => Lidar::of_robot(&robot, seed)?,
         false => None,
     };
-    let mut scans: Vec<Scan> = Vec::new();
-    let mut next_scan = 0.0;
-    let episode = run_episode_observed(&mut world, controller.as_mut(), &mut |w| {
-        if let Some(lidar) = lidar.as_mut().filter(|_| w.time() >= next_scan - 1e-9) {
-            scans.push(lidar.scan(w));
-            next_scan += lidar.period();
-        }
-    });
+    let (episode, scans) = run_scanned(&mut world, controller.as_mut(), lidar);
     check_finite(&episode)?;
     if let Some(path) = &args.trace {
         write_file_atomic(path, trace_csv(&episode.states).as_bytes()).context("writing the trace")?;
@@ -167,4 +160,21 @@ fn picture(
         scan_hits: hits,
         title: &title,
     })
+}
+
+/// The episode, and the scans `lidar` (if any) took at its rate.
+fn run_scanned(
+    world: &mut PhysicsWorld,
+    controller: &mut dyn gundamq::control::Controller,
+    mut lidar: Option<Lidar>,
+) -> (Episode, Vec<Scan>) {
+    let mut scans = Vec::new();
+    let mut next_scan = 0.0;
+    let episode = run_episode_observed(world, controller, &mut |w| {
+        if let Some(lidar) = lidar.as_mut().filter(|_| w.time() >= next_scan - 1e-9) {
+            scans.push(lidar.scan(w));
+            next_scan += lidar.period();
+        }
+    });
+    (episode, scans)
 }

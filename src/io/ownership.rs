@@ -277,7 +277,13 @@ pub(super) fn plain_relative(rel: &str) -> bool {
 
 /// The SVG names of the scenarios a pre-manifest `results.csv` names.
 fn scenario_pictures(dir: &Path) -> Vec<String> {
-    let Ok(text) = std::fs::read_to_string(dir.join("results.csv")) else {
+    let file = dir.join("results.csv");
+    // A results.csv larger than any run writes is nobody's to read whole.
+    match std::fs::metadata(&file) {
+        Ok(m) if m.len() <= MAX_MANIFEST_BYTES * 64 => {}
+        _ => return Vec::new(),
+    }
+    let Ok(text) = std::fs::read_to_string(&file) else {
         return Vec::new();
     };
     let mut names: Vec<String> = text

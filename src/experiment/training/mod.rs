@@ -11,7 +11,9 @@
 //!   log the episode; validate when due; checkpoint when due
 //! ```
 
+mod divergence;
 mod resume;
+use divergence::finite_loss;
 pub use resume::branch_from;
 use resume::start_state;
 
@@ -433,18 +435,8 @@ impl Run<'_> {
             obs.clone_from(next);
             ret += info.reward;
             if let Some(loss) = self.learner.learn(self.state.step, &mut self.rng) {
-                if !loss.is_finite() {
-                    // Before any later checkpoint: the last one on disk is good.
-                    return Err(Error::invalid(
-                        "training",
-                        format!(
-                            "the loss turned {loss} at step {} (diverged: try a smaller --lr or reward scale); \
-                             the last checkpoint, {}, is kept as it was",
-                            self.state.step,
-                            self.files.checkpoint.display()
-                        ),
-                    ));
-                }
+                // Before any later checkpoint: the last one on disk is good.
+                let loss = finite_loss(loss, self.state.step, &self.files.checkpoint)?;
                 losses = (losses.0 + loss, losses.1 + 1);
                 self.last_loss = loss;
             }
