@@ -141,8 +141,6 @@ pub fn restore(dir: &Path, learner: &mut Learner, learn_steps: usize) -> Result<
 mod tests {
     use super::*;
     use crate::agent::dqn::DqnConfig;
-    use crate::agent::network::{Architecture, Variant};
-    use crate::env::ObservationConfig;
     use burn::module::{ModuleMapper, Param};
     use burn::prelude::*;
 
@@ -156,21 +154,7 @@ mod tests {
 
     #[test]
     fn a_checkpoint_with_non_finite_weights_is_refused_on_resume() {
-        let mut cfg = DqnConfig::new(Variant::Full, 100);
-        cfg.observation = ObservationConfig {
-            window: 8,
-            history: 4,
-            coarse: 2,
-            ..Default::default()
-        };
-        cfg.architecture = Architecture {
-            conv1: 4,
-            conv2: 8,
-            embed: 16,
-            hidden: 16,
-            heads: 2,
-            ..Default::default()
-        };
+        let mut cfg = DqnConfig::small_for_tests(100);
         cfg.batch_size = 4;
         cfg.replay.capacity = 16;
         let device = Device::flex();

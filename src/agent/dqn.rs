@@ -446,9 +446,7 @@ impl Learner {
 
 #[cfg(test)]
 mod tests {
-    use super::super::network::{Architecture, Variant};
     use super::*;
-    use crate::env::ObservationConfig;
 
     /// A small learner (α = 0.9) that has stored `steps` steps of a fixed
     /// walk of free moves in a 6 m room, with every observation seen.
@@ -463,21 +461,7 @@ mod tests {
         );
         let scenario = crate::scenario::Scenario::from_toml(&text, std::path::Path::new("room.toml")).unwrap();
         let robot = crate::robot::DiffDrive::from_urdf(&scenario.robot.urdf).unwrap();
-        let mut cfg = DqnConfig::new(Variant::Full, 1_000);
-        cfg.observation = ObservationConfig {
-            window: 8,
-            history: 4,
-            coarse: 2,
-            ..Default::default()
-        };
-        cfg.architecture = Architecture {
-            conv1: 4,
-            conv2: 8,
-            embed: 16,
-            hidden: 16,
-            heads: 2,
-            ..Default::default()
-        };
+        let mut cfg = DqnConfig::small_for_tests(1_000);
         cfg.advantage_alpha = 0.9;
         cfg.batch_size = steps;
         cfg.replay.capacity = 64;

@@ -156,3 +156,27 @@ impl DqnConfig {
         Ok(())
     }
 }
+
+#[cfg(test)]
+impl DqnConfig {
+    /// The full variant with a network small enough for a unit test's
+    /// budget (an 8-cell window of 4 frames, a few channels).
+    pub(crate) fn small_for_tests(total_steps: usize) -> Self {
+        let mut cfg = DqnConfig::new(Variant::Full, total_steps);
+        cfg.observation = ObservationConfig {
+            window: 8,
+            history: 4,
+            coarse: 2,
+            ..Default::default()
+        };
+        cfg.architecture = Architecture {
+            conv1: 4,
+            conv2: 8,
+            embed: 16,
+            hidden: 16,
+            heads: 2,
+            ..Default::default()
+        };
+        cfg
+    }
+}
