@@ -5,7 +5,7 @@
 //! (`gundamq/`) builds the Gymnasium classes on top.
 
 use gundamq::env::{Mode, StepInfo};
-use gundamq::experiment::compare::{run_compare, CompareConfig, Method};
+use gundamq::experiment::compare::{run_compare, CompareConfig, Method, MAX_JOBS_PER_CORE};
 use gundamq::experiment::outputs::results_json;
 use gundamq::experiment::query::{run_query, QueryMap};
 use gundamq::experiment::suite::ScenarioSpec;
@@ -515,8 +515,6 @@ fn compare(
     })
 }
 
-/// Worker threads `compare` may start per core, as the CLI's `--jobs`.
-const MAX_JOBS_PER_CORE: usize = 4;
 /// The most environments one vector environment holds.
 const MAX_VECTOR_ENVS: usize = 4096;
 /// The most cells a map array handed to `plan` may have (as a scenario's grid).

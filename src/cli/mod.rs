@@ -209,19 +209,17 @@ impl Progress {
 
 /// The model `--model` names, or the shipped default compiled into the binary;
 /// `revisit_penalty` overrides its card's loop-escape constant.
-/// How many worker threads a run may start per core.
-pub const JOBS_PER_CORE: usize = 4;
-
 /// `--jobs` as the thread count: every core when not given, at most
-/// [`JOBS_PER_CORE`] per core (capping says so).
+/// [`gundamq::experiment::compare::MAX_JOBS_PER_CORE`] per core (capping says so).
 pub fn worker_threads(jobs: Option<usize>) -> anyhow::Result<usize> {
+    use gundamq::experiment::compare::MAX_JOBS_PER_CORE;
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     match jobs {
         None => Ok(cores),
         Some(0) => anyhow::bail!("--jobs must be at least 1 (leave it out to use every core)"),
-        Some(n) if n > JOBS_PER_CORE * cores => {
-            let cap = JOBS_PER_CORE * cores;
-            errln!("--jobs {n}: capped at {cap} ({JOBS_PER_CORE} per core on this machine's {cores})");
+        Some(n) if n > MAX_JOBS_PER_CORE * cores => {
+            let cap = MAX_JOBS_PER_CORE * cores;
+            errln!("--jobs {n}: capped at {cap} ({MAX_JOBS_PER_CORE} per core on this machine's {cores})");
             Ok(cap)
         }
         Some(n) => Ok(n),

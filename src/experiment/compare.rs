@@ -202,6 +202,11 @@ pub fn run_compare(
         .collect()
 }
 
+/// The most worker threads a run may start per core: more only wait for a
+/// core and hold their episodes' memory (the CLI caps `--jobs` there, the
+/// Python package refuses past it).
+pub const MAX_JOBS_PER_CORE: usize = 4;
+
 /// The most episodes one run (or one shard) lists: their records are held
 /// in memory until the run ends.
 pub const MAX_EPISODES: u64 = 2_000_000;

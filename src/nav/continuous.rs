@@ -63,7 +63,6 @@ pub struct ContinuousStack<'a> {
     cfg: &'a NavConfig,
     scenario: &'a Scenario,
     robot: &'a DiffDrive,
-    algo: Algorithm,
     global: GlobalPlanner<'a>,
     policy: ReplanPolicy,
     tracker: Tracker,
@@ -117,7 +116,6 @@ impl<'a> ContinuousStack<'a> {
             cfg,
             scenario,
             robot,
-            algo,
             global,
             policy: ReplanPolicy::new(
                 cfg.replanning,
@@ -146,7 +144,7 @@ impl<'a> ContinuousStack<'a> {
     /// state `s`.
     pub fn command(&mut self, world: &PhysicsWorld, s: &RobotState) -> WheelSpeeds {
         // Only the DWA and SIPP read the tracks.
-        let tracks = if self.local.is_some() || self.algo == Algorithm::Sipp {
+        let tracks = if self.local.is_some() || self.global.planner.algo == Algorithm::Sipp {
             self.tracker.observe(world)
         } else {
             Vec::new()

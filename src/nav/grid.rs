@@ -52,7 +52,6 @@ pub struct GridMove {
 /// Everything one grid episode's robot decides with.
 pub struct GridStack<'a> {
     cfg: &'a NavConfig,
-    algo: Algorithm,
     planner: NavPlanner,
     policy: ReplanPolicy,
     tracker: Tracker,
@@ -90,7 +89,6 @@ impl<'a> GridStack<'a> {
         };
         GridStack {
             cfg,
-            algo,
             planner: NavPlanner::new(algo, seed),
             // Grid search is cheap: a trigger replans at once.
             policy: ReplanPolicy::new(cfg.replanning, period, 0.0),
@@ -114,7 +112,7 @@ impl<'a> GridStack<'a> {
 
     /// Where the robot on `here` goes this tick.
     pub fn decide(&mut self, gw: &GridWorld, here: Cell) -> GridMove {
-        let timed = self.algo == Algorithm::Sipp;
+        let timed = self.planner.algo == Algorithm::Sipp;
         // A timed plan predicts for itself: it checks its next move
         // against the obstacles where they are, the others against the
         // look-ahead layer.
@@ -162,7 +160,7 @@ impl<'a> GridStack<'a> {
     fn replan(&mut self, gw: &GridWorld, here: Cell, occupancy: &OccupancyGrid, tracks: &[Track], blocked: bool) {
         let previous = self.schedule.take();
         let t0 = Instant::now();
-        let found = if self.algo == Algorithm::Sipp {
+        let found = if self.planner.algo == Algorithm::Sipp {
             self.timed_plan(gw, here, tracks)
         } else {
             self.planner.plan_grid(occupancy, here, self.goal).map(|p| p.cells)
@@ -174,7 +172,7 @@ impl<'a> GridStack<'a> {
                 self.last_failure = None;
                 // Waypoints become the cells between them, one tick each,
                 // each checked against the moving layer like grid search's.
-                self.path = if self.algo.is_sampling() {
+                self.path = if self.planner.algo.is_sampling() {
                     walk_waypoints(&found, |c| occupancy.is_free(c))
                 } else {
                     found

@@ -144,17 +144,17 @@ pub fn is_lidar_frame(name: &str) -> bool {
     n == "base_scan" || n.starts_with("laser") || n.starts_with("lidar") || n.contains("_laser") || n.contains("_lidar")
 }
 
-/// The scanner a URDF describes, if any: `text` is the URDF, `links` its
+/// The scanner a URDF describes, if any: `doc` is the URDF, `links` its
 /// links in file order, `offset(link)` a link's pose relative to the
 /// wheel axle (x, y, yaw). Default numbers are said by the sources, not
 /// in the robot's notes.
 pub fn detect(
-    text: &str,
+    doc: &roxmltree::Document,
     path: &Path,
     links: &[&str],
     offset: impl Fn(&str) -> Option<[f64; 3]>,
 ) -> Result<Option<RobotLidar>> {
-    let block = gazebo_sensor(text, path)?;
+    let block = gazebo_sensor(doc, path)?;
     let (frame, frame_source) = match &block {
         Some((reference, _)) if links.contains(&reference.as_str()) => (reference.clone(), LidarSource::Gazebo),
         _ => match links.iter().find(|l| is_lidar_frame(l)) {
@@ -183,8 +183,7 @@ pub fn detect(
 
 /// The first Gazebo ray sensor in the URDF: the link its `<gazebo>` block
 /// references and its numbers.
-fn gazebo_sensor(text: &str, path: &Path) -> Result<Option<(String, LidarConfig)>> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| Error::format(path, 0, "urdf", e.to_string()))?;
+fn gazebo_sensor(doc: &roxmltree::Document, path: &Path) -> Result<Option<(String, LidarConfig)>> {
     let sensor = doc.descendants().find(|n| {
         n.has_tag_name("sensor") && matches!(n.attribute("type"), Some("ray" | "gpu_ray" | "lidar" | "gpu_lidar"))
     });

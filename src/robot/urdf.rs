@@ -154,13 +154,15 @@ fn parse_checked(text: &str, path: &Path, options: &UrdfOptions) -> Result<DiffD
     let mass = total_mass(&robot, &err)?;
     let link_names: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
     let offset = |l: &str| tree.offset_from(l, wheels.axle);
-    let described = super::lidar::detect(text, path, &link_names, offset)?;
+    // One XML reading serves both readers of what urdf-rs skips.
+    let doc = roxmltree::Document::parse(text).map_err(|e| Error::format(path, 0, "urdf", e.to_string()))?;
+    let described = super::lidar::detect(&doc, path, &link_names, offset)?;
     let lidar = options.lidar.apply(described, offset, path)?;
     let all_wheels: Vec<&urdf_rs::Joint> = wheels.left.iter().chain(&wheels.right).copied().collect();
     let (limits, [v, w, a, al]) = LimitOverrides::layered(&[
         (Source::Scenario, options.limits),
         (Source::Controller, controller.map(|c| c.limits).unwrap_or_default()),
-        (Source::Urdf, urdf_limit_element(text, path)?),
+        (Source::Urdf, urdf_limit_element(&doc, path)?),
         (Source::WheelJoints, wheel_joint_limits(&all_wheels, radius, separation)),
     ]);
     (
@@ -562,8 +564,7 @@ fn wheel_joint_limits(wheels: &[&urdf_rs::Joint], r: f64, b: f64) -> LimitOverri
 }
 
 /// The optional `<gundamq><limit name=".." value=".."/></gundamq>` element.
-fn urdf_limit_element(text: &str, path: &Path) -> Result<LimitOverrides> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| Error::format(path, 0, "urdf", e.to_string()))?;
+fn urdf_limit_element(doc: &roxmltree::Document, path: &Path) -> Result<LimitOverrides> {
     let mut out = LimitOverrides::default();
     let Some(block) = doc.root_element().children().find(|n| n.has_tag_name("gundamq")) else {
         return Ok(out);
