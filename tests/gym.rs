@@ -5,7 +5,7 @@
 
 use gundamq::env::{AnyEnv, Env, Mode, ObservationConfig, RewardConfig};
 use gundamq::experiment::suite::ScenarioSpec;
-use gundamq::gym::fields::{split, velocity_bound, FieldSizes, Fields};
+use gundamq::gym::fields::Fields;
 use gundamq::gym::frame::{render_ansi, render_rgb};
 use gundamq::gym::vector::{Command, Stacked, VectorEnv};
 use gundamq::gym::{load_robot, Action, ActionKind, GymConfig, GymEnv};
@@ -19,8 +19,8 @@ fn config(scenario: &str, mode: Mode) -> GymConfig {
 }
 
 fn fields(env: &GymEnv) -> Fields {
-    let mut f = Fields::new(FieldSizes::of(env.observation()));
-    split(env.observation(), velocity_bound(env.robot()), f.as_mut());
+    let mut f = Fields::new(env.field_sizes(), 1);
+    env.write_fields(f.as_mut());
     f
 }
 

@@ -14,6 +14,14 @@ at the bottom of the map):
   and ``ω`` (rad/s); bounded by twice the robot's speed limits.
 - ``goal`` ``[H, 3]``: the goal's unit direction (world frame) and its
   distance over the coarse window's half-width, capped at 1.
+- ``scan`` ``[N]`` (``observation="lidar"`` or ``"both"``): the robot's
+  lidar ranges now, m, counter-clockwise from ``angle_min`` in steps of
+  ``angle_increment`` in the scanner's frame (``description["lidar"]``),
+  clipped to ``[range_min, range_max]``: a beam that returns nothing reads
+  ``range_max``, the box's high. The scanner is the robot's own (its URDF's
+  lidar frame and Gazebo sensor block, or the scenario's ``[robot.lidar]``),
+  else a TurtleBot3 LDS-like default on the axle; its noise is seeded by
+  the episode's seed. ``"lidar"`` drops ``window`` and ``coarse``.
 
 ``info`` carries the reward terms (``reward_progress``, ``reward_collision``,
 ``reward_smoothness``, ``reward_terminal``), ``reached``, ``collision``,
@@ -40,31 +48,43 @@ from gymnasium import spaces
 
 from . import _native
 
-FIELDS = ("window", "coarse", "velocity", "goal")
+#: Every field, in the order the native buffers come.
+FIELDS = ("window", "coarse", "velocity", "goal", "scan")
+OBSERVATIONS = ("grid", "lidar", "both")
+
+
+def check_observation(observation: Any) -> str:
+    if observation not in OBSERVATIONS:
+        raise ValueError(f"observation must be one of {OBSERVATIONS}, got {observation!r}")
+    return observation
 
 
 def observation_space(d: dict) -> spaces.Dict:
     """The ``Dict`` space of the observation sizes ``d`` (``describe()``)."""
     h, w = d["history"], d["window"]
     bound = np.array(d["velocity_bound"], dtype=np.float32)
-    return spaces.Dict(
-        {
-            "window": spaces.Box(0.0, 1.0, (h, 3, w, w), np.float32),
-            "coarse": spaces.Box(0.0, 1.0, (h, 2, w, w), np.float32),
-            "velocity": spaces.Box(
-                np.tile(-bound, (h, 1)), np.tile(bound, (h, 1)), (h, 3), np.float32
-            ),
-            "goal": spaces.Box(-1.0, 1.0, (h, 3), np.float32),
-        }
-    )
+    every = {
+        "window": lambda: spaces.Box(0.0, 1.0, (h, 3, w, w), np.float32),
+        "coarse": lambda: spaces.Box(0.0, 1.0, (h, 2, w, w), np.float32),
+        "velocity": lambda: spaces.Box(
+            np.tile(-bound, (h, 1)), np.tile(bound, (h, 1)), (h, 3), np.float32
+        ),
+        "goal": lambda: spaces.Box(-1.0, 1.0, (h, 3), np.float32),
+        "scan": lambda: spaces.Box(
+            d["lidar"]["range_min"], d["lidar"]["range_max"], (d["lidar"]["beams"],), np.float32
+        ),
+    }
+    return spaces.Dict({name: every[name]() for name in d["fields"]})
 
 
-def to_observation(raw, shapes) -> dict:
-    """The four float32 byte buffers as arrays of their fields' shapes
-    (each array owns its buffer: nothing is shared between steps)."""
+def to_observation(raw, space: spaces.Dict, batch: tuple = ()) -> dict:
+    """The float32 byte buffers of the fields ``space`` has as arrays of
+    their shapes, ``batch`` in front (each array owns its buffer: nothing
+    is shared between steps)."""
     return {
-        name: np.frombuffer(buf, dtype=np.float32).reshape(shape)
-        for name, buf, shape in zip(FIELDS, raw, shapes)
+        name: np.frombuffer(buf, dtype=np.float32).reshape(batch + space[name].shape)
+        for name, buf in zip(FIELDS, raw)
+        if name in space.spaces
     }
 
 
@@ -114,6 +134,9 @@ class NavEnv(gymnasium.Env):
             walks gives each seed another encounter; ``"as-written"`` starts
             it as the file writes it; default: the scenario file's rule
             (as written unless it says ``phases = "seeded"``).
+        observation: ``"grid"`` (the rasterized windows, velocity and goal:
+            GundamQ's inputs), ``"lidar"`` (the scan, velocity and goal) or
+            ``"both"``.
     """
 
     metadata = {"render_modes": ["rgb_array", "ansi"], "render_fps": 10}
@@ -128,7 +151,9 @@ class NavEnv(gymnasium.Env):
         render_width: int = 480,
         max_episode_steps: Optional[int] = None,
         phases: Optional[str] = None,
+        observation: str = "grid",
     ):
+        check_observation(observation)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode must be None or one of {self.metadata['render_modes']}, got {render_mode!r}"
@@ -143,7 +168,9 @@ class NavEnv(gymnasium.Env):
                 f"render_width must be in 16..={_native.MAX_RENDER_WIDTH} pixels, got {render_width!r}"
             )
         steps = check_max_steps(max_episode_steps)
-        self._native = _native.NativeEnv(scenario, mode, robot, self._velocity_actions, steps, phases)
+        self._native = _native.NativeEnv(
+            scenario, mode, robot, self._velocity_actions, steps, phases, observation
+        )
         self.description = self._native.describe()
         d = self.description
         w, h = d["size"]
@@ -153,7 +180,6 @@ class NavEnv(gymnasium.Env):
                 f"{_native.MAX_RENDER_PIXELS} pixels; give a smaller render_width"
             )
         self.observation_space = observation_space(d)
-        self._shapes = [self.observation_space[f].shape for f in FIELDS]
         self.action_space = self._make_action_space()
         self.render_mode = render_mode
         self.render_width = int(render_width)
@@ -172,7 +198,7 @@ class NavEnv(gymnasium.Env):
         s = seed if seed is not None else int(self.np_random.integers(0, 2**63 - 1))
         raw, _, _, _, info = self._native.reset(s)
         self._needs_reset = False
-        return to_observation(raw, self._shapes), info
+        return to_observation(raw, self.observation_space), info
 
     def step(self, action):
         if self._needs_reset:
@@ -181,7 +207,7 @@ class NavEnv(gymnasium.Env):
             )
         raw, reward, terminated, truncated, info = self._step(action)
         self._needs_reset = terminated or truncated
-        return to_observation(raw, self._shapes), reward, terminated, truncated, info
+        return to_observation(raw, self.observation_space), reward, terminated, truncated, info
 
     def _step(self, action):
         try:
@@ -227,10 +253,13 @@ class NavContinuousEnv(NavEnv):
         max_episode_steps: Optional[int] = None,
         mode: str = "continuous",
         phases: Optional[str] = None,
+        observation: str = "grid",
     ):
         if mode != "continuous":
             raise ValueError("gundamq/NavContinuous-v0 drives the physics robot: mode must be 'continuous'")
-        super().__init__(scenario, mode, robot, render_mode, render_width, max_episode_steps, phases)
+        super().__init__(
+            scenario, mode, robot, render_mode, render_width, max_episode_steps, phases, observation
+        )
 
     def _make_action_space(self) -> spaces.Space:
         return spaces.Box(-1.0, 1.0, (2,), np.float32)

@@ -22,7 +22,7 @@ from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
 from . import _native
-from .env import FIELDS, check_max_steps, episode_seed, observation_space
+from .env import check_max_steps, check_observation, episode_seed, observation_space, to_observation
 
 
 class NavVectorEnv(gymnasium.vector.VectorEnv):
@@ -30,7 +30,7 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
 
     Args:
         num_envs: how many.
-        scenario, mode, robot, phases: as for ``NavEnv``.
+        scenario, mode, robot, phases, observation: as for ``NavEnv``.
         continuous_actions: ``Box`` actions ``(v / v_max, ω / ω_max)`` as
             ``gundamq/NavContinuous-v0`` (mode must be continuous).
         max_episode_steps: truncate each episode after this many steps.
@@ -47,7 +47,9 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         continuous_actions: bool = False,
         max_episode_steps: Optional[int] = None,
         phases: Optional[str] = None,
+        observation: str = "grid",
     ):
+        check_observation(observation)
         n = int(num_envs)
         if not 1 <= n <= _native.MAX_VECTOR_ENVS:
             raise ValueError(f"num_envs must be in 1..={_native.MAX_VECTOR_ENVS}, got {num_envs!r}")
@@ -56,7 +58,9 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         if continuous_actions and mode != "continuous":
             raise ValueError("continuous_actions drive the physics robot: mode must be 'continuous'")
         steps = check_max_steps(max_episode_steps)
-        self._native = _native.NativeVectorEnv(n, scenario, mode, robot, bool(continuous_actions), steps, phases)
+        self._native = _native.NativeVectorEnv(
+            n, scenario, mode, robot, bool(continuous_actions), steps, phases, observation
+        )
         self.description = self._native.describe()
         self.num_envs = n
         self.continuous_actions = bool(continuous_actions)
@@ -66,7 +70,6 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         )
         self.observation_space = batch_space(self.single_observation_space, n)
         self.action_space = batch_space(self.single_action_space, n)
-        self._shapes = [(n, *self.single_observation_space[f].shape) for f in FIELDS]
         self._rngs: list = [None] * n
         self._autoreset = np.zeros(n, dtype=bool)
         self._started = False
@@ -79,10 +82,7 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
 
     def _result(self, out):
         raw, rewards, terminated, truncated, info = out
-        obs = {
-            name: np.frombuffer(buf, dtype=np.float32).reshape(shape)
-            for name, buf, shape in zip(FIELDS, raw, self._shapes)
-        }
+        obs = to_observation(raw, self.single_observation_space, (self.num_envs,))
         infos = {}
         for key, values in info.items():
             dtype = np.uint64 if key == "seed" else None

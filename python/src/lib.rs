@@ -10,10 +10,10 @@ use gundamq::experiment::outputs::results_json;
 use gundamq::experiment::query::{run_query, QueryMap};
 use gundamq::experiment::suite::ScenarioSpec;
 use gundamq::grid::{Cell, Connectivity, OccupancyGrid};
-use gundamq::gym::fields::{split, velocity_bound, FieldSizes, FieldsMut};
+use gundamq::gym::fields::{velocity_bound, FieldSizes, FieldsMut};
 use gundamq::gym::frame::{render_ansi, render_rgb};
 use gundamq::gym::vector::{Command, VectorEnv};
-use gundamq::gym::{Action, ActionKind, GymConfig, GymEnv, GymInfo};
+use gundamq::gym::{Action, ActionKind, GymConfig, GymEnv, GymInfo, ObservationKind};
 use gundamq::plan::Algorithm;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
@@ -36,10 +36,11 @@ fn config(
     mode: &str,
     robot: Option<String>,
     velocity_actions: bool,
-    (max_episode_steps, phases): (Option<usize>, Option<String>),
+    (max_episode_steps, phases, observation): (Option<usize>, Option<String>, &str),
 ) -> PyResult<GymConfig> {
     Ok(GymConfig {
         max_episode_steps,
+        observation: observation.parse::<ObservationKind>().map_err(py_err)?,
         phases: phases.map(|p| p.parse()).transpose().map_err(py_err)?,
         scenario: scenario.to_string(),
         mode: parse_mode(mode)?,
@@ -97,37 +98,49 @@ fn info_dict<'py>(py: Python<'py>, i: &GymInfo) -> PyResult<Bound<'py, PyDict>> 
     Ok(d)
 }
 
-type Arrays<'py> = (
-    Bound<'py, PyByteArray>,
-    Bound<'py, PyByteArray>,
-    Bound<'py, PyByteArray>,
-    Bound<'py, PyByteArray>,
-);
+/// The fields' buffers in [`FieldsMut`]'s order (`window`, `coarse`,
+/// `velocity`, `goal`, `scan`; the ones this observation lacks are empty).
+type Arrays<'py> = [Bound<'py, PyByteArray>; 5];
 
-/// Four fresh bytearrays of `lens` floats, filled by `fill` through f32
+/// Five fresh bytearrays of `lens` floats, filled by `fill` through f32
 /// views of their buffers (without the GIL): each observation is written
 /// once, straight into the memory NumPy then wraps. `fill` returns what it
 /// computed; the buffers are new, so no Python code can see them meanwhile.
 fn filled<'py, T: Send>(
     py: Python<'py>,
-    lens: [usize; 4],
+    lens: [usize; 5],
     fill: impl FnOnce(FieldsMut) -> gundamq::Result<T> + Send,
 ) -> PyResult<(Arrays<'py>, T)> {
     let new = |n: usize| PyByteArray::new_with(py, n * 4, |_| Ok(()));
-    let (w, c, v, g) = (new(lens[0])?, new(lens[1])?, new(lens[2])?, new(lens[3])?);
-    // SAFETY: the four bytearrays were just made and are not shared or
+    let arrays = [
+        new(lens[0])?,
+        new(lens[1])?,
+        new(lens[2])?,
+        new(lens[3])?,
+        new(lens[4])?,
+    ];
+    // SAFETY: the five bytearrays were just made and are not shared or
     // resized while the views live (they end with this function's call of
     // `fill`); CPython allocates their buffers 16-byte aligned, which
     // `as_f32` checks.
-    let views = unsafe { [w.as_bytes_mut(), c.as_bytes_mut(), v.as_bytes_mut(), g.as_bytes_mut()] };
-    let [w_, c_, v_, g_] = views.map(as_f32);
-    let result = match (w_, c_, v_, g_) {
-        (Some(window), Some(coarse), Some(velocity), Some(goal)) => py.detach(|| {
+    let [w, c, v, g, s] = &arrays;
+    let views = unsafe {
+        [
+            w.as_bytes_mut(),
+            c.as_bytes_mut(),
+            v.as_bytes_mut(),
+            g.as_bytes_mut(),
+            s.as_bytes_mut(),
+        ]
+    };
+    let result = match views.map(as_f32) {
+        [Some(window), Some(coarse), Some(velocity), Some(goal), Some(scan)] => py.detach(|| {
             fill(FieldsMut {
                 window,
                 coarse,
                 velocity,
                 goal,
+                scan,
             })
         }),
         _ => {
@@ -137,7 +150,7 @@ fn filled<'py, T: Send>(
         }
     }
     .map_err(py_err)?;
-    Ok(((w, c, v, g), result))
+    Ok((arrays, result))
 }
 
 /// A byte buffer as floats, when it is aligned for them.
@@ -153,7 +166,6 @@ fn as_f32(bytes: &mut [u8]) -> Option<&mut [f32]> {
 struct NativeEnv {
     env: GymEnv,
     sizes: FieldSizes,
-    bound: [f32; 3],
 }
 
 type StepResult<'py> = (Arrays<'py>, f64, bool, bool, Bound<'py, PyDict>);
@@ -166,12 +178,10 @@ impl NativeEnv {
         py: Python<'py>,
         act: impl FnOnce(&mut GymEnv) -> gundamq::Result<GymInfo> + Send,
     ) -> PyResult<StepResult<'py>> {
-        let s = self.sizes;
-        let lens = [s.window_len(), s.coarse_len(), s.vector_len(), s.vector_len()];
-        let (env, bound) = (&mut self.env, self.bound);
-        let (raw, info) = filled(py, lens, |out| {
+        let env = &mut self.env;
+        let (raw, info) = filled(py, self.sizes.lens(), |out| {
             let info = act(env)?;
-            split(env.observation(), bound, out);
+            env.write_fields(out);
             Ok(info)
         })?;
         Ok((
@@ -187,7 +197,8 @@ impl NativeEnv {
 #[pymethods]
 impl NativeEnv {
     #[new]
-    #[pyo3(signature = (scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None, phases=None))]
+    #[pyo3(signature = (scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None, phases=None, observation="grid"))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         scenario: &str,
@@ -196,12 +207,18 @@ impl NativeEnv {
         velocity_actions: bool,
         max_episode_steps: Option<usize>,
         phases: Option<String>,
+        observation: &str,
     ) -> PyResult<Self> {
-        let cfg = config(scenario, mode, robot, velocity_actions, (max_episode_steps, phases))?;
+        let cfg = config(
+            scenario,
+            mode,
+            robot,
+            velocity_actions,
+            (max_episode_steps, phases, observation),
+        )?;
         let env = py.detach(|| GymEnv::new(cfg)).map_err(py_err)?;
-        let sizes = FieldSizes::of(env.observation());
-        let bound = velocity_bound(env.robot());
-        Ok(NativeEnv { env, sizes, bound })
+        let sizes = env.field_sizes();
+        Ok(NativeEnv { env, sizes })
     }
 
     fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<StepResult<'py>> {
@@ -228,12 +245,50 @@ impl NativeEnv {
 
     /// Sizes, bounds and the robot and scenario in one dict.
     fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        describe(py, &self.env, self.bound)
+        describe(py, &self.env)
     }
 }
 
-fn describe<'py>(py: Python<'py>, env: &GymEnv, bound: [f32; 3]) -> PyResult<Bound<'py, PyDict>> {
+/// The scanner as `robot --json` reports it, as a dict.
+fn lidar_dict<'py>(py: Python<'py>, l: &gundamq::robot::lidar::RobotLidar) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
+    let c = l.config;
+    d.set_item("frame", &l.frame)?;
+    d.set_item("beams", c.beams)?;
+    d.set_item("fov", c.fov)?;
+    d.set_item("range_min", c.range_min)?;
+    d.set_item("range_max", c.range_max)?;
+    d.set_item("rate", c.rate)?;
+    d.set_item("noise_std", c.noise_std)?;
+    d.set_item("dropout", c.dropout)?;
+    d.set_item("mount", (c.mount[0], c.mount[1], c.mount[2]))?;
+    let (angle_min, inc) = c.angles();
+    d.set_item("angle_min", angle_min)?;
+    d.set_item("angle_increment", inc)?;
+    let name = |s| serde_json::to_value(s).ok().and_then(|v| v.as_str().map(String::from));
+    let sources = PyDict::new(py);
+    sources.set_item("frame", name(l.sources.frame))?;
+    sources.set_item("numbers", name(l.sources.numbers))?;
+    d.set_item("sources", sources)?;
+    Ok(d)
+}
+
+fn describe<'py>(py: Python<'py>, env: &GymEnv) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let bound = velocity_bound(env.robot());
+    let kind = env.config.observation;
+    d.set_item("observation", kind.name())?;
+    let fields: Vec<&str> = ["window", "coarse", "velocity", "goal", "scan"]
+        .into_iter()
+        .zip(env.field_sizes().lens())
+        .filter(|&(_, len)| len > 0)
+        .map(|(name, _)| name)
+        .collect();
+    d.set_item("fields", fields)?;
+    match env.lidar() {
+        Some(l) => d.set_item("lidar", lidar_dict(py, l)?)?,
+        None => d.set_item("lidar", py.None())?,
+    }
     let obs = env.observation();
     let s = env.scenario();
     let lim = env.robot().limits;
@@ -265,8 +320,8 @@ type VectorResult<'py> = (Arrays<'py>, Vec<f64>, Vec<bool>, Vec<bool>, Bound<'py
 
 impl NativeVectorEnv {
     fn run<'py>(&mut self, py: Python<'py>, commands: Vec<Command>) -> PyResult<VectorResult<'py>> {
-        let (n, s) = (self.venv.envs.len(), self.venv.sizes());
-        let lens = [s.window_len(), s.coarse_len(), s.vector_len(), s.vector_len()].map(|l| l * n);
+        let n = self.venv.envs.len();
+        let lens = self.venv.sizes().lens().map(|l| l * n);
         let venv = &mut self.venv;
         let (raw, infos) = filled(py, lens, |out| venv.run(&commands, out))?;
         let d = PyDict::new(py);
@@ -310,7 +365,7 @@ fn commands<T>(actions: Vec<T>, resets: Vec<Option<u64>>, action: impl Fn(T) -> 
 #[pymethods]
 impl NativeVectorEnv {
     #[new]
-    #[pyo3(signature = (num_envs, scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None, phases=None))]
+    #[pyo3(signature = (num_envs, scenario, mode, robot=None, velocity_actions=false, max_episode_steps=None, phases=None, observation="grid"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -321,13 +376,20 @@ impl NativeVectorEnv {
         velocity_actions: bool,
         max_episode_steps: Option<usize>,
         phases: Option<String>,
+        observation: &str,
     ) -> PyResult<Self> {
         if !(1..=MAX_VECTOR_ENVS).contains(&num_envs) {
             return Err(PyValueError::new_err(format!(
                 "num_envs must be in 1..={MAX_VECTOR_ENVS}, got {num_envs}"
             )));
         }
-        let cfg = config(scenario, mode, robot, velocity_actions, (max_episode_steps, phases))?;
+        let cfg = config(
+            scenario,
+            mode,
+            robot,
+            velocity_actions,
+            (max_episode_steps, phases, observation),
+        )?;
         let venv = py.detach(|| VectorEnv::new(&cfg, num_envs)).map_err(py_err)?;
         Ok(NativeVectorEnv { venv })
     }
@@ -371,8 +433,7 @@ impl NativeVectorEnv {
     }
 
     fn describe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let env = &self.venv.envs[0];
-        describe(py, env, velocity_bound(env.robot()))
+        describe(py, &self.venv.envs[0])
     }
 }
 

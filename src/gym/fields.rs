@@ -9,6 +9,10 @@
 //! | `coarse` | `[history, 2, w, w]` | the share of blocked cells of each `coarse × coarse` block, and the goal's block |
 //! | `velocity` | `[history, 3]` | measured `v_x`, `v_y` (m/s, world frame), `ω` (rad/s) |
 //! | `goal` | `[history, 3]` | the goal's unit direction (world frame) and distance over the coarse window's half-width, capped at 1 |
+//! | `scan` | `[beams]` | the lidar's ranges now, m, clipped to `[range_min, range_max]` ([`super::scan`]) |
+//!
+//! `observation="grid"` has the first four, `"lidar"` drops `window` and
+//! `coarse` (their slices are empty) and adds `scan`, `"both"` has all five.
 //!
 //! Frames are oldest first and row 0 is the bottom row, as in Rust. The
 //! values are the Rust observation's, copied; only the velocity is
@@ -31,22 +35,44 @@ pub const COARSE_LAYERS: usize = 2;
 pub struct FieldSizes {
     pub history: usize,
     pub window: usize,
+    /// Whether `window` and `coarse` are observed.
+    pub windows: bool,
+    /// The scan's beams (0: no scan).
+    pub beams: usize,
 }
 
 impl FieldSizes {
+    /// The grid observation's fields (no scan).
     pub fn of(obs: &Observation) -> Self {
         FieldSizes {
             history: obs.history,
             window: obs.window,
+            windows: true,
+            beams: 0,
         }
     }
 
     pub fn window_len(&self) -> usize {
-        self.history * WINDOW_LAYERS * self.window * self.window
+        usize::from(self.windows) * self.history * WINDOW_LAYERS * self.window * self.window
     }
 
     pub fn coarse_len(&self) -> usize {
-        self.history * COARSE_LAYERS * self.window * self.window
+        usize::from(self.windows) * self.history * COARSE_LAYERS * self.window * self.window
+    }
+
+    pub fn scan_len(&self) -> usize {
+        self.beams
+    }
+
+    /// Every field's length, in [`FieldsMut`]'s order.
+    pub fn lens(&self) -> [usize; 5] {
+        [
+            self.window_len(),
+            self.coarse_len(),
+            self.vector_len(),
+            self.vector_len(),
+            self.scan_len(),
+        ]
     }
 
     /// `velocity` and `goal` each.
@@ -69,24 +95,42 @@ pub struct FieldsMut<'a> {
     pub coarse: &'a mut [f32],
     pub velocity: &'a mut [f32],
     pub goal: &'a mut [f32],
+    pub scan: &'a mut [f32],
 }
 
-/// Copies `obs` into the fields.
+impl FieldsMut<'_> {
+    /// Each slice's length, in [`FieldSizes::lens`]' order.
+    pub fn lens(&self) -> [usize; 5] {
+        [
+            self.window.len(),
+            self.coarse.len(),
+            self.velocity.len(),
+            self.goal.len(),
+            self.scan.len(),
+        ]
+    }
+}
+
+/// Copies `obs` and `scan` into the fields; `window` and `coarse` are
+/// written where their slices are not empty (`observation="lidar"` has none).
 ///
 /// # Panics
-/// When a slice's length is not [`FieldSizes`]' (a caller's bug).
-pub fn split(obs: &Observation, bound: [f32; 3], out: FieldsMut) {
-    let sizes = FieldSizes::of(obs);
-    assert_eq!(out.window.len(), sizes.window_len(), "window field size");
-    assert_eq!(out.coarse.len(), sizes.coarse_len(), "coarse field size");
-    assert_eq!(out.velocity.len(), sizes.vector_len(), "velocity field size");
-    assert_eq!(out.goal.len(), sizes.vector_len(), "goal field size");
+/// When a slice's length is neither [`FieldSizes`]' nor (for the windows)
+/// empty (a caller's bug).
+pub fn split(obs: &Observation, scan: &[f32], bound: [f32; 3], out: FieldsMut) {
+    let mut sizes = FieldSizes::of(obs);
+    sizes.windows = !out.window.is_empty();
+    sizes.beams = scan.len();
+    assert_eq!(out.lens(), sizes.lens(), "field sizes");
     let layer = obs.window * obs.window;
     let (wn, cn) = (WINDOW_LAYERS * layer, COARSE_LAYERS * layer);
+    out.scan.copy_from_slice(scan);
     for t in 0..obs.history {
         let frame = obs.frame(t);
-        out.window[t * wn..(t + 1) * wn].copy_from_slice(&frame[..wn]);
-        out.coarse[t * cn..(t + 1) * cn].copy_from_slice(&frame[wn..wn + cn]);
+        if sizes.windows {
+            out.window[t * wn..(t + 1) * wn].copy_from_slice(&frame[..wn]);
+            out.coarse[t * cn..(t + 1) * cn].copy_from_slice(&frame[wn..wn + cn]);
+        }
         let v = obs.vector_at(t);
         for k in 0..3 {
             out.velocity[t * 3 + k] = v[k].clamp(-bound[k], bound[k]);
@@ -102,15 +146,20 @@ pub struct Fields {
     pub coarse: Vec<f32>,
     pub velocity: Vec<f32>,
     pub goal: Vec<f32>,
+    pub scan: Vec<f32>,
 }
 
 impl Fields {
-    pub fn new(sizes: FieldSizes) -> Self {
+    /// Sized for `n` observations of `sizes`, environment-major (one for
+    /// a single environment; [`super::vector`] stacks N).
+    pub fn new(sizes: FieldSizes, n: usize) -> Self {
+        let [w, c, v, g, s] = sizes.lens().map(|l| vec![0.0; n * l]);
         Fields {
-            window: vec![0.0; sizes.window_len()],
-            coarse: vec![0.0; sizes.coarse_len()],
-            velocity: vec![0.0; sizes.vector_len()],
-            goal: vec![0.0; sizes.vector_len()],
+            window: w,
+            coarse: c,
+            velocity: v,
+            goal: g,
+            scan: s,
         }
     }
 
@@ -120,6 +169,7 @@ impl Fields {
             coarse: &mut self.coarse,
             velocity: &mut self.velocity,
             goal: &mut self.goal,
+            scan: &mut self.scan,
         }
     }
 }
@@ -145,8 +195,8 @@ mod tests {
             *f = i as f32;
         }
         let sizes = FieldSizes::of(&obs);
-        let mut out = Fields::new(sizes);
-        split(&obs, [100.0; 3], out.as_mut());
+        let mut out = Fields::new(sizes, 1);
+        split(&obs, &[], [100.0; 3], out.as_mut());
         // frame t = 1, channel 4 (coarse goal), row 2, column 3.
         let (t, c, y, x) = (1, 4, 2, 3);
         let flat = ((t * 5 + c) * 4 + y) * 4 + x;
@@ -168,8 +218,8 @@ mod tests {
         let n = obs.vector.len();
         obs.vector[n - 6] = 9.0;
         obs.vector[n - 4] = -9.0;
-        let mut out = Fields::new(FieldSizes::of(&obs));
-        split(&obs, [1.0, 1.0, 2.0], out.as_mut());
+        let mut out = Fields::new(FieldSizes::of(&obs), 1);
+        split(&obs, &[], [1.0, 1.0, 2.0], out.as_mut());
         let v = &out.velocity[out.velocity.len() - 3..];
         assert_eq!(v, [1.0, 0.0, -2.0]);
     }

@@ -11,6 +11,7 @@
 
 pub mod fields;
 pub mod frame;
+pub mod scan;
 pub mod vector;
 
 use crate::env::{AnyEnv, Env, Mode, Observation, ObservationConfig, RewardConfig, StepInfo};
@@ -19,6 +20,9 @@ use crate::grid::MOVES_8;
 use crate::robot::{shipped, urdf::UrdfOptions, DiffDrive};
 use crate::scenario::{PlacedShape, Scenario};
 use crate::{Error, Result};
+use fields::{split, velocity_bound, FieldSizes, FieldsMut};
+pub use scan::ObservationKind;
+use scan::ScanObserver;
 use std::path::Path;
 
 /// What one action is.
@@ -57,6 +61,8 @@ pub struct GymConfig {
     /// scenario's own rule ([`crate::scenario::Phases`]): `Seeded` gives a
     /// scripted world a different encounter per seed.
     pub phases: Option<crate::scenario::Phases>,
+    /// What the observation holds ([`ObservationKind`]).
+    pub observation: ObservationKind,
 }
 
 impl Default for GymConfig {
@@ -68,6 +74,7 @@ impl Default for GymConfig {
             actions: ActionKind::Compass,
             max_episode_steps: None,
             phases: None,
+            observation: ObservationKind::Grid,
         }
     }
 }
@@ -98,6 +105,8 @@ pub struct GymEnv {
     grid_heading: f64,
     /// The robot's positions this episode, for pictures.
     path: Vec<[f64; 2]>,
+    /// The scan, when the observation has one.
+    scan: Option<ScanObserver>,
 }
 
 impl GymEnv {
@@ -115,11 +124,15 @@ impl GymEnv {
         let per_seed = !matches!(spec, ScenarioSpec::Fixed(_));
         let scenario = spec.scenario_with(0, config.phases)?;
         let robot = match &config.robot {
-            Some(name) => load_robot(name)?,
+            Some(name) => load_robot_with(name, &scenario.robot.options.lidar)?,
             None => scenario.robot.load()?,
         };
         let env = build(config.mode, &scenario, &robot, config.max_episode_steps)?;
         let grid_heading = scenario.robot.start[2];
+        let scan = match config.observation.has_scan() {
+            true => Some(ScanObserver::new(scan::observed_lidar(&robot, &scenario)?, &scenario)?),
+            false => None,
+        };
         Ok(GymEnv {
             config,
             spec,
@@ -131,12 +144,36 @@ impl GymEnv {
             done: false,
             grid_heading,
             path: Vec::new(),
+            scan,
         })
     }
 
     /// Observation sizes (the same for every episode).
     pub fn observation_config(&self) -> ObservationConfig {
         ObservationConfig::default()
+    }
+
+    /// The fields this environment's observation has, and their sizes.
+    pub fn field_sizes(&self) -> FieldSizes {
+        FieldSizes {
+            windows: self.config.observation.has_windows(),
+            beams: self.scan.as_ref().map_or(0, |s| s.ranges.len()),
+            ..FieldSizes::of(self.observation())
+        }
+    }
+
+    /// The scanner the observation's scan comes from, if it has one.
+    pub fn lidar(&self) -> Option<&crate::robot::lidar::RobotLidar> {
+        self.scan.as_ref().map(|s| &s.lidar)
+    }
+
+    /// The current observation as named fields, sized by [`Self::field_sizes`].
+    ///
+    /// # Panics
+    /// When a slice is not of its field's size (a caller's bug).
+    pub fn write_fields(&self, out: FieldsMut) {
+        let scan = self.scan.as_ref().map_or(&[][..], |s| &s.ranges);
+        split(self.observation(), scan, velocity_bound(&self.robot), out);
     }
 
     pub fn robot(&self) -> &DiffDrive {
@@ -170,6 +207,9 @@ impl GymEnv {
         if self.per_seed {
             let scenario = self.spec.scenario_with(seed, self.config.phases)?;
             self.env = build(self.config.mode, &scenario, &self.robot, self.config.max_episode_steps)?;
+            if let Some(scan) = &mut self.scan {
+                scan.set_scenario(&scenario);
+            }
         }
         self.seed = seed;
         self.started = true;
@@ -179,6 +219,10 @@ impl GymEnv {
         self.path.clear();
         let pose = self.pose();
         self.path.push([pose[0], pose[1]]);
+        if let Some(scan) = &mut self.scan {
+            scan.reset(seed)?;
+        }
+        self.rescan();
         Ok(self.info(step))
     }
 
@@ -235,6 +279,7 @@ impl GymEnv {
                 self.path.push([p[0], p[1]]);
             }
         }
+        self.rescan();
         Ok(self.info(step))
     }
 
@@ -275,6 +320,22 @@ impl GymEnv {
         }
     }
 
+    /// A fresh scan of the state now, when the observation has one.
+    fn rescan(&mut self) {
+        if self.scan.is_none() {
+            return;
+        }
+        // Continuous mode casts against the physics world itself.
+        let moving = match &self.env {
+            AnyEnv::Grid(e) => e.world().obstacle_shapes(),
+            AnyEnv::Continuous(_) => Vec::new(),
+        };
+        let pose = self.pose();
+        if let Some(scan) = &mut self.scan {
+            scan.scan(&self.env, pose, &moving);
+        }
+    }
+
     fn info(&self, step: StepInfo) -> GymInfo {
         GymInfo {
             step,
@@ -301,9 +362,18 @@ fn build(mode: Mode, scenario: &Scenario, robot: &DiffDrive, max_steps: Option<u
 
 /// A URDF file, or a shipped robot by name (with or without `.urdf`).
 pub fn load_robot(name: &str) -> Result<DiffDrive> {
+    load_robot_with(name, &Default::default())
+}
+
+/// The same with a scenario's `[robot.lidar]` table applied.
+fn load_robot_with(name: &str, lidar: &crate::robot::lidar::LidarOverrides) -> Result<DiffDrive> {
+    let options = UrdfOptions {
+        lidar: lidar.clone(),
+        ..UrdfOptions::default()
+    };
     let path = Path::new(name);
     if path.exists() {
-        return DiffDrive::from_urdf_with(path, &UrdfOptions::default());
+        return DiffDrive::from_urdf_with(path, &options);
     }
     let file = if name.ends_with(".urdf") {
         name.to_string()
@@ -311,7 +381,7 @@ pub fn load_robot(name: &str) -> Result<DiffDrive> {
         format!("{name}.urdf")
     };
     if shipped::ROBOTS.iter().any(|(n, _)| *n == file) {
-        return shipped::load(Path::new(&file), &UrdfOptions::default());
+        return shipped::load(Path::new(&file), &options);
     }
     Err(Error::invalid(
         "robot",

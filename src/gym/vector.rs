@@ -13,7 +13,7 @@
 //! workers steps the others, so a call never waits on a sleeping worker
 //! for work it could have done.
 
-use super::fields::{split, velocity_bound, FieldSizes, FieldsMut};
+use super::fields::{FieldSizes, Fields, FieldsMut};
 use super::{Action, GymConfig, GymEnv, GymInfo};
 use crate::{Error, Result};
 use std::sync::OnceLock;
@@ -24,38 +24,11 @@ pub struct VectorEnv {
     /// calling thread.
     pub parallel: bool,
     sizes: FieldSizes,
-    bound: [f32; 3],
 }
 
-/// Stacked fields of N observations, environment-major.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Stacked {
-    pub window: Vec<f32>,
-    pub coarse: Vec<f32>,
-    pub velocity: Vec<f32>,
-    pub goal: Vec<f32>,
-}
-
-impl Stacked {
-    /// Sized for `n` observations of `sizes`.
-    pub fn new(sizes: FieldSizes, n: usize) -> Self {
-        Stacked {
-            window: vec![0.0; n * sizes.window_len()],
-            coarse: vec![0.0; n * sizes.coarse_len()],
-            velocity: vec![0.0; n * sizes.vector_len()],
-            goal: vec![0.0; n * sizes.vector_len()],
-        }
-    }
-
-    pub fn as_mut(&mut self) -> FieldsMut<'_> {
-        FieldsMut {
-            window: &mut self.window,
-            coarse: &mut self.coarse,
-            velocity: &mut self.velocity,
-            goal: &mut self.goal,
-        }
-    }
-}
+/// Stacked fields of N observations, environment-major
+/// ([`Fields::new`] with `n`).
+pub type Stacked = Fields;
 
 /// What to do with one environment in a call.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,13 +46,13 @@ struct Job<'a> {
 }
 
 impl Job<'_> {
-    fn run(self, bound: [f32; 3]) {
+    fn run(self) {
         let info = match self.command {
             Command::Reset(seed) => self.env.reset(seed),
             Command::Step(a) => self.env.step(a),
         };
         if info.is_ok() {
-            split(self.env.observation(), bound, self.out);
+            self.env.write_fields(self.out);
         }
         *self.result = Some(info);
     }
@@ -112,13 +85,11 @@ impl VectorEnv {
         let envs = (0..n)
             .map(|_| GymEnv::new(config.clone()))
             .collect::<Result<Vec<_>>>()?;
-        let sizes = FieldSizes::of(envs[0].observation());
-        let bound = velocity_bound(envs[0].robot());
+        let sizes = envs[0].field_sizes();
         Ok(VectorEnv {
             envs,
             parallel: true,
             sizes,
-            bound,
         })
     }
 
@@ -137,9 +108,8 @@ impl VectorEnv {
                 format!("{} given for {n} environments", commands.len()),
             ));
         }
-        let s = self.sizes;
-        let lens = [s.window_len(), s.coarse_len(), s.vector_len(), s.vector_len()];
-        let given = [out.window.len(), out.coarse.len(), out.velocity.len(), out.goal.len()];
+        let lens = self.sizes.lens();
+        let given = out.lens();
         if given != lens.map(|l| l * n) {
             return Err(Error::invalid(
                 "out",
@@ -151,13 +121,14 @@ impl VectorEnv {
             .envs
             .iter_mut()
             .zip(commands)
-            .zip(out.window.chunks_mut(lens[0]))
-            .zip(out.coarse.chunks_mut(lens[1]))
-            .zip(out.velocity.chunks_mut(lens[2]))
-            .zip(out.goal.chunks_mut(lens[3]))
+            .zip(slots(out.window, lens[0], n))
+            .zip(slots(out.coarse, lens[1], n))
+            .zip(slots(out.velocity, lens[2], n))
+            .zip(slots(out.goal, lens[3], n))
+            .zip(slots(out.scan, lens[4], n))
             .zip(results.iter_mut())
             .map(
-                |((((((env, &command), window), coarse), velocity), goal), result)| Job {
+                |(((((((env, &command), window), coarse), velocity), goal), scan), result)| Job {
                     env,
                     command,
                     out: FieldsMut {
@@ -165,12 +136,12 @@ impl VectorEnv {
                         coarse,
                         velocity,
                         goal,
+                        scan,
                     },
                     result,
                 },
             )
             .collect();
-        let bound = self.bound;
         match workers().filter(|_| self.parallel && n > 1) {
             Some(pool) => {
                 let threads = pool.current_num_threads() + 1;
@@ -183,13 +154,23 @@ impl VectorEnv {
                 let mine = chunks.remove(0);
                 pool.in_place_scope(|scope| {
                     for chunk in chunks {
-                        scope.spawn(move |_| chunk.into_iter().for_each(|j| j.run(bound)));
+                        scope.spawn(move |_| chunk.into_iter().for_each(Job::run));
                     }
-                    mine.into_iter().for_each(|j| j.run(bound));
+                    mine.into_iter().for_each(Job::run);
                 });
             }
-            None => jobs.into_iter().for_each(|j| j.run(bound)),
+            None => jobs.into_iter().for_each(Job::run),
         }
         results.into_iter().map(|r| r.expect("every job ran")).collect()
+    }
+}
+
+/// `n` slots of `len` floats each of `buf` (empty ones where `len` is 0:
+/// `chunks_mut` takes no zero length).
+fn slots(buf: &mut [f32], len: usize, n: usize) -> Vec<&mut [f32]> {
+    if len == 0 {
+        (0..n).map(|_| <&mut [f32]>::default()).collect()
+    } else {
+        buf.chunks_mut(len).collect()
     }
 }
