@@ -190,38 +190,60 @@ fn run_path(points: &[[f64; 2]], mode: WaypointMode) -> Vec<[f64; 2]> {
 
 /// The closed-form position of a waypoint script at time `t ≥ 0`.
 pub fn waypoint_position(points: &[[f64; 2]], speed: f64, mode: WaypointMode, t: f64) -> [f64; 2] {
-    let path = run_path(points, mode);
-    let seg: Vec<f64> = path
-        .windows(2)
-        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-        .collect();
-    let total: f64 = seg.iter().sum();
-    if total == 0.0 || speed == 0.0 {
-        return points[0];
+    WaypointPath::new(points, mode).position(speed, t)
+}
+
+/// A waypoint script's polyline with its segment lengths, measured once
+/// (a script is asked where it is every physics step).
+#[derive(Clone, Debug)]
+pub struct WaypointPath {
+    path: Vec<[f64; 2]>,
+    seg: Vec<f64>,
+    total: f64,
+    mode: WaypointMode,
+}
+
+impl WaypointPath {
+    pub fn new(points: &[[f64; 2]], mode: WaypointMode) -> Self {
+        let path = run_path(points, mode);
+        let seg: Vec<f64> = path
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .collect();
+        let total = seg.iter().sum();
+        WaypointPath { path, seg, total, mode }
     }
-    let travelled = speed * t.max(0.0);
-    let s = match mode {
-        WaypointMode::Once => travelled.min(total),
-        WaypointMode::Loop => travelled.rem_euclid(total),
-        WaypointMode::Yoyo => {
-            let r = travelled.rem_euclid(2.0 * total);
-            if r <= total {
-                r
-            } else {
-                2.0 * total - r
+
+    /// Where the script is at time `t ≥ 0` at `speed`.
+    pub fn position(&self, speed: f64, t: f64) -> [f64; 2] {
+        let (path, seg, total) = (&self.path, &self.seg, self.total);
+        if total == 0.0 || speed == 0.0 {
+            return path[0];
+        }
+        let travelled = speed * t.max(0.0);
+        let s = match self.mode {
+            WaypointMode::Once => travelled.min(total),
+            WaypointMode::Loop => travelled.rem_euclid(total),
+            WaypointMode::Yoyo => {
+                let r = travelled.rem_euclid(2.0 * total);
+                if r <= total {
+                    r
+                } else {
+                    2.0 * total - r
+                }
             }
+        };
+        let mut left = s;
+        for (i, &len) in seg.iter().enumerate() {
+            if left <= len || i + 1 == seg.len() {
+                let f = if len > 0.0 { (left / len).min(1.0) } else { 0.0 };
+                let (a, b) = (path[i], path[i + 1]);
+                return [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
+            }
+            left -= len;
         }
-    };
-    let mut left = s;
-    for (i, &len) in seg.iter().enumerate() {
-        if left <= len || i + 1 == seg.len() {
-            let f = if len > 0.0 { (left / len).min(1.0) } else { 0.0 };
-            let (a, b) = (path[i], path[i + 1]);
-            return [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])];
-        }
-        left -= len;
+        *path.last().expect("at least one point")
     }
-    *path.last().expect("at least one point")
 }
 
 /// The running state of one script.
@@ -232,6 +254,8 @@ pub struct ScriptState {
     pub velocity: [f64; 2],
     next_turn: f64,
     rng: ChaCha8Rng,
+    /// A waypoint script's polyline, once it has been asked for.
+    path: Option<WaypointPath>,
 }
 
 impl ScriptState {
@@ -243,6 +267,7 @@ impl ScriptState {
             velocity: [0.0, 0.0],
             next_turn: 0.0,
             rng: ChaCha8Rng::seed_from_u64(seed),
+            path: None,
         };
         if let Script::Bounce { velocity, .. } = script {
             state.velocity = *velocity;
@@ -282,7 +307,8 @@ impl ScriptState {
         let t1 = self.time + dt;
         match script {
             Script::Waypoints { points, speed, mode } => {
-                let p = waypoint_position(points, *speed, *mode, t1);
+                let path = self.path.get_or_insert_with(|| WaypointPath::new(points, *mode));
+                let p = path.position(*speed, t1);
                 self.velocity = [(p[0] - self.position[0]) / dt, (p[1] - self.position[1]) / dt];
                 self.position = p;
             }
