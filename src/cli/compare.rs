@@ -57,6 +57,11 @@ pub struct CompareArgs {
     /// obstacle seen to repeat its own path is forecast by replaying it, the rest at their velocity).
     #[arg(long, default_value = "periodic")]
     pub forecast: gundamq::control::tracker::Forecast,
+    /// Where the continuous stack's moving obstacles come from: ground-truth (the physics world's
+    /// shapes and poses) or lidar (clusters of the robot's own scan that the static map does not
+    /// explain, tracked; a robot without a lidar gets the default scanner on its axle).
+    #[arg(long, default_value = "ground-truth")]
+    pub perception: gundamq::nav::Perception,
     /// Where the moving obstacles' scripts start, for every scenario of the run: as-written (every seed
     /// meets them as the file writes them) or seeded (each seed but 0 starts every looping,
     /// back-and-forth or bouncing script a seeded time into itself) [default: each scenario's
@@ -118,6 +123,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     cfg.nav.smooth = args.smooth;
     cfg.nav.local = args.follower;
     cfg.nav.forecast = args.forecast;
+    cfg.nav.perception = args.perception;
     if args.oracle {
         if !cfg.algos.contains(&Method::Planner(Algorithm::Sipp)) || cfg.modes != [Mode::Grid] {
             anyhow::bail!(

@@ -104,6 +104,9 @@ pub struct Replay {
     /// (the match tolerance): with `max_speed`, a bound on how far the
     /// replay `t` s ahead lies from where it is now.
     pub mismatch: f64,
+    /// How long after the last observation "now" is, s (a track carried
+    /// forward between observations, [`super::track::Track::advanced`]).
+    pub since: f64,
 }
 
 impl std::fmt::Debug for Replay {
@@ -112,14 +115,17 @@ impl std::fmt::Debug for Replay {
             .field("period", &self.period)
             .field("max_speed", &self.max_speed)
             .field("mismatch", &self.mismatch)
+            .field("since", &self.since)
             .field("poses", &self.poses.len())
             .finish()
     }
 }
 
 impl Replay {
-    /// Position and heading `dt` s after the last observation.
+    /// Position and heading `dt` s after now (the last observation, or
+    /// `since` after it).
     pub fn pose_at(&self, dt: f64) -> ([f64; 2], f64) {
+        let dt = dt + self.since;
         let last = self.poses[self.poses.len() - 1];
         if dt <= 0.0 {
             return (last.p, last.angle);
@@ -184,6 +190,7 @@ impl History {
             period,
             max_speed,
             mismatch: self.tolerance,
+            since: 0.0,
         })
     }
 }

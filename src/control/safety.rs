@@ -1,10 +1,12 @@
 //! The continuous stack's geometry tests against moving obstacles: a disc
 //! swept along a segment, the next metres of a followed path, and the
-//! emergency stop's look-ahead. They read the obstacles where the physics
-//! world has them now (shape, pose), as a tracker would.
+//! emergency stop's look-ahead. They read the obstacles as the stack sees
+//! them ([`ObstacleView`]s: the physics world's now, or what the lidar
+//! perceives, [`crate::nav::perception`]).
 
 use super::pure_pursuit::PurePursuit;
 use crate::robot::DiffDrive;
+use crate::sim::physics::ObstacleView;
 use crate::sim::{PhysicsWorld, RobotState};
 use rapier2d::math::{Pose, Vector};
 use rapier2d::parry::query;
@@ -17,12 +19,17 @@ pub fn pose(p: [f64; 2], angle: f64) -> Pose {
 
 /// A capsule from `a` to `b` of radius `r` touches an active moving obstacle.
 pub fn sweep_hits_moving(world: &PhysicsWorld, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
+    sweep_hits(world.obstacles().filter(|o| o.active), a, b, r)
+}
+
+/// A capsule from `a` to `b` of radius `r` touches one of `obstacles`.
+pub fn sweep_hits<'a>(mut obstacles: impl Iterator<Item = ObstacleView<'a>>, a: [f64; 2], b: [f64; 2], r: f64) -> bool {
     let capsule = Capsule::new(
         Vector::new(a[0] as f32, a[1] as f32),
         Vector::new(b[0] as f32, b[1] as f32),
         r as f32,
     );
-    world.obstacles().filter(|o| o.active).any(|o| {
+    obstacles.any(|o| {
         let reach = r + o.shape.bounding_radius() + (a[0] - b[0]).hypot(a[1] - b[1]);
         let near = (o.position[0] - a[0]).hypot(o.position[1] - a[1]) <= reach;
         near && query::intersection_test(
@@ -37,7 +44,7 @@ pub fn sweep_hits_moving(world: &PhysicsWorld, a: [f64; 2], b: [f64; 2], r: f64)
 
 /// The follower's path from `here` over the next `horizon` metres, swept
 /// by a disc of radius `r`, touches an active moving obstacle.
-pub fn path_blocked(world: &PhysicsWorld, f: &PurePursuit, here: [f64; 2], r: f64, horizon: f64) -> bool {
+pub fn path_blocked(seen: &[ObstacleView], f: &PurePursuit, here: [f64; 2], r: f64, horizon: f64) -> bool {
     let path = f.path();
     let mut from = here;
     let mut left = horizon;
@@ -51,7 +58,7 @@ pub fn path_blocked(world: &PhysicsWorld, f: &PurePursuit, here: [f64; 2], r: f6
         } else {
             to
         };
-        if sweep_hits_moving(world, from, end, r) {
+        if sweep_hits(seen.iter().cloned(), from, end, r) {
             return true;
         }
         left -= len;
@@ -66,8 +73,21 @@ pub fn path_blocked(world: &PhysicsWorld, f: &PurePursuit, here: [f64; 2], r: f6
 /// The robot's disc, swept forward by its stopping distance (plus
 /// `margin` and one control period), would touch a moving obstacle.
 pub fn imminent_collision(world: &PhysicsWorld, s: &RobotState, robot: &DiffDrive, margin: f64) -> bool {
+    let seen: Vec<ObstacleView> = world.obstacles().filter(|o| o.active).collect();
+    imminent_collision_with(&seen, world.scenario.timing.control_period, s, robot, margin)
+}
+
+/// The same against the obstacles the stack sees, one control period
+/// lasting `period` s.
+pub fn imminent_collision_with(
+    seen: &[ObstacleView],
+    period: f64,
+    s: &RobotState,
+    robot: &DiffDrive,
+    margin: f64,
+) -> bool {
     let v = s.v.max(0.0);
-    let stop = margin + v * v / (2.0 * robot.limits.max_linear_acceleration) + v * world.scenario.timing.control_period;
+    let stop = margin + v * v / (2.0 * robot.limits.max_linear_acceleration) + v * period;
     let ahead = [s.x + stop * s.theta.cos(), s.y + stop * s.theta.sin()];
-    sweep_hits_moving(world, [s.x, s.y], ahead, robot.footprint_radius)
+    sweep_hits(seen.iter().cloned(), [s.x, s.y], ahead, robot.footprint_radius)
 }

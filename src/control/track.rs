@@ -61,6 +61,25 @@ impl Track {
         }
     }
 
+    /// The track carried `dt` s forward at its forecast, its replay
+    /// (if any) kept and counted from then.
+    pub fn advanced(&self, dt: f64) -> Track {
+        if dt <= 0.0 {
+            return self.clone();
+        }
+        let (position, angle) = self.pose_at(dt);
+        Track {
+            position,
+            angle,
+            replay: self.replay.as_ref().map(|r| {
+                let mut r = r.clone();
+                r.since += dt;
+                r
+            }),
+            ..self.clone()
+        }
+    }
+
     /// A bound on its speed over the forecast, m/s.
     pub fn speed_bound(&self) -> f64 {
         let v = self.velocity[0].hypot(self.velocity[1]);

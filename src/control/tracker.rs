@@ -16,7 +16,7 @@ use crate::{Error, Result};
 
 /// One obstacle as seen now: position, outline and heading (`None` for
 /// a disc of the given bounding radius, as grid mode observes them).
-type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
+pub type Sighting = ([f64; 2], f64, Option<(crate::scenario::Shape, f64)>);
 
 /// How the tracker forecasts a moving obstacle. The periodic forecast is
 /// the default: against constant velocity it gained on the held-out worlds
@@ -102,8 +102,9 @@ impl Tracker {
         self.observe_sightings(t, seen.map(|o| o.map(|(p, r)| (p, r, None))))
     }
 
-    /// The same from sightings with their outlines.
-    fn observe_sightings(&mut self, t: f64, seen: impl Iterator<Item = Option<Sighting>>) -> Vec<Track> {
+    /// The same from sightings with their outlines (a disc of the
+    /// bounding radius where the outline is `None`).
+    pub fn observe_sightings(&mut self, t: f64, seen: impl Iterator<Item = Option<Sighting>>) -> Vec<Track> {
         let mut tracks = Vec::new();
         for (i, o) in seen.enumerate() {
             if self.last.len() <= i {

@@ -238,6 +238,11 @@ pub fn write_outputs(
         cfg.nav.local.name(),
         cfg.nav.forecast.name()
     );
+    if cfg.nav.perception == crate::nav::Perception::Lidar {
+        md += "The continuous stack perceives moving obstacles with `--perception lidar`: clusters of the robot's \
+               own scan that the static map does not explain, tracked (GundamQ's safety layer and grid mode still \
+               read the world).\n\n";
+    }
     if let Some(p) = cfg.phases {
         md += &format!(
             "Moving obstacles' scripts start with `--phases {}`{}.\n\n",

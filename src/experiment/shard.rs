@@ -23,6 +23,7 @@ use crate::control::Follower;
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
 use crate::io::OutputSet;
+use crate::nav::Perception;
 use crate::scenario::Phases;
 use crate::{Error, Result};
 use serde::{Deserialize, Serialize};
@@ -77,6 +78,10 @@ pub struct RunArgs {
     /// written before it existed ran each scenario's own).
     #[serde(default)]
     pub phases: Option<Phases>,
+    /// Where the continuous stack's moving obstacles came from (shards
+    /// written before it existed read the world).
+    #[serde(default)]
+    pub perception: Perception,
 }
 
 impl RunArgs {
@@ -104,6 +109,7 @@ impl RunArgs {
             sipp_oracle: cfg.nav.sipp_oracle,
             forecast: cfg.nav.forecast,
             phases: cfg.phases,
+            perception: cfg.nav.perception,
         })
     }
 
@@ -126,6 +132,7 @@ impl RunArgs {
         cfg.nav.local = self.follower;
         cfg.nav.sipp_oracle = self.sipp_oracle;
         cfg.nav.forecast = self.forecast;
+        cfg.nav.perception = self.perception;
         cfg.phases = self.phases;
         cfg.greedy_revisit_penalty = self.greedy_revisit_penalty;
         Ok(cfg)

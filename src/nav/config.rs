@@ -69,6 +69,9 @@ pub struct NavConfig {
     /// the safety layer ([`Forecast`]); the look-ahead sweep of the other
     /// planners stays at the measured velocities.
     pub forecast: Forecast,
+    /// Where the continuous stack's moving obstacles come from: the
+    /// physics world, or the robot's lidar ([`super::perception`]).
+    pub perception: super::Perception,
     /// How far SIPP follows a replayed (periodic) obstacle's forecast, s;
     /// afterwards it is taken to be gone (its replay is as good later on,
     /// and the next replan looks again).
@@ -97,6 +100,7 @@ impl Default for NavConfig {
             present_fallback: true,
             sipp_oracle: None,
             forecast: Forecast::default(),
+            perception: super::Perception::GroundTruth,
             replay_horizon: 30.0,
         }
     }

@@ -32,11 +32,12 @@
 //! ```
 
 use super::global_path::{schedule_hold, GlobalPlanner, PlanFailure, PlanTarget};
+use super::perception::{perceived, Perceived, ScanPerception};
 use super::replan::ReplanPolicy;
 use super::{NavConfig, PlannerChoice};
 use crate::control::dwa::Dwa;
 use crate::control::pure_pursuit::PurePursuit;
-use crate::control::safety::{imminent_collision, path_blocked};
+use crate::control::safety::{imminent_collision_with, path_blocked};
 use crate::control::track::Track;
 use crate::control::tracker::Tracker;
 use crate::control::Follower;
@@ -47,6 +48,7 @@ use crate::plan::space::Space;
 use crate::plan::Algorithm;
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::Scenario;
+use crate::sim::physics::ObstacleView;
 use crate::sim::{PhysicsWorld, Rasterizer, RobotState};
 use crate::Result;
 use std::time::Instant;
@@ -66,6 +68,11 @@ pub struct ContinuousStack<'a> {
     global: GlobalPlanner<'a>,
     policy: ReplanPolicy,
     tracker: Tracker,
+    /// With `--perception lidar`: the scan's clusters, tracked (else the
+    /// tracker reads the world).
+    perception: Option<ScanPerception>,
+    /// The moving obstacles as last perceived, for the step's checks.
+    last_seen: Vec<Perceived>,
     /// The path being followed, by pure pursuit or (its progress) the DWA.
     follower: Option<PurePursuit>,
     /// SIPP's schedule for the path being followed.
@@ -124,6 +131,16 @@ impl<'a> ContinuousStack<'a> {
             ),
             // Observed every control period, so velocity estimates span one period.
             tracker: Tracker::new(cfg.forecast),
+            perception: match cfg.perception {
+                super::Perception::GroundTruth => None,
+                super::Perception::Lidar => Some(ScanPerception::new(
+                    world,
+                    robot,
+                    Tracker::new(cfg.forecast),
+                    choice.seed,
+                )?),
+            },
+            last_seen: Vec::new(),
             follower: None,
             schedule: None,
             local,
@@ -143,47 +160,62 @@ impl<'a> ContinuousStack<'a> {
     /// The wheel command for the next control period from the measured
     /// state `s`.
     pub fn command(&mut self, world: &PhysicsWorld, s: &RobotState) -> WheelSpeeds {
-        // Only the DWA and SIPP read the tracks.
-        let tracks = if self.local.is_some() || self.global.planner.algo == Algorithm::Sipp {
-            self.tracker.observe(world)
-        } else {
-            Vec::new()
+        let tracks = match &mut self.perception {
+            Some(p) => {
+                let tracks = p.perceive(world);
+                self.last_seen = perceived(&tracks);
+                tracks
+            }
+            // Only the DWA and SIPP read the tracks.
+            None if self.local.is_some() || self.global.planner.algo == Algorithm::Sipp => self.tracker.observe(world),
+            None => Vec::new(),
         };
+        let last = std::mem::take(&mut self.last_seen);
+        let seen = seen(self.perception.as_ref().map(|_| &last[..]), world);
         let now = world.time();
         let no_path = self.follower.is_none();
         if self.policy.due(now, no_path || self.blocked_ahead, no_path) {
-            self.replan(world, s, &tracks);
+            self.replan(world, s, &tracks, &seen);
         }
         let hold = self.hold(world.time(), s);
         let cmd = self.follow(s, hold, &tracks);
         // The last resort. Under the DWA only for a command that drives
         // forward: one that backs away from a walker must not be stopped.
         let applies = self.local.is_none() || self.robot.body_velocity(cmd).0 > 0.0;
-        if self.cfg.emergency_stop && applies && imminent_collision(world, s, self.robot, self.cfg.stop_margin) {
-            return WheelSpeeds::default();
+        let period = self.scenario.timing.control_period;
+        let stop = self.cfg.emergency_stop
+            && applies
+            && imminent_collision_with(&seen, period, s, self.robot, self.cfg.stop_margin);
+        drop(seen);
+        self.last_seen = last;
+        if stop {
+            WheelSpeeds::default()
+        } else {
+            cmd
         }
-        cmd
     }
 
     /// After the world stepped to `next`: whether a moving obstacle now
     /// sweeps into the path ahead (a trigger for the next decision).
     pub fn observe_step(&mut self, world: &PhysicsWorld, next: &RobotState) {
         let (radius, horizon) = (self.global.radius, self.cfg.horizon);
-        self.blocked_ahead = self.cfg.replanning
+        let seen = seen(self.perception.as_ref().map(|_| &self.last_seen[..]), world);
+        let blocked = self.cfg.replanning
             && self
                 .follower
                 .as_ref()
-                .is_some_and(|f| path_blocked(world, f, [next.x, next.y], radius, horizon));
+                .is_some_and(|f| path_blocked(&seen, f, [next.x, next.y], radius, horizon));
+        self.blocked_ahead = blocked;
     }
 
     /// A new global plan from `s`. A periodic replan that fails keeps a
     /// path nothing blocks: a sampling planner's failure is often its
     /// sample budget, not the map, and someone passing over the goal fails
     /// every plan while the way there is still clear.
-    fn replan(&mut self, world: &PhysicsWorld, s: &RobotState, tracks: &[Track]) {
+    fn replan(&mut self, world: &PhysicsWorld, s: &RobotState, tracks: &[Track], seen: &[ObstacleView]) {
         let previous = self.schedule.take();
         let t0 = Instant::now();
-        let path = self.global.plan(world, [s.x, s.y], tracks);
+        let path = self.global.plan(world, [s.x, s.y], tracks, seen);
         self.planning_ms += t0.elapsed().as_secs_f64() * 1e3;
         self.policy.planned(world.time());
         self.stand_at = [s.x, s.y];
@@ -251,5 +283,14 @@ impl<'a> ContinuousStack<'a> {
             },
             (None, _) => WheelSpeeds::default(),
         }
+    }
+}
+
+/// The moving obstacles as the stack sees them now: the `perceived` ones
+/// (lidar perception), else the world's active ones.
+fn seen<'w>(perceived: Option<&'w [Perceived]>, world: &'w PhysicsWorld) -> Vec<ObstacleView<'w>> {
+    match perceived {
+        Some(p) => p.iter().map(Perceived::view).collect(),
+        None => world.obstacles().filter(|o| o.active).collect(),
     }
 }

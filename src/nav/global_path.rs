@@ -19,6 +19,7 @@ use crate::plan::space::Space;
 use crate::plan::{Algorithm, PlanError};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
+use crate::sim::physics::ObstacleView;
 use crate::sim::rasterizer::predicted_times;
 use crate::sim::{PhysicsWorld, Rasterizer};
 use crate::Result;
@@ -117,28 +118,29 @@ impl<'a> GlobalPlanner<'a> {
         })
     }
 
-    /// A path from `here` to the goal through the world as it is now.
+    /// A path from `here` to the goal through the world as the stack sees
+    /// it now: `seen` the moving obstacles, `tracks` the same as tracked
+    /// (SIPP's forecast).
     pub fn plan(
         &mut self,
         world: &PhysicsWorld,
         here: [f64; 2],
         tracks: &[Track],
+        seen: &[ObstacleView],
     ) -> std::result::Result<GlobalPath, PlanFailure> {
         let path = if self.planner.algo == Algorithm::Sipp {
-            self.timed_path(world, here, tracks)
+            self.timed_path(world.time(), here, tracks, seen)
         } else {
-            self.untimed_path(world, here, self.cfg.prediction)
+            self.untimed_path(seen, here, self.cfg.prediction)
         };
         if path.is_ok() || !self.cfg.present_fallback || self.cfg.prediction <= 0.0 {
             return path;
         }
         // Only a sweep can differ from the present: without anything
         // moving, a second try would only be a second sample budget.
-        let moving = world
-            .obstacles()
-            .any(|o| o.active && o.velocity[0].hypot(o.velocity[1]) > 1e-9);
+        let moving = seen.iter().any(|o| o.velocity[0].hypot(o.velocity[1]) > 1e-9);
         if moving {
-            self.untimed_path(world, here, 0.0)
+            self.untimed_path(seen, here, 0.0)
         } else {
             path
         }
@@ -148,14 +150,14 @@ impl<'a> GlobalPlanner<'a> {
     /// predicted over `prediction` s (SIPP's fallback is grid search).
     fn untimed_path(
         &mut self,
-        world: &PhysicsWorld,
+        seen: &[ObstacleView],
         here: [f64; 2],
         prediction: f64,
     ) -> std::result::Result<GlobalPath, PlanFailure> {
         let waypoints = if self.planner.algo.is_sampling() {
-            self.sampling_path(world, here, prediction)?
+            self.sampling_path(seen, here, prediction)?
         } else {
-            self.grid_path(world, here, prediction)?
+            self.grid_path(seen, here, prediction)?
         };
         Ok(GlobalPath {
             waypoints,
@@ -167,11 +169,11 @@ impl<'a> GlobalPlanner<'a> {
     /// predicted at their estimated velocities.
     fn timed_path(
         &mut self,
-        world: &PhysicsWorld,
+        now: f64,
         here: [f64; 2],
         tracks: &[Track],
+        seen: &[ObstacleView],
     ) -> std::result::Result<GlobalPath, PlanFailure> {
-        let now = world.time();
         let grid = self.raster.static_grid();
         let start = grid
             .nearest_free(grid.clamped_cell(here))
@@ -186,7 +188,7 @@ impl<'a> GlobalPlanner<'a> {
                 schedule: Some(plan),
             }),
             // No safe schedule: A* on the look-ahead layer, as the others.
-            Err(_) => self.untimed_path(world, here, self.cfg.prediction),
+            Err(_) => self.untimed_path(seen, here, self.cfg.prediction),
         }
     }
 
@@ -202,12 +204,12 @@ impl<'a> GlobalPlanner<'a> {
     /// moving obstacles at their positions predicted over `prediction` s.
     fn sampling_path(
         &mut self,
-        world: &PhysicsWorld,
+        seen: &[ObstacleView],
         here: [f64; 2],
         prediction: f64,
     ) -> std::result::Result<Vec<[f64; 2]>, PlanFailure> {
         let mut obstacles = self.statics.clone();
-        for o in world.obstacles().filter(|o| o.active) {
+        for o in seen {
             for tau in predicted_times(prediction) {
                 let p = [o.position[0] + o.velocity[0] * tau, o.position[1] + o.velocity[1] * tau];
                 obstacles.push((o.collider_shape.clone(), pose(p, o.angle)));
@@ -218,7 +220,7 @@ impl<'a> GlobalPlanner<'a> {
         let start = if Space::is_free(&space, &here) {
             Some(here)
         } else {
-            let full = self.raster.full_grid(world);
+            let full = self.raster.full_grid_predicted_of(seen.iter().cloned(), 0.0);
             full.nearest_free(full.clamped_cell(here))
                 .map(|c| cells_to_points(&[c], s.resolution)[0])
         };
@@ -242,11 +244,11 @@ impl<'a> GlobalPlanner<'a> {
     /// `prediction` s.
     fn grid_path(
         &mut self,
-        world: &PhysicsWorld,
+        seen: &[ObstacleView],
         here: [f64; 2],
         prediction: f64,
     ) -> std::result::Result<Vec<[f64; 2]>, PlanFailure> {
-        let occupancy = self.raster.full_grid_predicted(world, prediction);
+        let occupancy = self.raster.full_grid_predicted_of(seen.iter().cloned(), prediction);
         let start = occupancy
             .nearest_free(occupancy.clamped_cell(here))
             .ok_or(PlanFailure::NoFreeStart)?;

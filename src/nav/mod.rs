@@ -12,7 +12,8 @@
 //! - **safety filter**: the emergency stop ([`crate::control::safety`]);
 //! - **recovery** ([`recovery`]): the grid robot's step aside;
 //! - **tracker** ([`crate::control::tracker`]): the moving obstacles as
-//!   the robot observes them.
+//!   the robot observes them, from the world or from its lidar
+//!   ([`perception`]).
 //!
 //! [`ContinuousStack`] and [`GridStack`] put them together, one decision
 //! per control period or tick; an episode loop
@@ -23,6 +24,7 @@ mod config;
 pub mod continuous;
 pub mod global_path;
 pub mod grid;
+pub mod perception;
 pub mod planner;
 pub mod recovery;
 pub mod replan;
@@ -33,6 +35,7 @@ pub use config::{NavConfig, ORACLE_HORIZON};
 pub use continuous::ContinuousStack;
 pub use global_path::{GlobalPath, GlobalPlanner, PlanFailure, PlanTarget};
 pub use grid::{GridMove, GridStack};
+pub use perception::Perception;
 pub use planner::{NavPlanner, SamplingConfig};
 pub use replan::ReplanPolicy;
 

@@ -191,8 +191,18 @@ impl Rasterizer {
     /// current velocity takes it within `horizon` seconds (at 0, h/2 and h):
     /// a time-inflated layer that keeps plans out of oncoming traffic.
     pub fn full_grid_predicted(&self, world: &PhysicsWorld, horizon: f64) -> OccupancyGrid {
+        self.full_grid_predicted_of(world.obstacles().filter(|o| o.active), horizon)
+    }
+
+    /// [`Self::full_grid_predicted`] of the obstacles the stack sees
+    /// (the world's, or what the lidar perceives).
+    pub fn full_grid_predicted_of<'a>(
+        &self,
+        obstacles: impl Iterator<Item = super::physics::ObstacleView<'a>>,
+        horizon: f64,
+    ) -> OccupancyGrid {
         let mut grid = self.static_grid.clone();
-        for o in world.obstacles().filter(|o| o.active) {
+        for o in obstacles {
             for tau in predicted_times(horizon) {
                 let p = [o.position[0] + o.velocity[0] * tau, o.position[1] + o.velocity[1] * tau];
                 self.for_each_cell(
