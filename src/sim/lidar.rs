@@ -99,6 +99,8 @@ pub fn scans_csv(scans: &[Scan]) -> String {
 pub struct Lidar {
     pub config: LidarConfig,
     rng: ChaCha8Rng,
+    /// The second normal deviate of the last polar draw, not yet used.
+    spare: Option<f64>,
     /// Candidate shapes per beam, reused between scans.
     candidates: Vec<Vec<u32>>,
     /// Each beam's direction in the scanner's frame (cos, sin).
@@ -121,6 +123,7 @@ impl Lidar {
         Ok(Lidar {
             config,
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x4c49_4441_5200_0000),
+            spare: None,
             candidates: vec![Vec::new(); config.beams],
             directions,
             shapes: Vec::new(),
@@ -184,12 +187,12 @@ impl Lidar {
     /// A true range as the scanner reports it: noise, dropout, the
     /// REP 117 infinities.
     fn reading(&mut self, hit: f64) -> f32 {
-        let c = &self.config;
+        let c = self.config;
         if !hit.is_finite() || (c.dropout > 0.0 && self.rng.random::<f64>() < c.dropout) {
             return f32::INFINITY;
         }
         let r = if c.noise_std > 0.0 {
-            hit + c.noise_std * gaussian(&mut self.rng)
+            hit + c.noise_std * self.gaussian()
         } else {
             hit
         };
@@ -199,6 +202,24 @@ impl Lidar {
             f32::INFINITY
         } else {
             r as f32
+        }
+    }
+
+    /// A standard normal deviate: Marsaglia's polar method, two per draw
+    /// (no trigonometry; a scan draws one per beam).
+    fn gaussian(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        loop {
+            let u = 2.0 * self.rng.random::<f64>() - 1.0;
+            let v = 2.0 * self.rng.random::<f64>() - 1.0;
+            let s = u * u + v * v;
+            if s > 0.0 && s < 1.0 {
+                let f = (-2.0 * s.ln() / s).sqrt();
+                self.spare = Some(v * f);
+                return u * f;
+            }
         }
     }
 
@@ -264,12 +285,6 @@ fn wrap(a: f64) -> f64 {
 }
 
 /// A standard normal draw (Box–Muller).
-fn gaussian(rng: &mut ChaCha8Rng) -> f64 {
-    let u: f64 = 1.0 - rng.random::<f64>();
-    let v: f64 = rng.random();
-    (-2.0 * u.ln()).sqrt() * (TAU * v).cos()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
