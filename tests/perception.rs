@@ -61,9 +61,9 @@ fn a_cluster_is_the_disc_it_sees() {
 }
 
 /// Standing in `crossing` for 40 s: every walker and the cart the scanner
-/// sees is tracked by a disc within its bounding radius of its centre (one
-/// side of a box does not show its centre; a walker wider than a piece is
-/// a disc per half), at its speed, and no track stands where nothing is.
+/// sees is tracked by a disc or box on its body (within its bounding
+/// radius and 10 cm of its centre: one side of a box does not show its
+/// centre), at its speed, and no track stands where nothing is.
 #[test]
 fn the_tracks_stand_where_the_obstacles_are() {
     let (mut s, robot) = load("crossing");
@@ -106,8 +106,8 @@ fn the_tracks_stand_where_the_obstacles_are() {
                 .map(|t| ((t.position[0] - o.position[0]).hypot(t.position[1] - o.position[1]), t))
                 .min_by(|a, b| a.0.total_cmp(&b.0));
             let (err, t) = near.unwrap_or_else(|| panic!("t {:.1}: nothing tracked at {:?}", world.time(), o.position));
-            // A walker wider than a piece is two discs, one per half.
-            let tol = o.shape.bounding_radius();
+            // A box's side does not show its centre: the track lies on the body.
+            let tol = o.shape.bounding_radius() + 0.1;
             assert!(
                 err < tol,
                 "t {:.1}: the nearest track is {err:.2} m from {:?}",

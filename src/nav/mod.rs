@@ -20,6 +20,7 @@
 //! ([`crate::episode::navigate`]) reads *observe → stack → world step →
 //! record*. [`NavConfig`] holds every setting.
 
+pub mod clusters;
 mod config;
 pub mod continuous;
 pub mod global_path;
