@@ -16,9 +16,10 @@ fn fail(args: &[&str], needle: &str) {
     assert!(!o.status.success() && err.contains(needle), "{args:?}: {err}");
 }
 
-const ROW_KEYS: [&str; 16] = [
+const ROW_KEYS: [&str; 17] = [
     "algo",
     "appeared",
+    "at_fault",
     "collisions",
     "drove_into",
     "episodes",

@@ -305,11 +305,11 @@ fn collisions_tell_a_struck_robot_from_one_that_drove_in() {
     }
 }
 
-/// An obstacle that comes into existence on the robot is its own kind of
-/// contact, in both worlds; one that appears elsewhere and walks into the
-/// robot later is not.
+/// An obstacle scheduled to appear on the robot waits until its spot,
+/// grown by the robot's stopping distance, is clear (issue 47, decision 2),
+/// in both worlds, and the record says when it came.
 #[test]
-fn obstacles_that_appear_on_the_robot_are_told_apart() {
+fn obstacles_scheduled_on_the_robot_wait_until_it_is_clear() {
     use gundamq::robot::WheelSpeeds;
     use gundamq::sim::{ContactKind, GridWorld};
     let body = "[[moving]]\nname = \"visitor\"\nshape = { kind = \"circle\", radius = 0.3 }\n\
@@ -318,21 +318,65 @@ fn obstacles_that_appear_on_the_robot_are_told_apart() {
                 script = { kind = \"waypoints\", points = [[5.0, 9.0], [5.0, 1.0]], speed = 1.0, mode = \"once\" }\n\
                 appear = 0.5\n";
     let mut w = common::worlds::world("kobuki.urdf", [5.0, 5.0, 0.0], body);
-    for _ in 0..60 {
+    for _ in 0..30 {
         w.set_wheel_speeds(WheelSpeeds::default());
         w.control_step();
     }
-    let kinds: Vec<(&str, ContactKind)> = w.contacts().iter().map(|c| (c.with.name(), c.kind())).collect();
-    assert!(kinds.contains(&("visitor", ContactKind::Appeared)), "{kinds:?}");
-    assert!(kinds.contains(&("late-walker", ContactKind::Struck)), "{kinds:?}");
+    assert!(w.contacts().is_empty(), "{:?}", w.contacts());
+    let d = w.appear_delays();
+    assert_eq!(
+        (d.len(), d[0].name.as_str(), d[0].actual),
+        (1, "visitor", None),
+        "{d:?}"
+    );
+    // Backing away (the visitor is ahead of it): it appears once the robot
+    // is its stopping distance clear of the spot, and never touches it.
+    let r = w.robot.clone();
+    for _ in 0..40 {
+        w.set_wheel_speeds(r.wheel_speeds(-0.2, 0.0));
+        w.control_step();
+    }
+    let d = w.appear_delays();
+    let at = d[0].actual.expect("it appeared once clear");
+    assert!(at > 3.0, "{d:?}");
+    assert!(!w.contacts().iter().any(|c| c.with.name() == "visitor"));
+    assert!(!w.contacts().iter().any(|c| c.kind() == ContactKind::Appeared));
+
+    // Grid mode: the same, with the robot's cell said to the world.
     let s = common::worlds::scenario("kobuki.urdf", [5.0, 5.0, 0.0], body);
     let mut g = GridWorld::new(&s, 0.2, 0).unwrap();
-    g.advance(0.9);
-    g.advance(0.2); // across the visitor's appearance
-    let c = g.contact_at([5.0, 5.0], [0.0, 0.0]);
-    assert_eq!((c.with.name(), c.kind()), ("visitor", ContactKind::Appeared), "{c:?}");
-    g.advance(0.2);
-    assert_eq!(g.contact_at([5.0, 5.0], [0.0, 0.0]).kind(), ContactKind::Struck);
+    for _ in 0..5 {
+        g.set_robot([5.0, 5.0], 0.0);
+        g.advance(0.3);
+    }
+    assert_eq!(g.obstacle_positions()[0], None, "the visitor waits");
+    assert_eq!(g.appear_delays()[0].actual, None);
+    g.set_robot([3.0, 5.0], 0.0);
+    g.advance(0.3);
+    assert!(g.obstacle_positions()[0].is_some(), "clear of the robot, it appears");
+    let d = g.appear_delays();
+    assert!((d[0].actual.unwrap() - 1.8).abs() < 1e-9, "{d:?}");
+}
+
+/// Over the dynamic protocol's maps (boxes appearing at random free cells
+/// during the run), no planner's episode meets an obstacle appearing on it.
+#[test]
+fn no_episode_meets_an_obstacle_appearing_on_it() {
+    use gundamq::experiment::suite::ScenarioSpec;
+    for seed in 0..6 {
+        let s = ScenarioSpec::parse("dynamic:0.2").unwrap().scenario(seed).unwrap();
+        let r = s.robot.load().unwrap();
+        for algo in [Algorithm::Astar, Algorithm::DstarLite] {
+            for mode in [Mode::Grid, Mode::Continuous] {
+                let e = run_navigation(&s, &r, algo, mode, seed, &NavConfig::default()).unwrap();
+                assert_eq!(
+                    e.appeared, 0,
+                    "dynamic:0.2 seed {seed} {algo:?} {mode:?}: {:?}",
+                    e.contacts
+                );
+            }
+        }
+    }
 }
 
 /// Grid mode names the obstacle a contact is with (the active one nearest

@@ -9,6 +9,7 @@ use super::{Env, GoalDistance, History, Observation, ObservationConfig, RewardCo
 use crate::grid::{Cell, Connectivity, MOVES_8};
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
+use crate::sim::appear::stopping_distance;
 use crate::sim::rasterizer::goal_in_window;
 use crate::sim::GridWorld;
 use crate::{Error, Result};
@@ -201,6 +202,11 @@ impl Env for GridEnv {
             }
             None => ([0.0, 0.0], self.tick),
         };
+        let lim = self.robot.limits;
+        let speed = if legal.is_some() { lim.max_linear_speed } else { 0.0 };
+        let at = self.world.static_grid.cell_center(self.here);
+        self.world
+            .set_robot([at.0, at.1], stopping_distance(speed, lim.max_linear_acceleration));
         self.world.advance(dt);
         collision |= self.world.moving_at(self.here);
         self.steps += 1;

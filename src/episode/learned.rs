@@ -167,6 +167,7 @@ fn run_decided(
         seed,
         reference: &reference,
         wall,
+        robot_speed: robot.limits.max_linear_speed,
     };
     Ok(record(episode, outcome))
 }
@@ -205,6 +206,7 @@ fn decided_on_grid(
             }
             _ => Vec::new(),
         },
+        appear_delays: env.world().appear_delays(),
         ..Outcome::of_cells(&cells, own.resolution, info.time)
     }))
 }
@@ -246,6 +248,7 @@ fn decided_in_physics(
         collisions: env.world().collision_events(),
         struck_while_stopped: env.world().collision_events_while_stopped(),
         contacts: env.world().contacts().to_vec(),
+        appear_delays: env.world().appear_delays(),
         plans: decisions.0,
         planning: decisions.1,
         sim_time: info.time,

@@ -38,6 +38,7 @@ use crate::nav::{ContinuousStack, GridStack, PlanTarget, PlannerChoice};
 use crate::plan::Algorithm;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
+use crate::sim::appear::stopping_distance;
 use crate::sim::{GridWorld, PhysicsWorld};
 use crate::Result;
 use std::time::Instant;
@@ -94,6 +95,7 @@ fn continuous(
         collisions: world.collision_events(),
         struck_while_stopped: world.collision_events_while_stopped(),
         contacts: world.contacts().to_vec(),
+        appear_delays: world.appear_delays(),
         plans: stack.plans(),
         planning: stack.planning_ms,
         ..Outcome::of_states(&states)
@@ -105,6 +107,7 @@ fn continuous(
         seed,
         reference: &reference,
         wall,
+        robot_speed: robot.limits.max_linear_speed,
     };
     Ok(record(episode, outcome))
 }
@@ -120,6 +123,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         seed,
         reference,
         wall,
+        robot_speed: robot.limits.max_linear_speed,
     };
     let mut gw = GridWorld::new(scenario, radius, seed)?;
     gw.set_prediction(cfg.prediction);
@@ -143,6 +147,16 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         let was = here;
         let mv = stack.decide(&gw, here);
         here = mv.to;
+        let speed = if here == was {
+            0.0
+        } else {
+            robot.limits.max_linear_speed
+        };
+        let at = gw.static_grid.cell_center(here);
+        gw.set_robot(
+            [at.0, at.1],
+            stopping_distance(speed, robot.limits.max_linear_acceleration),
+        );
         gw.advance(mv.dt);
         cells.push(here);
         let now = gw.moving_at(here);
@@ -160,6 +174,7 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         collisions,
         struck_while_stopped,
         contacts,
+        appear_delays: gw.appear_delays(),
         plans: stack.plans(),
         planning: stack.planning_ms,
         ..Outcome::of_cells(&cells, res, gw.time())

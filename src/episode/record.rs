@@ -41,6 +41,14 @@ pub struct EpisodeRecord {
     /// Of the collisions, those with an obstacle that appeared on the robot.
     #[serde(default)]
     pub appeared: usize,
+    /// Of the collisions, the robot's fault: those that began while it
+    /// moved (faster than [`crate::sim::physics::STILL_SPEED`]; in grid
+    /// mode, in a tick it changed cells), passive safety's notion.
+    #[serde(default)]
+    pub at_fault: usize,
+    /// The world's traffic class against this robot ([`TrafficClass`]).
+    #[serde(default)]
+    pub traffic: crate::scenario::TrafficClass,
     /// The paper's SR read as valid progress: min(1, (L_opt − L_opt,remaining) / L_opt).
     pub paper_sr: f64,
     /// Distance travelled, m.
@@ -69,6 +77,11 @@ pub struct EpisodeRecord {
     /// closed in ([`Contact`]; the pictures mark them).
     #[serde(default)]
     pub contacts: Vec<Contact>,
+    /// Obstacles whose appearance came later than scheduled, their spot
+    /// not clear of the robot ([`crate::sim::appear`]); in `results.json`
+    /// where there are any.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub appear_delays: Vec<crate::sim::appear::AppearDelay>,
 }
 
 /// The C-space references both modes share.
@@ -198,6 +211,8 @@ pub(crate) struct Episode<'a> {
     pub seed: u64,
     pub reference: &'a Reference,
     pub wall: Instant,
+    /// The robot's top speed, m/s (for the world's traffic class).
+    pub robot_speed: f64,
 }
 
 /// What an episode measured, in either mode.
@@ -215,6 +230,7 @@ pub(crate) struct Outcome {
     pub trajectory: Vec<[f64; 2]>,
     /// The contacts' starts.
     pub contacts: Vec<Contact>,
+    pub appear_delays: Vec<crate::sim::appear::AppearDelay>,
 }
 
 impl Outcome {
@@ -261,6 +277,8 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         drove_into: o.contacts.iter().filter(|c| c.kind() == ContactKind::DroveIn).count(),
         met: o.contacts.iter().filter(|c| c.kind() == ContactKind::Met).count(),
         appeared: o.contacts.iter().filter(|c| c.kind() == ContactKind::Appeared).count(),
+        at_fault: o.collisions - o.struck_while_stopped.min(o.collisions),
+        traffic: crate::scenario::TrafficClass::of_world(e.scenario, e.robot_speed),
         paper_sr: e.reference.paper_sr(success, end),
         length,
         optimal: e.reference.optimal,
@@ -280,5 +298,6 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         final_distance: (end[0] - goal[0]).hypot(end[1] - goal[1]),
         trajectory: o.trajectory,
         contacts: o.contacts,
+        appear_delays: o.appear_delays,
     }
 }

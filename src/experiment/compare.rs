@@ -50,6 +50,8 @@ pub struct SummaryRow {
     /// robot stood still.
     pub collisions: usize,
     pub struck_while_stopped: usize,
+    /// Of the contacts, those that began while the robot moved.
+    pub at_fault: usize,
     /// Of the contacts, those the robot drove into and those it met head-on
     /// ([`crate::sim::Contact::kind`]).
     pub drove_into: usize,
@@ -299,6 +301,7 @@ pub fn summarize(records: &[EpisodeRecord], cfg: &CompareConfig) -> Vec<SummaryR
                 std: std_dev(&lengths),
                 collisions: r.total(method, mode, |e| e.collisions),
                 struck_while_stopped: r.total(method, mode, |e| e.struck_while_stopped),
+                at_fault: r.total(method, mode, |e| e.at_fault),
                 drove_into: r.total(method, mode, |e| e.drove_into),
                 met: r.total(method, mode, |e| e.met),
                 appeared: r.total(method, mode, |e| e.appeared),

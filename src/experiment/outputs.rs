@@ -32,7 +32,7 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
     let (head, rule) = if time { ("| time (ms) ", "---:|") } else { ("", "") };
     let mut out = format!(
         "| algorithm | mode | episodes | success | paper SR | length (m) | ratio {head}| smoothness (rad) | jerk | std (m) | \
-         collisions (struck still) |\n\
+         collisions (at fault, struck still) |\n\
          |---|---|---:|---:|---:|---:|---:|{rule}---:|---:|---:|---:|\n"
     );
     for r in rows {
@@ -43,7 +43,7 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
         };
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {:.1} % | {:.3} | {} | {} |{time} {} | {} | {} | {} ({}) |",
+            "| {} | {} | {} | {:.1} % | {:.3} | {} | {} |{time} {} | {} | {} | {} ({}, {}) |",
             r.method,
             r.mode.name(),
             r.episodes,
@@ -55,6 +55,7 @@ fn table_of(rows: &[SummaryRow], time: bool) -> String {
             opt(r.mean_jerk, 4),
             opt(r.std, 2),
             r.collisions,
+            r.at_fault,
             r.struck_while_stopped
         );
     }
@@ -109,16 +110,31 @@ fn contacts_table(records: &[EpisodeRecord], rows: &[SummaryRow]) -> String {
     out + "\n"
 }
 
+/// Each scenario's traffic class ([`crate::scenario::TrafficClass`]), one line.
+fn traffic_line(records: &[EpisodeRecord]) -> String {
+    let mut seen: Vec<(&str, crate::scenario::TrafficClass)> = Vec::new();
+    for r in records {
+        if !seen.iter().any(|(s, _)| *s == r.scenario) {
+            seen.push((&r.scenario, r.traffic));
+        }
+    }
+    let list: Vec<String> = seen.iter().map(|(s, c)| format!("{s} {c}")).collect();
+    format!(
+        "Traffic (the worst mover of each world against the robot's top speed; `worlds/README.md`): {}.\n\n",
+        list.join(", ")
+    )
+}
+
 /// Per-episode results (deterministic columns only).
 pub fn results_csv(records: &[EpisodeRecord]) -> String {
     let mut out = String::from(
-        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance,drove_into,met,appeared\n",
+        "scenario,algo,mode,seed,success,reached,collisions,struck_while_stopped,paper_sr,length,optimal,ratio,plans,smoothness,direction_changes,mean_jerk,sim_time,final_distance,drove_into,met,appeared,at_fault,traffic\n",
     );
     let o = |v: Option<f64>| v.map_or(String::new(), |x| format!("{x:.6}"));
     for r in records {
         let _ = writeln!(
             out,
-            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6},{},{},{}",
+            "{},{},{},{},{},{},{},{},{:.6},{:.6},{},{},{},{:.6},{},{:.6},{:.4},{:.6},{},{},{},{},{}",
             r.scenario,
             r.method,
             r.mode.name(),
@@ -139,7 +155,9 @@ pub fn results_csv(records: &[EpisodeRecord]) -> String {
             r.final_distance,
             r.drove_into,
             r.met,
-            r.appeared
+            r.appeared,
+            r.at_fault,
+            r.traffic
         );
     }
     out
@@ -231,7 +249,9 @@ pub fn write_outputs(
            ended (1 on success). length, ratio (to the 8-connected octile optimum on the C-space grid), smoothness \
            (sum of absolute heading changes), jerk (mean ‖Δ²a‖: measured accelerations in m/s² in continuous mode, \
            cell displacements in grid mode) and std (of the length) are over successful episodes. Continuous paths \
-           cut corners, so their ratio can be below 1.\n\n";
+           cut corners, so their ratio can be below 1. collisions: contact starts; at fault, those that began while \
+           the robot moved; struck still, while it stood.\n\n";
+    md += &traffic_line(records);
     md += &format!(
         "Continuous mode drives the planners' paths with `--follower {}`; the tracker forecasts moving obstacles \
          with `--forecast {}`.\n\n",

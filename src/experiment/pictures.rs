@@ -87,7 +87,9 @@ fn obstacle_tracks(scenario: &Scenario, seed: u64, until: f64) -> Result<Vec<Vec
     if scenario.moving.is_empty() || until <= 0.0 {
         return Ok(Vec::new());
     }
-    let mut world = GridWorld::new(scenario, 0.0, seed)?;
+    // The robot's footprint decides where seeded phases may start the scripts.
+    let robot = scenario.robot.load()?;
+    let mut world = GridWorld::new(scenario, robot.footprint_radius, seed)?;
     let mut tracks = vec![Vec::new(); scenario.moving.len()];
     loop {
         for (track, p) in tracks.iter_mut().zip(world.obstacle_positions()) {

@@ -108,6 +108,9 @@ mod tests {
             final_distance: 0.0,
             trajectory: vec![],
             contacts: vec![],
+            appear_delays: vec![],
+            at_fault: 0,
+            traffic: Default::default(),
         }
     }
 

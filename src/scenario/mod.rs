@@ -9,6 +9,8 @@ pub mod map_io;
 pub mod rect_merge;
 pub mod script;
 pub mod shapes;
+pub mod start;
+pub mod traffic;
 mod validate;
 pub mod world_file;
 
@@ -17,5 +19,7 @@ pub use generators::{random_map, static_map, RandomMapConfig, StaticMap};
 pub use map_io::{load_map, parse_ascii, parse_movingai, GridMap};
 pub use script::{script_phase, Phases, Script, ScriptState, WaypointMode};
 pub use shapes::{PlacedShape, Shape};
+pub use start::start_state;
+pub use traffic::TrafficClass;
 pub use validate::bounds;
 pub use world_file::{BodyKind, Goal, MovingObstacle, RobotSetup, Scenario, Timing};

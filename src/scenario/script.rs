@@ -155,6 +155,20 @@ pub fn obstacle_seed(seed: u64, index: usize) -> u64 {
 /// shift (`once`, `still`) or that the seed already varies (`random-walk`).
 /// The draw has its own stream, so random walks draw what they drew before.
 pub fn script_phase(script: &Script, phases: Phases, seed: u64, index: usize, time_limit: f64) -> f64 {
+    script_phase_draw(script, phases, seed, index, time_limit, 0)
+}
+
+/// Draw `attempt` of [`script_phase`]'s stream (draw 0 is
+/// [`script_phase`]'s): a phase redrawn because draw 0 put the obstacle on
+/// the robot's start ([`super::start::start_state`]).
+pub fn script_phase_draw(
+    script: &Script,
+    phases: Phases,
+    seed: u64,
+    index: usize,
+    time_limit: f64,
+    attempt: u32,
+) -> f64 {
     if phases == Phases::AsWritten || seed == 0 {
         return 0.0;
     }
@@ -175,6 +189,9 @@ pub fn script_phase(script: &Script, phases: Phases, seed: u64, index: usize, ti
     }
     // A salt keeps this stream apart from the random walks' (same seed).
     let mut rng = ChaCha8Rng::seed_from_u64(obstacle_seed(seed, index) ^ 0x5048_4153_4553_0000);
+    for _ in 0..attempt {
+        rng.random_range(0.0..cycle);
+    }
     rng.random_range(0.0..cycle)
 }
 

@@ -99,13 +99,6 @@ impl MovingObstacle {
     pub fn active(&self, t: f64) -> bool {
         t >= self.appear && t < self.disappear
     }
-
-    /// True when the obstacle appears (at an `appear` time after the
-    /// start) within the last `step` s up to `now`: a contact begun then
-    /// is one it appeared on ([`crate::sim::ContactKind::Appeared`]).
-    pub fn appeared_within(&self, now: f64, step: f64) -> bool {
-        self.appear > 0.0 && self.appear > now - step - 1e-9
-    }
 }
 
 /// A validated scenario.

@@ -20,7 +20,6 @@ use super::geometry::{past_border, pose, shared_shape};
 use super::rasterizer::{predicted_times, Rasterizer};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::scenario::bounds;
-use crate::scenario::script::{obstacle_seed, script_phase};
 use crate::scenario::{Scenario, ScriptState};
 use crate::{Error, Result};
 use rapier2d::parry::shape::SharedShape;
@@ -31,6 +30,9 @@ struct GridObstacle {
     angle: f64,
     radius: f64,
     state: ScriptState,
+    active: bool,
+    /// When it came into existence, for one scheduled to appear ([`super::appear`]).
+    appeared_at: Option<f64>,
 }
 
 /// A scenario in grid mode.
@@ -51,6 +53,10 @@ pub struct GridWorld {
     pub prediction: f64,
     /// The last advance's length, s (for contacts with obstacles that appeared in it).
     last_advance: f64,
+    /// Where the robot is and how far it needs to stop, m, as its stack
+    /// last said ([`Self::set_robot`]): an appearing obstacle waits until
+    /// it leaves the robot clear.
+    robot: Option<([f64; 2], f64)>,
 }
 
 impl GridWorld {
@@ -67,7 +73,9 @@ impl GridWorld {
                 shape: shared_shape(&m.shape),
                 angle: m.angle,
                 radius: m.shape.bounding_radius(),
-                state: start_state(scenario, &raw_static, i, seed),
+                state: start_state(scenario, &raw_static, i, seed, robot_radius),
+                active: m.active(0.0),
+                appeared_at: None,
             })
             .collect();
         let mut world = GridWorld {
@@ -82,6 +90,7 @@ impl GridWorld {
             predicted: Vec::new(),
             prediction: 0.0,
             last_advance: 0.0,
+            robot: None,
         };
         world.rasterize_moving();
         Ok(world)
@@ -91,8 +100,11 @@ impl GridWorld {
     /// keeping the rasterized static layers.
     pub fn reset(&mut self, seed: u64) {
         for (i, o) in self.obstacles.iter_mut().enumerate() {
-            o.state = start_state(&self.scenario, &self.raw_static, i, seed);
+            o.state = start_state(&self.scenario, &self.raw_static, i, seed, self.robot_radius);
+            o.active = self.scenario.moving[i].active(0.0);
+            o.appeared_at = None;
         }
+        self.robot = None;
         self.time = 0.0;
         self.last_advance = 0.0;
         self.rasterize_moving();
@@ -130,7 +142,36 @@ impl GridWorld {
         advance_scripts(&mut self.obstacles, &self.scenario, &self.raw_static, dt);
         self.time += dt;
         self.last_advance = dt;
+        let robot = self
+            .robot
+            .map(|(at, stop)| (SharedShape::ball(self.robot_radius as f32), pose(at, 0.0), stop));
+        for (o, m) in self.obstacles.iter_mut().zip(&self.scenario.moving) {
+            let clear = || {
+                robot.as_ref().is_none_or(|(body, at, stop)| {
+                    let here = pose(o.state.position, o.angle);
+                    rapier2d::parry::query::distance(at, body.as_ref(), &here, o.shape.as_ref())
+                        .is_ok_and(|d| d.distance as f64 > *stop)
+                })
+            };
+            o.active = super::appear::present(m, &mut o.appeared_at, self.time, clear);
+        }
         self.rasterize_moving();
+    }
+
+    /// Where the robot stands (m) and how far it needs to stop (m), for
+    /// the next [`Self::advance`]'s appearing obstacles.
+    pub fn set_robot(&mut self, at: [f64; 2], stopping: f64) {
+        self.robot = Some((at, stopping));
+    }
+
+    /// The obstacles whose appearance came later than scheduled so far.
+    pub fn appear_delays(&self) -> Vec<super::appear::AppearDelay> {
+        let moving = self
+            .scenario
+            .moving
+            .iter()
+            .zip(self.obstacles.iter().map(|o| o.appeared_at));
+        super::appear::delays(moving, self.last_advance, self.time)
     }
 
     /// Calls `mark(cell, t)` for every cell an active moving obstacle
@@ -149,7 +190,9 @@ impl GridWorld {
             }
             let t = self.time + k as f64 * step;
             for (o, m) in obstacles.iter().zip(&self.scenario.moving) {
-                if m.active(t) {
+                // Now as it is; later as scheduled (the oracle does not
+                // know when a held-back appearance will come).
+                if if k == 0 { o.active } else { m.active(t) } {
                     let at = pose(o.state.position, o.angle);
                     self.raster
                         .shape_cells(o.shape.as_ref(), &at, self.robot_radius, |c| mark(c, t));
@@ -178,10 +221,7 @@ impl GridWorld {
     /// look-ahead times of `horizon` s (`now` is false for those).
     fn sweep(&self, horizon: f64, mut mark: impl FnMut(usize, bool)) {
         let w = self.static_grid.width();
-        for (o, m) in self.obstacles.iter().zip(&self.scenario.moving) {
-            if !m.active(self.time) {
-                continue;
-            }
+        for o in self.obstacles.iter().filter(|o| o.active) {
             for tau in predicted_times(horizon) {
                 let s = &o.state;
                 let p = [s.position[0] + s.velocity[0] * tau, s.position[1] + s.velocity[1] * tau];
@@ -265,13 +305,13 @@ impl GridWorld {
             .obstacles
             .iter()
             .zip(&self.scenario.moving)
-            .filter(|(_, m)| m.active(self.time))
+            .filter(|(o, _)| o.active)
             .min_by(|a, b| gap(a.0).total_cmp(&gap(b.0)));
         match nearest {
             Some((o, m)) => {
                 let n = unit_toward(at, o.state.position, [1.0, 0.0]);
                 Contact {
-                    appeared: m.appeared_within(self.time, self.last_advance),
+                    appeared: o.appeared_at.is_some_and(|t| t > self.time - self.last_advance - 1e-9),
                     ..Contact::new(at, Touched::Moving(m.name.clone()), robot_velocity, o.state.velocity, n)
                 }
             }
@@ -284,7 +324,7 @@ impl GridWorld {
         self.obstacles
             .iter()
             .zip(&self.scenario.moving)
-            .map(|(o, m)| m.active(self.time).then_some(o.state.position))
+            .map(|(o, _)| o.active.then_some(o.state.position))
             .collect()
     }
 
@@ -294,14 +334,14 @@ impl GridWorld {
         self.obstacles
             .iter()
             .zip(&self.scenario.moving)
-            .map(|(o, m)| m.active(self.time).then_some((o.state.position, o.radius)))
+            .map(|(o, _)| o.active.then_some((o.state.position, o.radius)))
     }
 
     pub fn obstacle_shapes(&self) -> Vec<crate::scenario::PlacedShape> {
         self.obstacles
             .iter()
             .zip(&self.scenario.moving)
-            .filter(|(_, m)| m.active(self.time))
+            .filter(|(o, _)| o.active)
             .map(|(o, m)| crate::scenario::PlacedShape {
                 shape: m.shape.clone(),
                 position: o.state.position,
@@ -319,17 +359,13 @@ fn script_blocked(scenario: &Scenario, raw: &OccupancyGrid, r: f64, p: [f64; 2])
     past_border(scenario.size, r, p) || raw.is_blocked(Cell::new((p[0] / res) as usize, (p[1] / res) as usize))
 }
 
-/// Obstacle `index`'s script state at the start of an episode of `seed`:
-/// run ahead by its phase ([`crate::scenario::script_phase`]).
-fn start_state(scenario: &Scenario, raw: &OccupancyGrid, index: usize, seed: u64) -> ScriptState {
-    let m = &scenario.moving[index];
-    let mut state = ScriptState::new(&m.script, obstacle_seed(seed, index));
-    let phase = script_phase(&m.script, scenario.phases, seed, index, scenario.timing.time_limit);
-    let r = m.shape.bounding_radius();
-    state.preroll(&m.script, phase, scenario.timing.dt, &mut |p| {
+/// Obstacle `index`'s script state at the start of an episode of `seed`
+/// ([`crate::scenario::start`]; bouncing scripts test the raw static layer).
+fn start_state(scenario: &Scenario, raw: &OccupancyGrid, index: usize, seed: u64, robot_radius: f64) -> ScriptState {
+    let r = scenario.moving[index].shape.bounding_radius();
+    crate::scenario::start_state(scenario, index, seed, robot_radius, &mut |p| {
         script_blocked(scenario, raw, r, p)
-    });
-    state
+    })
 }
 
 /// Moves every obstacle's script on by `dt` s in sub-steps of the

@@ -9,6 +9,7 @@
 //! differences) at a speed cost; gundamq does not enable it, so traces may
 //! differ in the last bits between machines or compilers.
 
+pub mod appear;
 pub mod contact;
 pub mod geometry;
 pub mod grid_world;

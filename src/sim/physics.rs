@@ -24,8 +24,7 @@
 use super::contact::{unit_toward, Contact, Touched};
 use super::geometry::{past_border, placed_pose, pose, shared_shape};
 use crate::robot::{DiffDrive, WheelSpeeds};
-use crate::scenario::script::{obstacle_seed, script_phase};
-use crate::scenario::{BodyKind, PlacedShape, Scenario, Script, ScriptState, Shape};
+use crate::scenario::{start_state, BodyKind, PlacedShape, Scenario, Script, ScriptState, Shape};
 use crate::{Error, Result};
 use rapier2d::math::Vector;
 use rapier2d::parry::query;
@@ -107,6 +106,8 @@ struct Obstacle {
     radius: f64,
     state: ScriptState,
     active: bool,
+    /// When it came into existence, for one scheduled to appear ([`super::appear`]).
+    appeared_at: Option<f64>,
 }
 
 /// A static shape, its pose and world bounding box, for script bounce tests.
@@ -171,21 +172,20 @@ fn script_blocked(
 
 /// The scenario's moving obstacles as rapier bodies, each with its
 /// script's state (`seed` drives the random walks and, with seeded
-/// phases, where each script starts: [`crate::scenario::script_phase`]).
+/// phases, where each script starts: [`crate::scenario::start`]).
 fn insert_obstacles(
     rapier: &mut RapierWorld,
     scenario: &Scenario,
     statics: &[StaticCollider],
     seed: u64,
+    robot_radius: f64,
 ) -> Vec<Obstacle> {
     let mut obstacles = Vec::new();
     for (i, m) in scenario.moving.iter().enumerate() {
         let shape = shared_shape(&m.shape);
         let radius = m.shape.bounding_radius();
-        let mut state = ScriptState::new(&m.script, obstacle_seed(seed, i));
-        let phase = script_phase(&m.script, scenario.phases, seed, i, scenario.timing.time_limit);
         let mut blocked = |p: [f64; 2]| script_blocked(scenario.size, statics, (&shape, radius, m.angle), p);
-        state.preroll(&m.script, phase, scenario.timing.dt, &mut blocked);
+        let state = start_state(scenario, i, seed, robot_radius, &mut blocked);
         let start = state.position;
         let builder = match m.body {
             BodyKind::Kinematic => RigidBodyBuilder::kinematic_position_based(),
@@ -207,6 +207,7 @@ fn insert_obstacles(
             radius,
             state,
             active: m.active(0.0),
+            appeared_at: None,
         });
     }
     obstacles
@@ -264,7 +265,7 @@ impl PhysicsWorld {
             .can_sleep(false);
         let (robot_body, robot_collider) = rapier.insert(body, collider);
 
-        let obstacles = insert_obstacles(&mut rapier, scenario, &statics, seed);
+        let obstacles = insert_obstacles(&mut rapier, scenario, &statics, seed, robot.footprint_radius);
         let mut world = PhysicsWorld {
             scenario: scenario.clone(),
             robot: robot.clone(),
@@ -314,6 +315,17 @@ impl PhysicsWorld {
     /// in): one per [`collision_events`](Self::collision_events).
     pub fn contacts(&self) -> &[Contact] {
         &self.contact_log
+    }
+
+    /// The obstacles whose appearance came later than scheduled so far
+    /// (their spot was not clear of the robot, [`super::appear`]).
+    pub fn appear_delays(&self) -> Vec<super::appear::AppearDelay> {
+        let moving = self
+            .scenario
+            .moving
+            .iter()
+            .zip(self.obstacles.iter().map(|o| o.appeared_at));
+        super::appear::delays(moving, self.scenario.timing.dt, self.time)
     }
 
     /// The state measured at the end of the last control step.
@@ -400,16 +412,27 @@ impl PhysicsWorld {
         let t_next = self.time + dt;
         let size = self.scenario.size;
         let statics = &self.statics;
+        // The robot as an appearing obstacle must leave it: its body and
+        // how far it needs to stop.
+        let robot = &self.rapier.colliders[self.robot_collider];
+        let (robot_shape, robot_pose) = (robot.shared_shape().clone(), *robot.position());
+        let v = self.rapier.bodies[self.robot_body].linvel();
+        let stop = super::appear::stopping_distance(v.length() as f64, self.robot.limits.max_linear_acceleration);
         for (o, m) in self.obstacles.iter_mut().zip(&self.scenario.moving) {
-            let active = m.active(t_next);
+            let (shape, radius) = (&o.shape, o.radius);
+            let mut blocked = |p: [f64; 2]| script_blocked(size, statics, (shape, radius, m.angle), p);
+            let target = o.state.advance(&m.script, dt, &mut blocked);
+            let clear = || {
+                let at = pose(target, m.angle);
+                query::distance(&robot_pose, robot_shape.as_ref(), &at, shape.as_ref())
+                    .is_ok_and(|d| d.distance as f64 > stop)
+            };
+            let active = super::appear::present(m, &mut o.appeared_at, t_next, clear);
             let body = &mut self.rapier.bodies[o.body];
             if active != o.active {
                 body.set_enabled(active);
                 o.active = active;
             }
-            let (shape, radius) = (&o.shape, o.radius);
-            let mut blocked = |p: [f64; 2]| script_blocked(size, statics, (shape, radius, m.angle), p);
-            let target = o.state.advance(&m.script, dt, &mut blocked);
             match m.body {
                 BodyKind::Kinematic => {
                     body.set_next_kinematic_translation(Vector::new(target[0] as f32, target[1] as f32))
@@ -464,7 +487,9 @@ impl PhysicsWorld {
             Some((o, m)) => Contact {
                 // This step or the last enabled it (rapier reports the start
                 // of an overlap it finds on enabling at the next step).
-                appeared: m.appeared_within(self.time, self.scenario.timing.dt),
+                appeared: o
+                    .appeared_at
+                    .is_some_and(|t| t > self.time - self.scenario.timing.dt - 1e-9),
                 ..Contact::new(at, Touched::Moving(m.name.clone()), robot_velocity, o.state.velocity, n)
             },
             None => Contact::new(at, Touched::Static, robot_velocity, [0.0, 0.0], n),

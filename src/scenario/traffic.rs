@@ -1,0 +1,64 @@
+//! Which traffic is fair: each world's movers classified from their
+//! scripts (the world file, not what a tracker sees) against the robot's
+//! top speed.
+//!
+//! | class | a mover that |
+//! |---|---|
+//! | `static` | (the world has no movers) |
+//! | `outrunnable` | never moves faster than the robot can (scripted top speed ≤ the robot's) |
+//! | `reactive` | avoids the robot (a crowd model that sees it; none is scripted yet) |
+//! | `adversarial` | is faster than the robot and blind to it |
+//!
+//! A world's class is the worst of its movers'. Against outrunnable
+//! traffic a robot can always keep out of the way; against adversarial
+//! traffic no robot can, so a contact there need not be the robot's fault.
+
+use super::{MovingObstacle, Scenario};
+use serde::{Deserialize, Serialize};
+
+/// A mover's (or a world's) traffic class, from fairest to worst.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TrafficClass {
+    #[default]
+    Static,
+    Outrunnable,
+    Reactive,
+    Adversarial,
+}
+
+impl TrafficClass {
+    pub fn name(self) -> &'static str {
+        match self {
+            TrafficClass::Static => "static",
+            TrafficClass::Outrunnable => "outrunnable",
+            TrafficClass::Reactive => "reactive",
+            TrafficClass::Adversarial => "adversarial",
+        }
+    }
+
+    /// The class of one mover for a robot of top speed `robot_speed`, m/s.
+    pub fn of_mover(m: &MovingObstacle, robot_speed: f64) -> Self {
+        if m.script.max_speed() <= robot_speed + 1e-9 {
+            TrafficClass::Outrunnable
+        } else {
+            TrafficClass::Adversarial
+        }
+    }
+
+    /// The worst class of `scenario`'s movers.
+    pub fn of_world(scenario: &Scenario, robot_speed: f64) -> Self {
+        scenario
+            .moving
+            .iter()
+            .map(|m| TrafficClass::of_mover(m, robot_speed))
+            .max()
+            .unwrap_or(TrafficClass::Static)
+    }
+}
+
+impl std::fmt::Display for TrafficClass {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
