@@ -142,7 +142,7 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
 }
 
 #[test]
-fn seeded_phases_give_each_seed_its_own_encounter_and_the_summary_says_so() {
+fn seeded_phases_are_the_default_give_each_seed_its_own_encounter_and_the_summary_says_so() {
     // One record line per seed: (seed, length, sim_time) of A* in grid mode on `crossing`.
     let episodes = |phases: Option<&str>| {
         let dir = tempfile::tempdir().unwrap();
@@ -167,14 +167,16 @@ fn seeded_phases_give_each_seed_its_own_encounter_and_the_summary_says_so() {
             .collect();
         (summary, rows)
     };
-    let (summary, written) = episodes(None);
-    assert!(!summary.contains("--phases"), "{summary}");
+    let (summary, written) = episodes(Some("as-written"));
+    assert!(summary.contains("`--phases as-written`"), "{summary}");
     assert!(
         written.iter().all(|r| r == &written[0]),
         "as written, every seed is one episode: {written:?}"
     );
     let (summary, seeded) = episodes(Some("seeded"));
     assert!(summary.contains("`--phases seeded`"), "{summary}");
+    // Seeded is the default: the judged protocol.
+    assert_eq!(episodes(None), (summary.clone(), seeded.clone()));
     assert_eq!(seeded[0], written[0], "seed 0 is the world as written");
     let distinct: std::collections::BTreeSet<_> = seeded.iter().collect();
     assert!(distinct.len() >= 3, "seeded phases: {seeded:?}");
@@ -192,8 +194,8 @@ fn seeded_phases_give_each_seed_its_own_encounter_and_the_summary_says_so() {
         // The deterministic part: where the robot went.
         (v["rows"][0]["mean_length"].clone(), v["rows"][0]["smoothness"].clone())
     };
-    assert_ne!(eval(&[]), eval(&["--phases", "seeded"]));
-    assert_eq!(eval(&[]), eval(&["--phases", "as-written"]));
+    assert_ne!(eval(&["--phases", "as-written"]), eval(&["--phases", "seeded"]));
+    assert_eq!(eval(&[]), eval(&["--phases", "seeded"]), "seeded by default");
 }
 
 #[test]

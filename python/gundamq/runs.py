@@ -107,6 +107,7 @@ def compare(
     seeds: Union[int, range] = 5,
     *,
     follower: str = "dwa",
+    phases: str = "seeded",
     jobs: Optional[int] = None,
 ) -> list:
     """A comparison run: every (scenario, algorithm, mode, seed) episode.
@@ -120,6 +121,9 @@ def compare(
         modes: ``grid`` and/or ``continuous``, a list or one string.
         seeds: a count (seeds ``0..N``) or a ``range`` of consecutive seeds.
         follower: ``dwa`` or ``pure-pursuit`` (continuous mode).
+        phases: ``seeded`` (the judged protocol, as ``gundamq compare``:
+            each seed but 0 meets the scripted traffic at another moment of
+            its cycle) or ``as-written``.
         jobs: worker threads (default: every core).
 
     Returns:
@@ -150,6 +154,7 @@ def compare(
             count,
             first,
             str(follower),
+            str(phases),
             None if jobs is None else int(jobs),
         )
     )

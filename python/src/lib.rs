@@ -485,7 +485,7 @@ fn plan(
 
 /// `compare`'s `results.json` records as a JSON string.
 #[pyfunction]
-#[pyo3(signature = (scenarios, algos, modes, seeds, first_seed, follower, jobs))]
+#[pyo3(signature = (scenarios, algos, modes, seeds, first_seed, follower, phases, jobs))]
 #[allow(clippy::too_many_arguments)]
 fn compare(
     py: Python<'_>,
@@ -495,6 +495,7 @@ fn compare(
     seeds: u64,
     first_seed: u64,
     follower: &str,
+    phases: &str,
     jobs: Option<usize>,
 ) -> PyResult<String> {
     if seeds == 0 {
@@ -521,6 +522,7 @@ fn compare(
         modes: modes.iter().map(|m| parse_mode(m)).collect::<PyResult<_>>()?,
         seeds,
         first_seed,
+        phases: Some(phases.parse().map_err(py_err)?),
         ..Default::default()
     };
     cfg.nav.local = follower.parse().map_err(py_err)?;

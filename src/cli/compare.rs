@@ -62,12 +62,12 @@ pub struct CompareArgs {
     /// explain, tracked; a robot without a lidar gets the default scanner on its axle).
     #[arg(long, default_value = "ground-truth")]
     pub perception: gundamq::nav::Perception,
-    /// Where the moving obstacles' scripts start, for every scenario of the run: as-written (every seed
-    /// meets them as the file writes them) or seeded (each seed but 0 starts every looping,
-    /// back-and-forth or bouncing script a seeded time into itself) [default: each scenario's
-    /// `phases`, as-written unless the file says otherwise].
-    #[arg(long)]
-    pub phases: Option<gundamq::scenario::Phases>,
+    /// Where the moving obstacles' scripts start, for every scenario of the run: seeded (the judged
+    /// protocol: each seed but 0 starts every looping, back-and-forth or bouncing script a seeded
+    /// time into itself, never on the robot) or as-written (every seed meets them as the file writes
+    /// them).
+    #[arg(long, default_value = "seeded")]
+    pub phases: gundamq::scenario::Phases,
     /// GundamQ's evaluation ε: the share of random actions (0 = greedy; DQN's protocol: 0.05).
     #[arg(long, default_value_t = gundamq::agent::model::EVAL_EPSILON)]
     pub epsilon: f64,
@@ -109,7 +109,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         seeds: args.seeds,
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
-        phases: args.phases,
+        phases: Some(args.phases),
         ..Default::default()
     };
     if cfg.algos.contains(&Method::GundamQ) {

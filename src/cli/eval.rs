@@ -56,10 +56,11 @@ pub struct EvalArgs {
     #[arg(long, value_name = "GIB", default_value_t = gundamq::experiment::memory::DEFAULT_BUDGET_GIB,
           value_parser = super::positive_f64)]
     pub memory_budget: f64,
-    /// Where the scenarios' moving-obstacle scripts start, as compare's --phases: as-written or seeded
-    /// (each seed but 0 meets the scripted traffic at another moment of its cycle).
-    #[arg(long)]
-    pub phases: Option<gundamq::scenario::Phases>,
+    /// Where the scenarios' moving-obstacle scripts start, as compare's --phases: seeded (the judged
+    /// protocol: each seed but 0 meets the scripted traffic at another moment of its cycle) or
+    /// as-written.
+    #[arg(long, default_value = "seeded")]
+    pub phases: gundamq::scenario::Phases,
     /// Also run the greedy baselines (greedy, greedy-escape: the free move nearest the goal, without and
     /// with the same loop escape) on the same episodes, as rows beside the model's.
     #[arg(long)]
@@ -139,7 +140,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         policy: Some(Arc::new(policy)),
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
-        phases: args.phases,
+        phases: Some(args.phases),
         ..Default::default()
     };
     let keys = run_keys(&specs, &cfg)?;

@@ -269,8 +269,9 @@ pub fn write_outputs(
             p.name(),
             match p {
                 Phases::Seeded => {
-                    ": each seed but 0 starts every looping, back-and-forth or bouncing script a seeded time into \
-                     itself, so the seeds meet the traffic at different moments"
+                    " (the judged protocol, the default): each seed but 0 starts every looping, back-and-forth or \
+                     bouncing script a seeded time into itself, never on the robot, so the seeds meet the traffic at \
+                     different moments"
                 }
                 Phases::AsWritten => ": every seed meets the scripts as the files write them",
             }

@@ -142,9 +142,12 @@ impl GridWorld {
         advance_scripts(&mut self.obstacles, &self.scenario, &self.raw_static, dt);
         self.time += dt;
         self.last_advance = dt;
+        // The moving layer marks every cell an inflated shape touches, up to
+        // a cell's diagonal beyond it: the clearance must exceed that too.
+        let reach = self.scenario.resolution * std::f64::consts::SQRT_2;
         let robot = self
             .robot
-            .map(|(at, stop)| (SharedShape::ball(self.robot_radius as f32), pose(at, 0.0), stop));
+            .map(|(at, stop)| (SharedShape::ball(self.robot_radius as f32), pose(at, 0.0), stop + reach));
         for (o, m) in self.obstacles.iter_mut().zip(&self.scenario.moving) {
             let clear = || {
                 robot.as_ref().is_none_or(|(body, at, stop)| {
@@ -311,7 +314,9 @@ impl GridWorld {
             Some((o, m)) => {
                 let n = unit_toward(at, o.state.position, [1.0, 0.0]);
                 Contact {
-                    appeared: o.appeared_at.is_some_and(|t| t > self.time - self.last_advance - 1e-9),
+                    // Appeared in this advance (a contact a tick later is
+                    // one the robot walked into).
+                    appeared: o.appeared_at.is_some_and(|t| t >= self.time - 1e-9),
                     ..Contact::new(at, Touched::Moving(m.name.clone()), robot_velocity, o.state.velocity, n)
                 }
             }
