@@ -6,7 +6,7 @@
 //! A* + pure pursuit as the reference), printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use gundamq::control::dwa::{Dwa, DwaConfig};
+use gundamq::control::dwa::{Dwa, DwaConfig, PassiveSafety};
 use gundamq::control::periodic::{History, PeriodicConfig, Pose};
 use gundamq::control::pure_pursuit::{PurePursuit, PurePursuitConfig};
 use gundamq::control::track::Track;
@@ -57,6 +57,15 @@ fn decisions(c: &mut Criterion) {
     let mut group = c.benchmark_group("local planner");
     group.bench_function("dwa decision, 20 moving obstacles", |b| {
         b.iter(|| black_box(dwa.choose(&s, &robot, 0.1, &path, &clearance, &tracks)))
+    });
+    // The same with passive safety required: every sample's stop is rolled
+    // out too.
+    let passive = Dwa::new(DwaConfig {
+        passive_safety: PassiveSafety::Required,
+        ..DwaConfig::default()
+    });
+    group.bench_function("dwa decision, 20 moving obstacles, passive safety required", |b| {
+        b.iter(|| black_box(passive.choose(&s, &robot, 0.1, &path, &clearance, &tracks)))
     });
     // The same 20 plus a walker 0.8 m ahead coming head-on at 0.6 m/s:
     // no arc of the window stays clear, so the ramped escape rollouts run too.

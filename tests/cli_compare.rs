@@ -144,11 +144,11 @@ fn compare_runs_the_dynamic_protocol_and_rejects_bad_arguments() {
 #[test]
 fn seeded_phases_are_the_default_give_each_seed_its_own_encounter_and_the_summary_says_so() {
     // One record line per seed: (seed, length, sim_time) of A* in grid mode on `crossing`.
-    let episodes = |phases: Option<&str>| {
+    let episodes_of = |phases: Option<&str>, seeds: &str| {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().to_str().unwrap();
         let mut args = vec![
-            "compare", "crossing", "--algos", "astar", "--modes", "grid", "--seeds", "4", "--out", out,
+            "compare", "crossing", "--algos", "astar", "--modes", "grid", "--seeds", seeds, "--out", out,
         ];
         if let Some(p) = phases {
             args.extend(["--phases", p]);
@@ -167,6 +167,7 @@ fn seeded_phases_are_the_default_give_each_seed_its_own_encounter_and_the_summar
             .collect();
         (summary, rows)
     };
+    let episodes = |phases: Option<&str>| episodes_of(phases, "4");
     let (summary, written) = episodes(Some("as-written"));
     assert!(summary.contains("`--phases as-written`"), "{summary}");
     assert!(
@@ -180,6 +181,11 @@ fn seeded_phases_are_the_default_give_each_seed_its_own_encounter_and_the_summar
     assert_eq!(seeded[0], written[0], "seed 0 is the world as written");
     let distinct: std::collections::BTreeSet<_> = seeded.iter().collect();
     assert!(distinct.len() >= 3, "seeded phases: {seeded:?}");
+    // A seed range runs those seeds' episodes, the same as in a longer run.
+    let (summary, tail) = episodes_of(None, "2..4");
+    assert_eq!(tail, seeded[2..], "seeds 2..4");
+    assert!(summary.contains("× 2 seeds (2..4)"), "{summary}");
+    fail(&["compare", "crossing", "--seeds", "4..4"], "`4..4` is empty");
     fail(
         &["compare", "crossing", "--phases", "shuffled"],
         "`shuffled` is not a phase rule; use as-written or seeded",
@@ -503,4 +509,34 @@ fn resuming_with_another_learning_setting_names_its_flag() {
     );
     let o = gundamq(&[&run[..], &["--steps", "100", "--resume", "--lr-anneal", "70:1e-4"]].concat());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// `--passive-safety` reaches the DWA and the summary says which rule ran;
+/// a rule it does not know is refused by name.
+#[test]
+fn passive_safety_is_a_named_rule_the_summary_reports() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().to_str().unwrap();
+    let args = [
+        "compare",
+        "crossing",
+        "--algos",
+        "astar",
+        "--modes",
+        "continuous",
+        "--seeds",
+        "1",
+        "--passive-safety",
+        "required",
+        "--out",
+        out,
+    ];
+    let o = gundamq(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
+    assert!(summary.contains("`--passive-safety required`"), "{summary}");
+    fail(
+        &["compare", "crossing", "--passive-safety", "sometimes"],
+        "unknown rule `sometimes`; expected off, preferred or required",
+    );
 }

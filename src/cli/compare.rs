@@ -3,7 +3,7 @@
 use anyhow::Context;
 use clap::Args;
 use gundamq::env::Mode;
-use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method};
+use gundamq::experiment::compare::{run_compare, summarize, CompareConfig, Method, SeedRange};
 use gundamq::experiment::outputs::{check_file_names, table, write_outputs};
 use gundamq::experiment::shard::{run_keys, write_shard_files, RunCommand, Shard};
 use gundamq::experiment::suite::{default_suite, ScenarioSpec};
@@ -27,9 +27,10 @@ pub struct CompareArgs {
     /// Comma-separated modes: grid, continuous.
     #[arg(long, value_delimiter = ',', default_value = "grid,continuous")]
     pub modes: Vec<Mode>,
-    /// Seeds 0..N per scenario, algorithm and mode.
-    #[arg(long, default_value_t = 5)]
-    pub seeds: u64,
+    /// Seeds per scenario, algorithm and mode: A..B (B exclusive), or a
+    /// count N meaning 0..N.
+    #[arg(long, default_value = "5")]
+    pub seeds: SeedRange,
     /// Worker threads (default: all cores; at most 4 per core: more only wait for a core and hold
     /// their episodes' memory).
     #[arg(long)]
@@ -62,6 +63,11 @@ pub struct CompareArgs {
     /// explain, tracked; a robot without a lidar gets the default scanner on its axle).
     #[arg(long, default_value = "ground-truth")]
     pub perception: gundamq::nav::Perception,
+    /// How the DWA weighs passive safety while something moving can reach the robot: off, preferred
+    /// (rollouts after which the robot can still brake to rest clear of every forecast go first) or
+    /// required (only those are sent; with none, the robot brakes).
+    #[arg(long, default_value = "off")]
+    pub passive_safety: gundamq::control::dwa::PassiveSafety,
     /// Where the moving obstacles' scripts start, for every scenario of the run: seeded (the judged
     /// protocol: each seed but 0 starts every looping, back-and-forth or bouncing script a seeded
     /// time into itself, never on the robot) or as-written (every seed meets them as the file writes
@@ -99,14 +105,12 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
             .map(|s| ScenarioSpec::parse(s))
             .collect::<Result<_, _>>()?
     };
-    if args.seeds == 0 {
-        anyhow::bail!("--seeds must be at least 1");
-    }
     let jobs = super::worker_threads(args.jobs)?;
     let mut cfg = CompareConfig {
         algos: args.algos.clone().unwrap_or_else(Method::all),
         modes: args.modes.clone(),
-        seeds: args.seeds,
+        seeds: args.seeds.count,
+        first_seed: args.seeds.first,
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
         phases: Some(args.phases),
@@ -124,6 +128,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     cfg.nav.local = args.follower;
     cfg.nav.forecast = args.forecast;
     cfg.nav.perception = args.perception;
+    cfg.nav.dwa.passive_safety = args.passive_safety;
     if args.oracle {
         if !cfg.algos.contains(&Method::Planner(Algorithm::Sipp)) || cfg.modes != [Mode::Grid] {
             anyhow::bail!(

@@ -235,12 +235,14 @@ pub fn write_outputs(
     set.write("results.json", json.as_bytes())?;
     let rows = summarize(records, cfg);
     let mut md = format!(
-        "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds = {} episodes (wall-clock times: \
-         `timings.csv`).\n\n{}\n",
+        "# gundamq compare\n\n{} scenarios × {} algorithms × {} modes × {} seeds ({}..{}) = {} episodes (wall-clock \
+         times: `timings.csv`).\n\n{}\n",
         specs.len(),
         cfg.algos.len(),
         cfg.modes.len(),
         cfg.seeds,
+        cfg.first_seed,
+        cfg.first_seed + cfg.seeds,
         records.len(),
         deterministic_table(&rows)
     );
@@ -252,12 +254,42 @@ pub fn write_outputs(
            cut corners, so their ratio can be below 1. collisions: contact starts; at fault, those that began while \
            the robot moved; struck still, while it stood.\n\n";
     md += &traffic_line(records);
+    md += &protocol_lines(cfg);
+    md += &contacts_table(records, &rows);
+    md += "## Per scenario\n\n";
+    check_file_names(specs)?;
+    for spec in specs {
+        let name = spec.name();
+        let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
+        md += &format!("### {name}\n\n{}\n", deterministic_table(&summarize(&mine, cfg)));
+        let svg = scenario_svg((spec, cfg.phases), &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
+        set.write(&format!("{}.svg", file_safe(&name)), svg.as_bytes())?;
+    }
+    set.write("summary.md", md.as_bytes())
+}
+
+/// The summary's paragraphs on how the run was set up: the follower and
+/// forecast, passive safety, perception, phases and the oracle.
+fn protocol_lines(cfg: &CompareConfig) -> String {
+    let mut md = String::new();
     md += &format!(
         "Continuous mode drives the planners' paths with `--follower {}`; the tracker forecasts moving obstacles \
          with `--forecast {}`.\n\n",
         cfg.nav.local.name(),
         cfg.nav.forecast.name()
     );
+    if cfg.nav.dwa.passive_safety != crate::control::dwa::PassiveSafety::Off {
+        md += &format!(
+            "The DWA weighs passive safety with `--passive-safety {}`: while something moving can reach the robot, \
+             rollouts after which it can still brake to rest clear of every forecast go first{}.\n\n",
+            cfg.nav.dwa.passive_safety.name(),
+            if cfg.nav.dwa.passive_safety == crate::control::dwa::PassiveSafety::Required {
+                " and only those are sent (with none, the robot brakes)"
+            } else {
+                ""
+            }
+        );
+    }
     if cfg.nav.perception == crate::nav::Perception::Lidar {
         md += "The continuous stack perceives moving obstacles with `--perception lidar`: clusters of the robot's \
                own scan that the static map does not explain, tracked (GundamQ's safety layer and grid mode still \
@@ -284,17 +316,7 @@ pub fn write_outputs(
              prediction can buy, not a method.\n\n"
         );
     }
-    md += &contacts_table(records, &rows);
-    md += "## Per scenario\n\n";
-    check_file_names(specs)?;
-    for spec in specs {
-        let name = spec.name();
-        let mine: Vec<EpisodeRecord> = records.iter().filter(|r| r.scenario == name).cloned().collect();
-        md += &format!("### {name}\n\n{}\n", deterministic_table(&summarize(&mine, cfg)));
-        let svg = scenario_svg((spec, cfg.phases), &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
-        set.write(&format!("{}.svg", file_safe(&name)), svg.as_bytes())?;
-    }
-    set.write("summary.md", md.as_bytes())
+    md
 }
 
 /// `eval --json`'s object: the overall success rate, paper SR, mean ratio

@@ -18,6 +18,7 @@
 
 use super::compare::{CompareConfig, Method};
 use super::suite::{default_suite, ScenarioSpec};
+use crate::control::dwa::PassiveSafety;
 use crate::control::tracker::Forecast;
 use crate::control::Follower;
 use crate::env::Mode;
@@ -82,6 +83,10 @@ pub struct RunArgs {
     /// written before it existed read the world).
     #[serde(default)]
     pub perception: Perception,
+    /// The DWA's passive-safety rule (shards written before it existed ran
+    /// without one).
+    #[serde(default)]
+    pub passive_safety: PassiveSafety,
 }
 
 impl RunArgs {
@@ -110,6 +115,7 @@ impl RunArgs {
             forecast: cfg.nav.forecast,
             phases: cfg.phases,
             perception: cfg.nav.perception,
+            passive_safety: cfg.nav.dwa.passive_safety,
         })
     }
 
@@ -133,6 +139,7 @@ impl RunArgs {
         cfg.nav.sipp_oracle = self.sipp_oracle;
         cfg.nav.forecast = self.forecast;
         cfg.nav.perception = self.perception;
+        cfg.nav.dwa.passive_safety = self.passive_safety;
         cfg.phases = self.phases;
         cfg.greedy_revisit_penalty = self.greedy_revisit_penalty;
         Ok(cfg)

@@ -45,6 +45,13 @@
 //! longest (then the one with the most clearance), which may back off or
 //! turn aside, instead of waiting to be hit.
 //!
+//! While something moving can reach the robot, **passively safe**
+//! commands go first (`passive_safety`, [`passive`]): those after which
+//! the robot can still brake to rest before anything touches it. Under
+//! [`PassiveSafety::Required`] only those are sent, and when none is the
+//! robot brakes: a contact it cannot avoid then finds it standing, not
+//! driving in.
+//!
 //! ```
 //! use gundamq::control::dwa::{Dwa, DwaConfig};
 //! use gundamq::control::track::Track;
@@ -65,16 +72,20 @@
 
 pub mod critics;
 mod guide;
+pub mod passive;
+mod pick;
 pub mod rollout;
 
 pub use super::track::Track;
 pub use critics::{Critic, RolloutEnd};
+pub use passive::PassiveSafety;
 pub(crate) use rollout::toward;
 
 use crate::control::pure_pursuit::dist;
 use crate::robot::DiffDrive;
 use crate::sim::RobotState;
 use guide::PathGuide;
+use pick::{Best, Rollout};
 use rollout::{generate, lerp, window, wrap, Motion};
 
 /// Tuning of the local planner.
@@ -121,6 +132,10 @@ pub struct DwaConfig {
     /// When no arc of the window stays clear, also roll out turns the
     /// robot accelerates into at its top speed (see the module doc).
     pub ramped_escape: bool,
+    /// While threatened, how the local planner weighs passive safety
+    /// ([`passive`]), and the clearance, m, a stop must keep.
+    pub passive_safety: PassiveSafety,
+    pub passive_margin: f64,
 }
 
 impl Default for DwaConfig {
@@ -142,6 +157,10 @@ impl Default for DwaConfig {
             brake_after: [Some(0.5), Some(1.0)],
             rotate_first: Some(1.75),
             ramped_escape: true,
+            // Off: measured, both rules cost success on the held-out
+            // worlds (docs/design-log.md).
+            passive_safety: PassiveSafety::Off,
+            passive_margin: 0.05,
         }
     }
 }
@@ -151,42 +170,6 @@ impl Default for DwaConfig {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Dwa {
     pub config: DwaConfig,
-}
-
-/// One rollout's verdict.
-#[derive(Clone, Copy, Debug)]
-struct Rollout {
-    v: f64,
-    w: f64,
-    /// Time the rollout stays clear (the horizon when it stays clear).
-    clear_for: f64,
-    /// Smallest clearance along it, m.
-    min_clearance: f64,
-    score: f64,
-}
-
-/// The best rollouts offered so far: the best-scored of those that stay
-/// clear over the horizon, and the one that stays clear longest (then
-/// with the most clearance) of those that do not.
-#[derive(Default)]
-struct Best {
-    safe: Option<Rollout>,
-    escape: Option<Rollout>,
-}
-
-impl Best {
-    fn offer(&mut self, r: Rollout, horizon: f64) {
-        if r.clear_for >= horizon - 1e-9 {
-            if self.safe.is_none_or(|b| r.score > b.score) {
-                self.safe = Some(r);
-            }
-        } else if self
-            .escape
-            .is_none_or(|b| (r.clear_for, r.min_clearance) > (b.clear_for, b.min_clearance))
-        {
-            self.escape = Some(r);
-        }
-    }
 }
 
 impl Dwa {
@@ -241,32 +224,38 @@ impl Dwa {
             -lim.max_angular_speed,
             lim.max_angular_speed,
         );
+        // Braking variants and passive safety matter when something moving
+        // can reach the robot within the horizon (braking variants also
+        // when no constant arc stays clear).
+        let reach = c.horizon * lim.max_linear_speed;
+        let threatened = tracks.iter().any(|o| {
+            let gap = (o.position[0] - s.x).hypot(o.position[1] - s.y) - o.radius - robot.footprint_radius;
+            gap < reach + c.horizon * o.speed_bound()
+        });
         let scene = Scene {
             s,
             radius: robot.footprint_radius,
             guide,
             static_clearance,
             tracks,
+            passive: (threatened && c.passive_safety != PassiveSafety::Off).then_some((
+                c.passive_margin,
+                period,
+                robot,
+            )),
         };
-        // Braking variants matter when something moving can reach the
-        // robot within the horizon, or when no constant arc stays clear.
-        let reach = c.horizon * lim.max_linear_speed;
-        let threatened = tracks.iter().any(|o| {
-            let gap = (o.position[0] - s.x).hypot(o.position[1] - s.y) - o.radius - scene.radius;
-            gap < reach + c.horizon * o.speed_bound()
-        });
         let stoppable = s.v.abs() <= lim.max_linear_acceleration * period;
         if !threatened && stoppable {
             if let Some(turn) = self.rotate_first(&scene, robot, (v_window, w_window)) {
                 return turn;
             }
         }
-        let mut best = Best::default();
+        let mut best = Best::new(c.passive_safety);
         self.window_rollouts(&scene, robot, (v_window, w_window), threatened, &mut best);
-        if best.safe.is_none() && c.ramped_escape {
+        if !best.has_safe() && c.ramped_escape {
             self.ramped_escape(&scene, robot, period, &mut best);
         }
-        best.safe.or(best.escape).map_or((0.0, 0.0), |r| (r.v, r.w))
+        best.command()
     }
 
     /// A turn in place toward the path ahead when it lies behind the robot
@@ -306,15 +295,19 @@ impl Dwa {
             lim.max_linear_acceleration * c.step,
             lim.max_angular_acceleration * c.step,
         );
+        let samples = |i, j| (lerp(v_lo, v_hi, i, c.v_samples), lerp(w_lo, w_hi, j, c.w_samples));
+        // Whether a sample is passively safe depends on its first period only.
+        let passive: Vec<bool> = (0..c.v_samples * c.w_samples)
+            .map(|k| scene.passive_ok(samples(k / c.w_samples, k % c.w_samples)))
+            .collect();
         let holds = std::iter::once(f64::INFINITY).chain(c.brake_after.into_iter().flatten());
         for hold in holds {
-            if best.safe.is_some() && !threatened && hold.is_finite() {
+            if best.has_safe() && !threatened && hold.is_finite() {
                 break;
             }
             for i in 0..c.v_samples {
-                let v = lerp(v_lo, v_hi, i, c.v_samples);
                 for j in 0..c.w_samples {
-                    let w = lerp(w_lo, w_hi, j, c.w_samples);
+                    let (v, w) = samples(i, j);
                     let motion = Motion {
                         target: (v, w),
                         from: (v, w),
@@ -322,7 +315,14 @@ impl Dwa {
                         hold,
                         braking,
                     };
-                    best.offer(self.roll_out(scene, motion), c.horizon);
+                    let r = self.roll_out(scene, motion);
+                    best.offer(
+                        Rollout {
+                            passive: passive[i * c.w_samples + j],
+                            ..r
+                        },
+                        c.horizon,
+                    );
                 }
             }
         }
@@ -354,6 +354,7 @@ impl Dwa {
             };
             let mut r = self.roll_out(scene, motion);
             (r.v, r.w) = (toward(s.v, v, a * period), toward(s.omega, w, alpha * period));
+            r.passive = scene.passive_ok((r.v, r.w));
             best.offer(r, c.horizon);
         }
     }
@@ -407,6 +408,7 @@ impl Dwa {
             clear_for: t.clear_for,
             min_clearance: t.min_clearance,
             score: Critic::total(&end, c),
+            passive: true,
         }
     }
 }
@@ -418,6 +420,27 @@ struct Scene<'a> {
     guide: &'a PathGuide<'a>,
     static_clearance: &'a dyn Fn([f64; 2]) -> f64,
     tracks: &'a [Track],
+    /// Passive safety's margin, the control period and the robot, while
+    /// it applies.
+    passive: Option<(f64, f64, &'a DiffDrive)>,
+}
+
+impl Scene<'_> {
+    /// The command's first period is passively safe, or passive safety
+    /// does not apply.
+    fn passive_ok(&self, command: (f64, f64)) -> bool {
+        self.passive.is_none_or(|(margin, period, robot)| {
+            passive::stops_clear(
+                self.s,
+                command,
+                period,
+                robot,
+                margin,
+                self.static_clearance,
+                self.tracks,
+            )
+        })
+    }
 }
 
 #[cfg(test)]

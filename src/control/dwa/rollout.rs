@@ -79,7 +79,7 @@ pub(super) fn generate(
 
 /// The disc's clearance at `p`, `t` s ahead: from the static obstacles and
 /// every track forecast to then; past `cap` a track changes nothing.
-fn clearance_at(
+pub(super) fn clearance_at(
     p: [f64; 2],
     t: f64,
     radius: f64,
