@@ -1,5 +1,6 @@
-//! Grid planners on 64², 256² and the 512² MovingAI map, with the
-//! `pathfinding` crate's A* on the same queries in the same run.
+//! Grid planners (A*, Jump Point Search, Dijkstra, BFS, D* Lite) on 64²,
+//! 256² and the 512² MovingAI map, with the `pathfinding` crate's A* on the
+//! same queries in the same run.
 //!
 //! `cargo bench --bench grid_planners` (add a filter such as `512` to run
 //! one map). Each benchmark plans a whole batch of queries; the reference's
@@ -13,6 +14,7 @@ use gundamq::plan::astar::AStar;
 use gundamq::plan::bfs::Bfs;
 use gundamq::plan::dijkstra::Dijkstra;
 use gundamq::plan::dstar_lite::DStarLite;
+use gundamq::plan::jps::Jps;
 use gundamq::plan::GridPlanner;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -111,14 +113,17 @@ fn reference_astar(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Option<u64>
 
 fn check_identical_costs(b: &Bench) {
     let mut ours = AStar::new(Connectivity::Eight);
+    let mut jps = Jps::new(Connectivity::Eight);
     for &(s, g) in &b.queries {
-        let a = ours.plan(&b.grid, s, g).unwrap().cost;
         let r = reference_astar(&b.grid, s, g).unwrap() as f64 / SCALE;
-        assert!(
-            (a - r).abs() < 1e-6,
-            "{}: {s} -> {g}: ours {a}, pathfinding {r}",
-            b.name
-        );
+        for (name, planner) in [("astar", &mut ours as &mut dyn GridPlanner), ("jps", &mut jps)] {
+            let a = planner.plan(&b.grid, s, g).unwrap().cost;
+            assert!(
+                (a - r).abs() < 1e-6,
+                "{}: {s} -> {g}: {name} {a}, pathfinding {r}",
+                b.name
+            );
+        }
     }
 }
 
@@ -148,6 +153,8 @@ fn grid_planners(c: &mut Criterion) {
                 )
             })
         });
+        let mut jps = Jps::new(Connectivity::Eight);
+        group.bench_function("jps/gundamq", |bench| bench.iter(|| black_box(run_batch(&mut jps, &b))));
         let mut dijkstra = Dijkstra::new(Connectivity::Eight);
         group.bench_function("dijkstra/gundamq", |bench| {
             bench.iter(|| black_box(run_batch(&mut dijkstra, &b)))

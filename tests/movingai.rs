@@ -54,3 +54,8 @@ fn adaptive_astar_matches_published_optima() {
 fn dstar_lite_matches_published_optima() {
     check(Algorithm::DstarLite);
 }
+
+#[test]
+fn jps_matches_published_optima() {
+    check(Algorithm::Jps);
+}

@@ -58,6 +58,24 @@ fn optimal_planners_match_brute_force_on_400_random_maps() {
     }
 }
 
+/// Jump Point Search prunes 8-connected search only; on 8-connected maps
+/// it is as optimal as the rest, and it refuses 4-connected search by name.
+#[test]
+fn jps_matches_brute_force_on_2000_random_maps_and_refuses_four_connectivity() {
+    let mut jps = Algorithm::Jps.planner(Connectivity::Eight, 0);
+    check_against_brute_force(Algorithm::Jps, jps.as_mut(), Connectivity::Eight, 0..2000);
+    let grid = OccupancyGrid::new(4, 4, 1.0).unwrap();
+    let err = Algorithm::Jps
+        .planner(Connectivity::Four, 0)
+        .plan(&grid, Cell::new(0, 0), Cell::new(3, 3))
+        .unwrap_err();
+    assert!(
+        matches!(err, PlanError::EightConnectedOnly { algorithm: "jps" }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("8-connected grids only"), "{err}");
+}
+
 #[test]
 fn bfs_is_optimal_with_four_connectivity() {
     let mut bfs = Algorithm::Bfs.planner(Connectivity::Four, 0);
@@ -82,15 +100,19 @@ fn bfs_with_eight_connectivity_is_valid_and_never_shorter_than_optimal() {
 /// `pathfinding`'s Dijkstra in fixed-point costs (1 and √2 scaled by 1e9) on
 /// larger maps than the brute force can handle quickly.
 #[test]
-fn astar_matches_the_pathfinding_crate_on_larger_maps() {
+fn astar_and_jps_match_the_pathfinding_crate_on_larger_maps() {
     use rand::{Rng, SeedableRng};
     const SCALE: f64 = 1e9;
-    for seed in 0..40u64 {
+    for (algo, seed) in [Algorithm::Astar, Algorithm::Jps]
+        .into_iter()
+        .flat_map(|a| (0..40u64).map(move |s| (a, s)))
+    {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let n = 64;
-        let blocked: Vec<bool> = (0..n * n).map(|_| rng.random_bool(0.3)).collect();
-        let mut grid = OccupancyGrid::from_blocked(n, n, 1.0, blocked).unwrap();
-        let (start, goal) = (Cell::new(0, 0), Cell::new(n - 1, rng.random_range(0..n)));
+        // Sides on both sides of 64 and 128 (JPS scans rows 64 cells at a time).
+        let (n, m) = [(64, 64), (63, 70), (65, 129), (100, 40), (130, 65)][seed as usize % 5];
+        let blocked: Vec<bool> = (0..n * m).map(|_| rng.random_bool(0.3)).collect();
+        let mut grid = OccupancyGrid::from_blocked(n, m, 1.0, blocked).unwrap();
+        let (start, goal) = (Cell::new(0, 0), Cell::new(n - 1, rng.random_range(0..m)));
         grid.set_blocked(start, false);
         grid.set_blocked(goal, false);
         let edges = common::explicit_edges(&grid, Connectivity::Eight);
@@ -103,13 +125,14 @@ fn astar_matches_the_pathfinding_crate_on_larger_maps() {
             |&i| adjacency[i].clone(),
             |&i| i == grid.index(goal),
         );
-        let ours = Algorithm::Astar
-            .planner(Connectivity::Eight, 0)
-            .plan(&grid, start, goal);
+        let ours = algo.planner(Connectivity::Eight, 0).plan(&grid, start, goal);
         match (reference, ours) {
-            (Some((_, cost)), Ok(plan)) => assert!((plan.cost - cost as f64 / SCALE).abs() < 1e-6, "seed {seed}"),
+            (Some((_, cost)), Ok(plan)) => {
+                assert!((plan.cost - cost as f64 / SCALE).abs() < 1e-6, "{algo} seed {seed}");
+                common::assert_valid_path(&grid, &plan.cells, start, goal, Connectivity::Eight, plan.cost);
+            }
             (None, Err(PlanError::NoPath { .. })) => {}
-            (r, o) => panic!("seed {seed}: pathfinding {r:?} vs ours {o:?}"),
+            (r, o) => panic!("{algo} seed {seed}: pathfinding {r:?} vs ours {o:?}"),
         }
     }
 }

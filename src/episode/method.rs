@@ -27,10 +27,16 @@ impl Method {
         v
     }
 
-    /// [`Method::all`], SIPP and the greedy baselines: every name that parses.
+    /// [`Method::all`], SIPP, JPS and the greedy baselines: every name that
+    /// parses.
     pub fn every() -> Vec<Method> {
         let mut v = Method::all();
-        v.extend([Method::Planner(Algorithm::Sipp), Method::Greedy, Method::GreedyEscape]);
+        v.extend([
+            Method::Planner(Algorithm::Sipp),
+            Method::Planner(Algorithm::Jps),
+            Method::Greedy,
+            Method::GreedyEscape,
+        ]);
         v
     }
 

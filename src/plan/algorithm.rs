@@ -5,6 +5,7 @@ use super::astar::AStar;
 use super::bfs::Bfs;
 use super::dijkstra::Dijkstra;
 use super::dstar_lite::DStarLitePlanner;
+use super::jps::Jps;
 use super::rrt::{Rrt, RrtConfig};
 use super::rrt_star::{RrtStar, RrtStarConfig};
 use super::sipp::Sipp;
@@ -26,6 +27,7 @@ pub enum Algorithm {
     Rrt,
     RrtStar,
     Sipp,
+    Jps,
 }
 
 impl Algorithm {
@@ -40,9 +42,9 @@ impl Algorithm {
         Algorithm::RrtStar,
     ];
 
-    /// Every planner that parses: [`Algorithm::PAPER`] and SIPP (opt-in,
-    /// `--algos sipp`, beyond the paper).
-    pub const EVERY: [Algorithm; 8] = [
+    /// Every planner that parses: [`Algorithm::PAPER`], SIPP and Jump
+    /// Point Search (opt-in, `--algos sipp,jps`, beyond the paper).
+    pub const EVERY: [Algorithm; 9] = [
         Algorithm::Bfs,
         Algorithm::Dijkstra,
         Algorithm::Astar,
@@ -51,6 +53,7 @@ impl Algorithm {
         Algorithm::Rrt,
         Algorithm::RrtStar,
         Algorithm::Sipp,
+        Algorithm::Jps,
     ];
 
     /// The command-line name.
@@ -64,6 +67,7 @@ impl Algorithm {
             Algorithm::Rrt => "rrt",
             Algorithm::RrtStar => "rrt-star",
             Algorithm::Sipp => "sipp",
+            Algorithm::Jps => "jps",
         }
     }
 
@@ -71,7 +75,12 @@ impl Algorithm {
     pub fn is_optimal(self) -> bool {
         matches!(
             self,
-            Algorithm::Dijkstra | Algorithm::Astar | Algorithm::AdaptiveAstar | Algorithm::DstarLite | Algorithm::Sipp
+            Algorithm::Dijkstra
+                | Algorithm::Astar
+                | Algorithm::AdaptiveAstar
+                | Algorithm::DstarLite
+                | Algorithm::Sipp
+                | Algorithm::Jps
         )
     }
 
@@ -96,6 +105,7 @@ impl Algorithm {
                 seed,
                 ..RrtStarConfig::default()
             })),
+            Algorithm::Jps => Box::new(Jps::new(connectivity)),
             Algorithm::Sipp => Box::new(Sipp {
                 config: super::sipp::SippConfig {
                     connectivity,

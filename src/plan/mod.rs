@@ -21,6 +21,8 @@ pub mod dijkstra;
 pub mod dstar_lite;
 pub mod fixed_cost;
 pub mod grid_space;
+pub mod jps;
+mod jps_lines;
 mod nearest;
 mod radix_heap;
 pub mod rrt;
@@ -69,6 +71,9 @@ pub enum PlanError {
     Blocked { which: &'static str, cell: Cell },
     #[error("no path from {start} to {goal}")]
     NoPath { start: Cell, goal: Cell },
+    /// A planner for 8-connected grids only was asked for 4-connected search.
+    #[error("{algorithm} searches 8-connected grids only; use connectivity 8, or astar for 4-connected search")]
+    EightConnectedOnly { algorithm: &'static str },
     /// An incremental planner was given a grid of another size than the
     /// one its search was built on.
     #[error("the grid is {width}×{height}, but the search was built on a {expected_width}×{expected_height} grid")]

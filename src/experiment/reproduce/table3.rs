@@ -167,6 +167,7 @@ pub fn display_name(m: Method) -> &'static str {
             Algorithm::Rrt => "RRT",
             Algorithm::RrtStar => "RRT*",
             Algorithm::Sipp => "SIPP",
+            Algorithm::Jps => "JPS",
         },
     }
 }
