@@ -113,7 +113,7 @@ impl Lines {
             height,
             east: Plane::new(height, width, |y, x| at(x, y)),
             west: Plane::new(height, width, |y, x| at(width - 1 - x, y)),
-            north: Plane::new(width, height, &at),
+            north: Plane::new(width, height, at),
             south: Plane::new(width, height, |x, y| at(x, height - 1 - y)),
         };
     }
