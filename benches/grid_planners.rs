@@ -1,6 +1,6 @@
-//! Grid planners (A*, Jump Point Search, Dijkstra, BFS, D* Lite) on 64²,
-//! 256² and the 512² MovingAI map, with the `pathfinding` crate's A* on the
-//! same queries in the same run.
+//! Grid planners (A*, Jump Point Search, Dijkstra, BFS, D* Lite) on 64²
+//! and 256² random maps, a 512² map of rooms and the 512² MovingAI map,
+//! with the `pathfinding` crate's A* on the same queries in the same run.
 //!
 //! `cargo bench --bench grid_planners` (add a filter such as `512` to run
 //! one map). Each benchmark plans a whole batch of queries; the reference's
@@ -36,6 +36,30 @@ fn random_grid(n: usize, density: f64, seed: u64) -> OccupancyGrid {
     OccupancyGrid::from_blocked(n, n, 1.0, blocked).unwrap()
 }
 
+/// A 512² map of 32² rooms (walls one cell thick), each wall with a
+/// door of 4 cells at a seeded place: the MovingAI "rooms" family's shape.
+fn rooms_grid(seed: u64) -> OccupancyGrid {
+    let (n, room, door) = (512, 32, 4);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut grid = OccupancyGrid::new(n, n, 1.0).unwrap();
+    for line in (room..n).step_by(room) {
+        for cell in 0..n {
+            grid.set_blocked(Cell::new(line, cell), true);
+            grid.set_blocked(Cell::new(cell, line), true);
+        }
+    }
+    for line in (room..n).step_by(room) {
+        for start in (0..n).step_by(room) {
+            let at = start + 1 + rng.random_range(0..room - door - 1);
+            for d in at..at + door {
+                grid.set_blocked(Cell::new(line, d), false);
+                grid.set_blocked(Cell::new(d, line), false);
+            }
+        }
+    }
+    grid
+}
+
 fn random_queries(grid: &OccupancyGrid, count: usize, seed: u64) -> Vec<(Cell, Cell)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::new();
@@ -60,6 +84,13 @@ fn benches() -> Vec<Bench> {
             queries,
         });
     }
+    let grid = rooms_grid(4);
+    let queries = random_queries(&grid, 40, 4);
+    out.push(Bench {
+        name: "512x512-rooms".into(),
+        grid,
+        queries,
+    });
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/movingai");
     let scen = dir.join("random512-10-0.map.scen");
     if scen.is_file() {

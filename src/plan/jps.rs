@@ -53,13 +53,24 @@ pub struct Jps {
     lines: Lines,
 }
 
-/// A jump point's search state; `seen` and `closed` are generation stamps.
+/// A jump point's search state in 16 bytes (the search's time goes to
+/// loading these): `stamp` is the generation that last wrote `g` and
+/// `parent`, shifted left, with the low bit set once the node is closed.
 #[derive(Clone, Copy, Debug, Default)]
 struct Node {
     g: Fixed,
     parent: u32,
-    seen: u32,
-    closed: u32,
+    stamp: u32,
+}
+
+impl Node {
+    fn seen(self, generation: u32) -> bool {
+        self.stamp >> 1 == generation
+    }
+
+    fn closed(self, generation: u32) -> bool {
+        self.stamp == (generation << 1) | 1
+    }
 }
 
 /// The grid as the jumps read it, and where they stop.
@@ -158,7 +169,7 @@ impl Jps {
     }
 
     fn begin(&mut self, cells: usize) {
-        if self.nodes.len() != cells || self.generation == u32::MAX {
+        if self.nodes.len() != cells || self.generation == u32::MAX >> 1 {
             self.nodes = vec![Node::default(); cells];
             self.generation = 0;
         }
@@ -216,8 +227,7 @@ impl GridPlanner for Jps {
         self.nodes[s] = Node {
             g: 0,
             parent: u32::MAX,
-            seen: generation,
-            closed: 0,
+            stamp: generation << 1,
         };
         self.heap.push(h(s), s as u32);
         let (mut expansions, mut directions) = (0, Vec::with_capacity(8));
@@ -225,10 +235,10 @@ impl GridPlanner for Jps {
         while let Some((_, index)) = self.heap.pop() {
             let u = index as usize;
             let node = self.nodes[u];
-            if node.closed == generation {
+            if node.closed(generation) {
                 continue;
             }
-            self.nodes[u].closed = generation;
+            self.nodes[u].stamp |= 1;
             expansions += 1;
             if u == target {
                 let cells = self.cells_to(grid, target);
@@ -245,16 +255,15 @@ impl GridPlanner for Jps {
                 let Some(p) = jumper.jump(at(u), d) else { continue };
                 let v = (p.1 * w as isize + p.0) as usize;
                 let n = &mut self.nodes[v];
-                if n.closed == generation {
+                if n.closed(generation) {
                     continue;
                 }
                 let g = node.g + run_cost(at(u), p);
-                if n.seen != generation || g < n.g {
+                if !n.seen(generation) || g < n.g {
                     *n = Node {
                         g,
                         parent: index,
-                        seen: generation,
-                        closed: 0,
+                        stamp: generation << 1,
                     };
                     self.heap.push(g + h(v), v as u32);
                 }
