@@ -109,6 +109,8 @@ def compare(
     *,
     follower: str = "dwa",
     phases: str = "seeded",
+    perception: str = "ground-truth",
+    passive_safety: str = "off",
     jobs: Optional[int] = None,
 ) -> list:
     """A comparison run: every (scenario, algorithm, mode, seed) episode.
@@ -125,6 +127,12 @@ def compare(
         phases: ``seeded`` (the judged protocol, as ``gundamq compare``:
             each seed but 0 meets the scripted traffic at another moment of
             its cycle) or ``as-written``.
+        perception: where the continuous stack's moving obstacles come
+            from: ``ground-truth`` (the physics world) or ``lidar`` (the
+            robot's own scan, clustered and tracked).
+        passive_safety: the DWA's rule, as ``--passive-safety``: ``off``,
+            ``preferred`` or ``required`` (only commands after which the
+            robot can still brake to rest clear of every forecast).
         jobs: worker threads (default: every core).
 
     Returns:
@@ -156,6 +164,8 @@ def compare(
             first,
             str(follower),
             str(phases),
+            str(perception),
+            str(passive_safety),
             None if jobs is None else int(jobs),
         )
     )

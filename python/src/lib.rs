@@ -485,7 +485,7 @@ fn plan(
 
 /// `compare`'s `results.json` records as a JSON string.
 #[pyfunction]
-#[pyo3(signature = (scenarios, algos, modes, seeds, first_seed, follower, phases, jobs))]
+#[pyo3(signature = (scenarios, algos, modes, seeds, first_seed, follower, phases, perception, passive_safety, jobs))]
 #[allow(clippy::too_many_arguments)]
 fn compare(
     py: Python<'_>,
@@ -496,6 +496,8 @@ fn compare(
     first_seed: u64,
     follower: &str,
     phases: &str,
+    perception: &str,
+    passive_safety: &str,
     jobs: Option<usize>,
 ) -> PyResult<String> {
     if seeds == 0 {
@@ -526,6 +528,8 @@ fn compare(
         ..Default::default()
     };
     cfg.nav.local = follower.parse().map_err(py_err)?;
+    cfg.nav.perception = perception.parse().map_err(py_err)?;
+    cfg.nav.dwa.passive_safety = passive_safety.parse().map_err(py_err)?;
     if cfg.algos.contains(&Method::GundamQ) {
         let policy = gundamq::agent::model::Policy::shipped().map_err(py_err)?;
         cfg.policy = Some(std::sync::Arc::new(policy));

@@ -83,6 +83,21 @@ def test_compare_returns_the_cli_results(cli, tmp_path):
     assert len(records) == 8 and all(r["success"] for r in records if r["mode"] == "grid")
 
 
+def test_compare_takes_the_clis_perception_and_passive_safety(cli, tmp_path):
+    kw = dict(perception="lidar", passive_safety="required")
+    records = gundamq.compare("crossing", ["astar"], ["continuous"], range(1, 3), **kw)
+    cli(
+        "compare", "crossing", "--algos", "astar", "--modes", "continuous", "--seeds", "1..3",
+        "--perception", "lidar", "--passive-safety", "required", "--out", str(tmp_path / "out"),
+    )
+    expected = json.loads(pathlib.Path(tmp_path / "out" / "results.json").read_text())
+    assert records == expected and [r["seed"] for r in records] == [1, 2]
+    with pytest.raises(ValueError, match="unknown rule `sometimes`"):
+        gundamq.compare("crossing", ["astar"], ["continuous"], 1, passive_safety="sometimes")
+    with pytest.raises(ValueError, match="unknown perception `radar`"):
+        gundamq.compare("crossing", ["astar"], ["continuous"], 1, perception="radar")
+
+
 def test_compare_takes_a_range_of_seeds():
     records = gundamq.compare(["maze"], ["bfs"], ["grid"], range(3, 5))
     assert [r["seed"] for r in records] == [3, 4]
