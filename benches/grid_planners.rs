@@ -1,5 +1,6 @@
 //! Grid planners (A*, Jump Point Search, Dijkstra, BFS, D* Lite) on 64²
-//! and 256² random maps, a 512² map of rooms and the 512² MovingAI map,
+//! and 256² random maps, a 511² maze, a 512² map of rooms and the 512²
+//! MovingAI map,
 //! with the `pathfinding` crate's A* on the same queries in the same run.
 //!
 //! `cargo bench --bench grid_planners` (add a filter such as `512` to run
@@ -60,6 +61,35 @@ fn rooms_grid(seed: u64) -> OccupancyGrid {
     grid
 }
 
+/// A 511² maze of one-cell corridors (a seeded depth-first carve on the
+/// odd cells): the corridor family, where A*'s open list and per-node
+/// bookkeeping dominate rather than its heuristic.
+fn maze_grid(seed: u64) -> OccupancyGrid {
+    let n = 511;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut grid = OccupancyGrid::from_blocked(n, n, 1.0, vec![true; n * n]).unwrap();
+    let mut stack = vec![(1usize, 1usize)];
+    grid.set_blocked(Cell::new(1, 1), false);
+    while let Some(&(x, y)) = stack.last() {
+        let next: Vec<(usize, usize)> = [(2isize, 0isize), (-2, 0), (0, 2), (0, -2)]
+            .iter()
+            .map(|&(dx, dy)| (x as isize + dx, y as isize + dy))
+            .filter(|&(nx, ny)| nx > 0 && ny > 0 && nx < n as isize - 1 && ny < n as isize - 1)
+            .map(|(nx, ny)| (nx as usize, ny as usize))
+            .filter(|&(nx, ny)| grid.is_blocked(Cell::new(nx, ny)))
+            .collect();
+        if next.is_empty() {
+            stack.pop();
+            continue;
+        }
+        let (nx, ny) = next[rng.random_range(0..next.len())];
+        grid.set_blocked(Cell::new((x + nx) / 2, (y + ny) / 2), false);
+        grid.set_blocked(Cell::new(nx, ny), false);
+        stack.push((nx, ny));
+    }
+    grid
+}
+
 fn random_queries(grid: &OccupancyGrid, count: usize, seed: u64) -> Vec<(Cell, Cell)> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut out = Vec::new();
@@ -84,6 +114,13 @@ fn benches() -> Vec<Bench> {
             queries,
         });
     }
+    let grid = maze_grid(5);
+    let queries = random_queries(&grid, 20, 5);
+    out.push(Bench {
+        name: "511x511-maze".into(),
+        grid,
+        queries,
+    });
     let grid = rooms_grid(4);
     let queries = random_queries(&grid, 40, 4);
     out.push(Bench {
