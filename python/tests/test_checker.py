@@ -1,5 +1,5 @@
 """Gymnasium's own checker passes, with no warning, for every registered
-environment in every mode it takes."""
+environment in every mode and observation it takes."""
 
 import warnings
 
@@ -9,7 +9,7 @@ from gymnasium.utils.env_checker import check_env
 
 import gundamq  # noqa: F401  (registers the environments)
 
-CASES = [
+ENVS = [
     ("gundamq/Nav-v0", {"scenario": "maze", "mode": "grid"}),
     ("gundamq/Nav-v0", {"scenario": "maze", "mode": "continuous"}),
     ("gundamq/Nav-v0", {"scenario": "crossing", "mode": "grid"}),
@@ -18,6 +18,7 @@ CASES = [
     ("gundamq/NavContinuous-v0", {"scenario": "maze"}),
     ("gundamq/NavContinuous-v0", {"scenario": "warehouse"}),
 ]
+CASES = [(env_id, dict(kw, observation=obs)) for obs in ("grid", "lidar", "both") for env_id, kw in ENVS]
 
 
 @pytest.mark.parametrize("env_id,kwargs", CASES, ids=[f"{e}-{k}" for e, k in CASES])

@@ -1,15 +1,12 @@
-"""The lidar observation (``observation="lidar"`` or ``"both"``): Gymnasium's
-checker on every combination, ranges against analytic geometry, seeded
-noise, and the vector environment."""
+"""The lidar observation (``observation="lidar"`` or ``"both"``): ranges
+against analytic geometry, seeded noise, and the vector environment
+(Gymnasium's checker on every combination is in ``test_checker.py``)."""
 
 import math
-import warnings
 from pathlib import Path
 
-import gymnasium
 import numpy as np
 import pytest
-from gymnasium.utils.env_checker import check_env
 from gymnasium.vector import SyncVectorEnv
 
 import gundamq  # noqa: F401  (registers the environments)
@@ -18,29 +15,6 @@ from gundamq.vector import NavVectorEnv
 
 ROOT = Path(__file__).resolve().parents[2]
 KOBUKI = ROOT / "robots" / "kobuki.urdf"
-
-CASES = [
-    (env_id, dict(kw, observation=obs))
-    for obs in ("lidar", "both")
-    for env_id, kw in [
-        ("gundamq/Nav-v0", {"scenario": "maze", "mode": "grid"}),
-        ("gundamq/Nav-v0", {"scenario": "maze", "mode": "continuous"}),
-        ("gundamq/Nav-v0", {"scenario": "crossing", "mode": "grid"}),
-        ("gundamq/Nav-v0", {"scenario": "crossing", "mode": "continuous"}),
-        ("gundamq/Nav-v0", {"scenario": "random:0.15", "mode": "grid"}),
-        ("gundamq/NavContinuous-v0", {"scenario": "maze"}),
-        ("gundamq/NavContinuous-v0", {"scenario": "warehouse"}),
-    ]
-]
-
-
-@pytest.mark.parametrize("env_id,kwargs", CASES, ids=[f"{e}-{k}" for e, k in CASES])
-def test_check_env_passes_without_warnings(env_id, kwargs):
-    env = gymnasium.make(env_id, **kwargs)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        check_env(env.unwrapped)
-    assert [str(w.message) for w in caught] == []
 
 
 def test_the_fields_of_each_observation():
