@@ -31,6 +31,14 @@ struct Bench {
     queries: Vec<(Cell, Cell)>,
 }
 
+impl Bench {
+    /// `count` seeded queries between connected cells of `grid`.
+    fn seeded(name: String, grid: OccupancyGrid, count: usize, seed: u64) -> Bench {
+        let queries = random_queries(&grid, count, seed);
+        Bench { name, grid, queries }
+    }
+}
+
 fn random_grid(n: usize, density: f64, seed: u64) -> OccupancyGrid {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let blocked = (0..n * n).map(|_| rng.random_bool(density)).collect();
@@ -106,28 +114,10 @@ fn random_queries(grid: &OccupancyGrid, count: usize, seed: u64) -> Vec<(Cell, C
 fn benches() -> Vec<Bench> {
     let mut out = Vec::new();
     for (n, seed) in [(64, 1), (256, 2)] {
-        let grid = random_grid(n, 0.2, seed);
-        let queries = random_queries(&grid, 20, seed);
-        out.push(Bench {
-            name: format!("{n}x{n}"),
-            grid,
-            queries,
-        });
+        out.push(Bench::seeded(format!("{n}x{n}"), random_grid(n, 0.2, seed), 20, seed));
     }
-    let grid = maze_grid(5);
-    let queries = random_queries(&grid, 20, 5);
-    out.push(Bench {
-        name: "511x511-maze".into(),
-        grid,
-        queries,
-    });
-    let grid = rooms_grid(4);
-    let queries = random_queries(&grid, 40, 4);
-    out.push(Bench {
-        name: "512x512-rooms".into(),
-        grid,
-        queries,
-    });
+    out.push(Bench::seeded("511x511-maze".into(), maze_grid(5), 20, 5));
+    out.push(Bench::seeded("512x512-rooms".into(), rooms_grid(4), 40, 4));
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/movingai");
     let scen = dir.join("random512-10-0.map.scen");
     if scen.is_file() {
@@ -147,13 +137,7 @@ fn benches() -> Vec<Bench> {
             "{} not found: using a seeded random 512² map at 10 % instead",
             scen.display()
         );
-        let grid = random_grid(512, 0.1, 3);
-        let queries = random_queries(&grid, 89, 3);
-        out.push(Bench {
-            name: "512x512-random".into(),
-            grid,
-            queries,
-        });
+        out.push(Bench::seeded("512x512-random".into(), random_grid(512, 0.1, 3), 89, 3));
     }
     out
 }
