@@ -7,6 +7,8 @@
 //! seeded phases keep those off the robot ([`crate::scenario::start`]).
 
 use crate::scenario::MovingObstacle;
+use rapier2d::math::Pose;
+use rapier2d::parry::{query, shape::Shape};
 use serde::Serialize;
 
 /// An appearance later than its schedule.
@@ -34,6 +36,13 @@ pub fn present(m: &MovingObstacle, appeared_at: &mut Option<f64>, t: f64, clear:
         *appeared_at = Some(t);
     }
     now
+}
+
+/// Whether an obstacle's shape at `at` lies farther than `stop` (the
+/// robot's stopping distance, m) from the robot's `body` at `robot`: its
+/// spot is clear for it to appear.
+pub fn spot_clear(body: (&dyn Shape, &Pose), shape: &dyn Shape, at: &Pose, stop: f64) -> bool {
+    query::distance(body.1, body.0, at, shape).is_ok_and(|d| d.distance as f64 > stop)
 }
 
 /// The robot's stopping distance at speed `v` with deceleration `a`, m.

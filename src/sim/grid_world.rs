@@ -152,8 +152,7 @@ impl GridWorld {
             let clear = || {
                 robot.as_ref().is_none_or(|(body, at, stop)| {
                     let here = pose(o.state.position, o.angle);
-                    rapier2d::parry::query::distance(at, body.as_ref(), &here, o.shape.as_ref())
-                        .is_ok_and(|d| d.distance as f64 > *stop)
+                    super::appear::spot_clear((body.as_ref(), at), o.shape.as_ref(), &here, *stop)
                 })
             };
             o.active = super::appear::present(m, &mut o.appeared_at, self.time, clear);

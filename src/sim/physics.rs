@@ -423,9 +423,12 @@ impl PhysicsWorld {
             let mut blocked = |p: [f64; 2]| script_blocked(size, statics, (shape, radius, m.angle), p);
             let target = o.state.advance(&m.script, dt, &mut blocked);
             let clear = || {
-                let at = pose(target, m.angle);
-                query::distance(&robot_pose, robot_shape.as_ref(), &at, shape.as_ref())
-                    .is_ok_and(|d| d.distance as f64 > stop)
+                super::appear::spot_clear(
+                    (robot_shape.as_ref(), &robot_pose),
+                    shape.as_ref(),
+                    &pose(target, m.angle),
+                    stop,
+                )
             };
             let active = super::appear::present(m, &mut o.appeared_at, t_next, clear);
             let body = &mut self.rapier.bodies[o.body];
