@@ -154,13 +154,7 @@ impl ScanObserver {
                 self.shapes.truncate(self.statics);
                 self.shapes
                     .extend(moving.iter().map(|s| (shared_shape(&s.shape), placed_pose(s))));
-                let [mx, my, myaw] = self.lidar.config.mount;
-                let (sin, cos) = pose[2].sin_cos();
-                let origin = [
-                    pose[0] + cos * mx - sin * my,
-                    pose[1] + sin * mx + cos * my,
-                    pose[2] + myaw,
-                ];
+                let origin = self.lidar.config.origin(pose);
                 self.scanner.scan_shapes(origin, &self.shapes, e.world().time())
             }
         };

@@ -96,6 +96,18 @@ impl LidarConfig {
         Ok(())
     }
 
+    /// The scanner's pose (x, y, heading) in the world for the robot's
+    /// base at `base` (x, y, heading).
+    pub fn origin(&self, base: [f64; 3]) -> [f64; 3] {
+        let [mx, my, myaw] = self.mount;
+        let (sin, cos) = base[2].sin_cos();
+        [
+            base[0] + cos * mx - sin * my,
+            base[1] + sin * mx + cos * my,
+            base[2] + myaw,
+        ]
+    }
+
     /// The first beam's angle and the step between beams, rad.
     pub fn angles(&self) -> (f64, f64) {
         if self.fov >= TAU - 1e-9 {

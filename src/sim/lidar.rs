@@ -143,9 +143,7 @@ impl Lidar {
     /// A scan of `world` as it is now, from the robot's pose.
     pub fn scan(&mut self, world: &PhysicsWorld) -> Scan {
         let s = world.state();
-        let [mx, my, myaw] = self.config.mount;
-        let (sin, cos) = s.theta.sin_cos();
-        let origin = [s.x + cos * mx - sin * my, s.y + sin * mx + cos * my, s.theta + myaw];
+        let origin = self.config.origin([s.x, s.y, s.theta]);
         let mut shapes = std::mem::take(&mut self.shapes);
         shapes.clear();
         world.visible_shapes(|shape, pose| shapes.push((shape.clone(), *pose)));
