@@ -54,6 +54,7 @@ pub mod metrics;
 pub mod nav;
 pub mod plan;
 pub mod render;
+pub mod replay;
 pub mod robot;
 pub mod scenario;
 pub mod sim;

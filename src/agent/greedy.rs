@@ -55,11 +55,18 @@ impl Greedy {
 
     /// The move from `here` seeing `obs`.
     pub fn act(&mut self, obs: &Observation, here: Cell) -> usize {
-        let mut q = masked(&self.scores(here), &free_moves(obs));
+        self.act_scored(obs, here).0
+    }
+
+    /// [`act`](Self::act)'s move and the scores it ranked (before the mask
+    /// and the escape).
+    pub fn act_scored(&mut self, obs: &Observation, here: Cell) -> (usize, Vec<f32>) {
+        let scores = self.scores(here);
+        let mut q = masked(&scores, &free_moves(obs));
         if let Some(e) = &mut self.escape {
             e.lower(&mut q, here);
         }
-        argmax(&q)
+        (argmax(&q), scores.to_vec())
     }
 }
 

@@ -376,7 +376,18 @@ impl Policy {
     /// probability [`epsilon`](Self::epsilon) uniformly random, else greedy.
     /// An error names the model when a Q-value is not finite.
     pub fn act_epsilon_greedy(&self, memory: &mut Memory, obs: &Observation, here: Cell) -> Result<usize> {
-        let q = self.finite(self.q_values_incremental(memory, obs))?;
+        self.act_valued(memory, obs, here).map(|(a, _)| a)
+    }
+
+    /// [`act_epsilon_greedy`](Self::act_epsilon_greedy)'s action and the
+    /// network's Q-values it was chosen from (before mask and escape).
+    pub fn act_valued(&self, memory: &mut Memory, obs: &Observation, here: Cell) -> Result<(usize, Vec<f32>)> {
+        let values = self.finite(self.q_values_incremental(memory, obs))?;
+        let action = self.choose(memory, values.clone(), obs, here);
+        Ok((action, values))
+    }
+
+    fn choose(&self, memory: &mut Memory, q: Vec<f32>, obs: &Observation, here: Cell) -> usize {
         let mut q = self.allowed(q, obs);
         if let Some(escape) = &mut memory.escape {
             escape.lower(&mut q, here);
@@ -386,10 +397,10 @@ impl Policy {
             // With every move masked there is nothing to draw from: the
             // greedy pick below stands still in the same way.
             if !choices.is_empty() {
-                return Ok(choices[memory.rng.random_range(0..choices.len())]);
+                return choices[memory.rng.random_range(0..choices.len())];
             }
         }
-        Ok(argmax(&q))
+        argmax(&q)
     }
 }
 

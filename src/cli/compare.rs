@@ -92,6 +92,8 @@ pub struct CompareArgs {
     #[arg(long, value_name = "GIB", default_value_t = gundamq::experiment::memory::DEFAULT_BUDGET_GIB,
           value_parser = super::positive_f64)]
     pub memory_budget: f64,
+    #[command(flatten)]
+    pub record: super::RecordArgs,
     /// Print exactly one JSON object with the summary rows.
     #[arg(long)]
     pub json: bool,
@@ -115,6 +117,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
         phases: Some(args.phases),
+        record: args.record.seeds(args.seeds),
         ..Default::default()
     };
     if cfg.algos.contains(&Method::GundamQ) {

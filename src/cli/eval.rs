@@ -65,6 +65,8 @@ pub struct EvalArgs {
     /// with the same loop escape) on the same episodes, as rows beside the model's.
     #[arg(long)]
     pub baselines: bool,
+    #[command(flatten)]
+    pub record: super::RecordArgs,
     /// Print exactly one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -141,8 +143,12 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
         phases: Some(args.phases),
+        record: args.record.seeds(args.seeds),
         ..Default::default()
     };
+    if cfg.record.is_some() && args.out.is_none() {
+        anyhow::bail!("--record writes the timelines under --out: give --out DIR");
+    }
     let keys = run_keys(&specs, &cfg)?;
     let inputs = super::run_inputs(&specs, args.model.as_deref());
     let set = args

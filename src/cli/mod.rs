@@ -32,6 +32,7 @@ mod eval;
 mod merge;
 mod observe;
 mod plan;
+mod replay;
 mod reproduce;
 mod robot;
 mod run;
@@ -64,6 +65,8 @@ pub enum Command {
     Robot(robot::RobotArgs),
     /// Run one episode in a physics world (no planner): goal-seek or constant wheels.
     Run(run::RunArgs),
+    /// Play recorded timelines (`--record`) side by side in one self-contained HTML page.
+    Replay(replay::ReplayArgs),
     /// The paper's Tables I–IV and figures, ours beside the paper's, into report/.
     Reproduce(reproduce::ReproduceArgs),
     /// Evaluate a trained GundamQ model with the metrics of `compare`.
@@ -76,6 +79,37 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// Print the RL environment's observation after each of a list of actions (JSON lines).
     Observe(observe::ObserveArgs),
+}
+
+/// `--record` and `--record-seeds`, shared by `compare` and `eval`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RecordArgs {
+    /// Record the timelines of the first seed's episodes (every scenario, method and mode) under
+    /// OUT/episodes/, and write OUT/replay-SCENARIO.html to watch them (`gundamq replay` plays
+    /// timeline files).
+    #[arg(long)]
+    pub record: bool,
+    /// Record these seeds' episodes instead of the first seed's (A..B or a count N meaning 0..N;
+    /// implies --record).
+    #[arg(long, value_name = "A..B")]
+    pub record_seeds: Option<gundamq::experiment::compare::SeedRange>,
+}
+
+impl RecordArgs {
+    /// The seeds to record in a run of `seeds`, if any.
+    pub fn seeds(
+        &self,
+        seeds: gundamq::experiment::compare::SeedRange,
+    ) -> Option<gundamq::experiment::compare::SeedRange> {
+        match (self.record_seeds, self.record) {
+            (Some(r), _) => Some(r),
+            (None, true) => Some(gundamq::experiment::compare::SeedRange {
+                first: seeds.first,
+                count: 1,
+            }),
+            (None, false) => None,
+        }
+    }
 }
 
 /// A library error about a setting, with the flag that sets it named
@@ -128,6 +162,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Scen(args) => scen::run(args),
         Command::Robot(args) => robot::run(args),
         Command::Run(args) => run::run(args),
+        Command::Replay(args) => replay::run(args),
         Command::Train(args) => train::run(*args),
         Command::TuneEscape(args) => tune_escape::run(args),
         Command::Eval(args) => eval::run(args),

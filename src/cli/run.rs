@@ -3,9 +3,12 @@
 use anyhow::Context;
 use clap::Args;
 use gundamq::control::parse_controller;
+use gundamq::env::Mode;
 use gundamq::episode::{check_finite, run_episode_observed, trace_csv, Episode};
 use gundamq::io::write_file_atomic;
 use gundamq::render::world_svg::{draw_world_svg, Trail, WorldPicture};
+use gundamq::replay::timeline::Metrics;
+use gundamq::replay::{file, Recorder};
 use gundamq::scenario::{PlacedShape, Scenario};
 use gundamq::sim::lidar::{scans_csv, Lidar, Scan};
 use gundamq::sim::PhysicsWorld;
@@ -37,6 +40,9 @@ pub struct RunArgs {
     /// lidar).
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// Record the episode's timeline (`gundamq replay` plays it).
+    #[arg(long, value_name = "FILE.timeline")]
+    pub record: Option<PathBuf>,
     /// Print exactly one JSON object with the summary.
     #[arg(long)]
     pub json: bool,
@@ -57,8 +63,27 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         true => Lidar::of_robot(&robot, seed)?,
         false => None,
     };
-    let (episode, scans) = run_scanned(&mut world, controller.as_mut(), lidar);
+    let mut recorder = args
+        .record
+        .as_ref()
+        .map(|_| Recorder::new(&scenario, &robot, (&controller.name(), Mode::Continuous, seed)));
+    let (episode, scans) = run_scanned(&mut world, controller.as_mut(), lidar, recorder.as_mut());
     check_finite(&episode)?;
+    if let (Some(path), Some(rec)) = (&args.record, recorder) {
+        let s = &episode.summary;
+        let metrics = Metrics {
+            success: s.success,
+            reached: s.reached,
+            collisions: s.collisions,
+            length: s.path_length,
+            optimal: None,
+            ratio: None,
+            sim_time: s.sim_time,
+            plans: 0,
+            planning_ms: 0.0,
+        };
+        file::write(path, &rec.close(metrics)).context("writing the timeline")?;
+    }
     if let Some(path) = &args.trace {
         write_file_atomic(path, trace_csv(&episode.states).as_bytes()).context("writing the trace")?;
         if !scans.is_empty() {
@@ -168,10 +193,14 @@ fn run_scanned(
     world: &mut PhysicsWorld,
     controller: &mut dyn gundamq::control::Controller,
     mut lidar: Option<Lidar>,
+    mut recorder: Option<&mut Recorder>,
 ) -> (Episode, Vec<Scan>) {
     let mut scans = Vec::new();
     let mut next_scan = 0.0;
     let episode = run_episode_observed(world, controller, &mut |w| {
+        if let Some(rec) = recorder.as_deref_mut() {
+            rec.physics(w, &w.state(), None);
+        }
         if let Some(lidar) = lidar.as_mut().filter(|_| w.time() >= next_scan - 1e-9) {
             scans.push(lidar.scan(w));
             next_scan += lidar.period();

@@ -28,13 +28,14 @@ use crate::env::{
     ActionMeaning, ContinuousEnv, Env, GridEnv, Mode, Observation, ObservationConfig, RewardConfig, StepInfo,
 };
 use crate::grid::Cell;
+use crate::replay::Recorder;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::Result;
 use std::time::Instant;
 
 /// What decides an episode's moves: a policy, or the greedy baseline.
-enum Decider<'a> {
+pub enum Decider<'a> {
     Policy(&'a Policy),
     /// The loop escape's constant, or none.
     Greedy {
@@ -110,10 +111,11 @@ enum Deciding<'a> {
 }
 
 impl Deciding<'_> {
-    fn act(&mut self, obs: &Observation, here: Cell) -> Result<usize> {
+    /// The move, and the values it was chosen by.
+    fn act(&mut self, obs: &Observation, here: Cell) -> Result<(usize, Vec<f32>)> {
         match self {
-            Deciding::Policy(p, memory) => p.act_epsilon_greedy(memory, obs, here),
-            Deciding::Greedy(g) => Ok(g.act(obs, here)),
+            Deciding::Policy(p, memory) => p.act_valued(memory, obs, here),
+            Deciding::Greedy(g) => Ok(g.act_scored(obs, here)),
         }
     }
 }
@@ -128,7 +130,7 @@ pub fn run_learned(
     (mode, seed): (Mode, u64),
     nav: &NavConfig,
 ) -> Result<EpisodeRecord> {
-    run_decided(scenario, robot, Decider::Policy(policy), (mode, seed), nav)
+    run_decided(scenario, robot, Decider::Policy(policy), (mode, seed), nav, None)
 }
 
 /// Runs one episode of the greedy baseline, with the loop escape at this
@@ -140,7 +142,7 @@ pub fn run_greedy(
     (mode, seed): (Mode, u64),
     nav: &NavConfig,
 ) -> Result<EpisodeRecord> {
-    run_decided(scenario, robot, Decider::Greedy { escape }, (mode, seed), nav)
+    run_decided(scenario, robot, Decider::Greedy { escape }, (mode, seed), nav, None)
 }
 
 /// The safety layer `nav` asks for: the DWA when it is the follower, and
@@ -157,12 +159,14 @@ fn shield(scenario: &Scenario, nav: &NavConfig) -> Result<Option<Shield>> {
     Ok(Some(shield))
 }
 
-fn run_decided(
+/// One episode of `decider`, recording its timeline into `rec` when given.
+pub fn run_decided(
     scenario: &Scenario,
     robot: &DiffDrive,
     decider: Decider,
     (mode, seed): (Mode, u64),
     nav: &NavConfig,
+    rec: Option<&mut Recorder>,
 ) -> Result<EpisodeRecord> {
     let wall = Instant::now();
     // The optimum is the world's; the moves are made on the decider's grid.
@@ -175,8 +179,8 @@ fn run_decided(
         ..scenario.clone()
     };
     let outcome = match mode {
-        Mode::Grid => decided_on_grid((own, world), robot, &decider, seed, nav)?,
-        Mode::Continuous => decided_in_physics((own, world), robot, &decider, seed, nav)?,
+        Mode::Grid => decided_on_grid((own, world), robot, &decider, (seed, nav), rec)?,
+        Mode::Continuous => decided_in_physics((own, world), robot, &decider, (seed, nav), rec)?,
     };
     // Where the decider's grid has no free cell at the start or the goal
     // that the world's own grid has, it cannot start: a failed episode,
@@ -203,8 +207,8 @@ fn decided_on_grid(
     (own, world): (&Scenario, &Scenario),
     robot: &DiffDrive,
     decider: &Decider,
-    seed: u64,
-    nav: &NavConfig,
+    (seed, nav): (u64, &NavConfig),
+    mut rec: Option<&mut Recorder>,
 ) -> Result<Option<Outcome>> {
     let obs_cfg = decider.observation();
     let make = |s: &Scenario| GridEnv::new(s, robot, obs_cfg, RewardConfig::default());
@@ -212,11 +216,20 @@ fn decided_on_grid(
         return Ok(None);
     };
     env.set_sweep_mask(nav.prediction);
-    let (cells, info, decisions) = episode(&mut env, decider, seed, |e, out| match e.walked() {
+    let trace = |e: &GridEnv, out: &mut Vec<Cell>| match e.walked() {
         [] => out.push(e.cell()),
         walked => out.extend_from_slice(walked),
-    })?;
-    Ok(Some(Outcome {
+    };
+    let frame = |e: &GridEnv, rec: &mut Recorder| {
+        let (x, y) = e.world().static_grid.cell_center(e.cell());
+        let speed = match e.walked() {
+            [] => 0.0,
+            _ => robot.limits.max_linear_speed,
+        };
+        rec.grid(e.world(), [x, y], speed);
+    };
+    let (cells, info, decisions) = episode(&mut env, decider, seed, trace, (rec.as_deref_mut(), frame))?;
+    let outcome = Outcome {
         reached: info.reached,
         collisions: info.collision as usize,
         // The collision ends the episode: it struck a robot that
@@ -236,7 +249,11 @@ fn decided_on_grid(
         },
         appear_delays: env.world().appear_delays(),
         ..Outcome::of_cells(&cells, own.resolution, info.time)
-    }))
+    };
+    if let (Some(rec), Some(c)) = (rec, outcome.contacts.first()) {
+        rec.collision(info.time, c);
+    }
+    Ok(Some(outcome))
 }
 
 /// A continuous-mode episode of `decider` with its `own` grid's cells in
@@ -245,8 +262,8 @@ fn decided_in_physics(
     (own, world): (&Scenario, &Scenario),
     robot: &DiffDrive,
     decider: &Decider,
-    seed: u64,
-    nav: &NavConfig,
+    (seed, nav): (u64, &NavConfig),
+    rec: Option<&mut Recorder>,
 ) -> Result<Option<Outcome>> {
     let obs_cfg = decider.observation();
     let make = |s: &Scenario| {
@@ -267,10 +284,12 @@ fn decided_in_physics(
         env.shield = shield(world, nav)?;
         env.set_sweep_mask(nav.prediction);
     }
-    let (states, info, decisions) = episode(&mut env, decider, seed, |e, out| match e.periods() {
+    let trace = |e: &ContinuousEnv, out: &mut Vec<_>| match e.periods() {
         [] => out.push(e.world().state()),
         periods => out.extend_from_slice(periods),
-    })?;
+    };
+    let frame = |e: &ContinuousEnv, rec: &mut Recorder| rec.physics(e.world(), &e.world().state(), None);
+    let (states, info, decisions) = episode(&mut env, decider, seed, trace, (rec, frame))?;
     Ok(Some(Outcome {
         reached: info.reached,
         collisions: env.world().collision_events(),
@@ -298,11 +317,14 @@ fn on_own_grid<E>(make: impl Fn(&Scenario) -> Result<E>, own: &Scenario, world: 
 /// Runs `decider` from `reset(seed)` to the episode's end; returns what
 /// `at(env, trace)` pushed after the reset and after every step, the last
 /// step's info, and the number of decisions with their total time, ms.
+/// With a recorder, `frame` records the env at the same instants, and each
+/// decision goes with the frame it was made on.
 fn episode<E: Env, T>(
     env: &mut E,
     decider: &Decider,
     seed: u64,
     at: impl Fn(&E, &mut Vec<T>),
+    (mut rec, frame): (Option<&mut Recorder>, impl Fn(&E, &mut Recorder)),
 ) -> Result<(Vec<T>, StepInfo, (usize, f64))> {
     let mut deciding = match decider {
         Decider::Policy(p) => Deciding::Policy(p, Box::new(p.episode_memory(env, seed))),
@@ -312,16 +334,23 @@ fn episode<E: Env, T>(
     let mut obs = obs.clone();
     let mut trace = Vec::new();
     at(env, &mut trace);
+    if let Some(rec) = rec.as_deref_mut() {
+        frame(env, rec);
+    }
     let (mut decisions, mut ms) = (0, 0.0);
     while !(info.terminated || info.truncated || info.reached) {
         let t0 = Instant::now();
-        let a = deciding.act(&obs, env.decision_cell())?;
+        let (a, values) = deciding.act(&obs, env.decision_cell())?;
         ms += t0.elapsed().as_secs_f64() * 1e3;
         decisions += 1;
         let (next, i) = env.step(a);
         obs.clone_from(next);
         info = i;
         at(env, &mut trace);
+        if let Some(rec) = rec.as_deref_mut() {
+            rec.decision(a, values);
+            frame(env, rec);
+        }
     }
     Ok((trace, info, (decisions, ms)))
 }

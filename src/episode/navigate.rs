@@ -36,12 +36,19 @@ use super::record::{move_contact, record, Episode, EpisodeRecord, Outcome, Refer
 use crate::env::Mode;
 use crate::nav::{ContinuousStack, GridStack, PlanTarget, PlannerChoice};
 use crate::plan::Algorithm;
+use crate::replay::Recorder;
 use crate::robot::DiffDrive;
 use crate::scenario::Scenario;
 use crate::sim::appear::stopping_distance;
 use crate::sim::{GridWorld, PhysicsWorld};
 use crate::Result;
 use std::time::Instant;
+
+/// Cell `c`'s centre, m.
+fn centre(gw: &GridWorld, c: crate::grid::Cell) -> [f64; 2] {
+    let (x, y) = gw.static_grid.cell_center(c);
+    [x, y]
+}
 
 pub use crate::nav::{NavConfig, ORACLE_HORIZON};
 
@@ -54,9 +61,20 @@ pub fn run_navigation(
     seed: u64,
     cfg: &NavConfig,
 ) -> Result<EpisodeRecord> {
+    run_navigation_recorded(scenario, robot, (algo, mode, seed), cfg, None)
+}
+
+/// [`run_navigation`], recording its timeline into `rec` when given.
+pub fn run_navigation_recorded(
+    scenario: &Scenario,
+    robot: &DiffDrive,
+    (algo, mode, seed): (Algorithm, Mode, u64),
+    cfg: &NavConfig,
+    rec: Option<&mut Recorder>,
+) -> Result<EpisodeRecord> {
     match mode {
-        Mode::Continuous => continuous(scenario, robot, algo, seed, cfg),
-        Mode::Grid => grid(scenario, robot, algo, seed, cfg),
+        Mode::Continuous => continuous(scenario, robot, (algo, seed), cfg, rec),
+        Mode::Grid => grid(scenario, robot, (algo, seed), cfg, rec),
     }
 }
 
@@ -68,9 +86,9 @@ fn target(reference: &Reference, scenario: &Scenario) -> PlanTarget {
 fn continuous(
     scenario: &Scenario,
     robot: &DiffDrive,
-    algo: Algorithm,
-    seed: u64,
+    (algo, seed): (Algorithm, u64),
     cfg: &NavConfig,
+    mut rec: Option<&mut Recorder>,
 ) -> Result<EpisodeRecord> {
     let wall = Instant::now();
     let reference = Reference::new(scenario, robot.footprint_radius)?;
@@ -83,12 +101,19 @@ fn continuous(
     let mut reached = dist(states[0].x, states[0].y) <= goal.tolerance;
     while !reached && world.time() < scenario.timing.time_limit - 1e-9 {
         let s = *states.last().expect("non-empty");
+        let plans = stack.plans();
         let cmd = stack.command(&world, &s);
+        if let Some(rec) = rec.as_deref_mut() {
+            record_decision(rec, &world, &s, cmd, (&stack, plans));
+        }
         world.set_wheel_speeds(cmd);
         let next = world.control_step();
         stack.observe_step(&world, &next);
         reached = dist(next.x, next.y) <= goal.tolerance;
         states.push(next);
+    }
+    if let Some(rec) = rec {
+        rec.physics(&world, states.last().expect("non-empty"), None);
     }
     let outcome = Outcome {
         reached,
@@ -112,7 +137,29 @@ fn continuous(
     Ok(record(episode, outcome))
 }
 
-fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg: &NavConfig) -> Result<EpisodeRecord> {
+/// Records the frame a continuous command was decided on, and the plan
+/// and stop it brought (`plans`: the stack's count before it).
+fn record_decision(
+    rec: &mut Recorder,
+    world: &PhysicsWorld,
+    s: &crate::sim::RobotState,
+    cmd: crate::robot::WheelSpeeds,
+    (stack, plans): (&ContinuousStack, usize),
+) {
+    rec.physics(world, s, Some(cmd));
+    if stack.plans() > plans {
+        rec.plan(s.t, stack.last_failure.is_none().then(|| stack.path()).flatten());
+    }
+    rec.stop(s.t, stack.stopped);
+}
+
+fn grid(
+    scenario: &Scenario,
+    robot: &DiffDrive,
+    (algo, seed): (Algorithm, u64),
+    cfg: &NavConfig,
+    mut rec: Option<&mut Recorder>,
+) -> Result<EpisodeRecord> {
     let wall = Instant::now();
     let radius = robot.footprint_radius;
     let reference = Reference::new(scenario, radius)?;
@@ -143,9 +190,17 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
     let (mut collisions, mut touching) = (0usize, false);
     let mut struck_while_stopped = 0usize;
     let mut contacts = Vec::new();
+    if let Some(rec) = rec.as_deref_mut() {
+        rec.grid(&gw, centre(&gw, here), 0.0);
+    }
     while here != goal && gw.time() < scenario.timing.time_limit - 1e-9 {
         let was = here;
+        let plans = stack.plans();
         let mv = stack.decide(&gw, here);
+        if let Some(rec) = rec.as_deref_mut().filter(|_| stack.plans() > plans) {
+            let path: Vec<[f64; 2]> = stack.path().iter().map(|&c| centre(&gw, c)).collect();
+            rec.plan(gw.time(), stack.last_failure.is_none().then_some(&path[..]));
+        }
         here = mv.to;
         let speed = if here == was {
             0.0
@@ -159,10 +214,16 @@ fn grid(scenario: &Scenario, robot: &DiffDrive, algo: Algorithm, seed: u64, cfg:
         );
         gw.advance(mv.dt);
         cells.push(here);
+        if let Some(rec) = rec.as_deref_mut() {
+            rec.grid(&gw, centre(&gw, here), speed);
+        }
         let now = gw.moving_at(here);
         if now && !touching {
             collisions += 1;
             contacts.push(move_contact(&gw, (was, here), res, mv.dt));
+            if let (Some(rec), Some(c)) = (rec.as_deref_mut(), contacts.last()) {
+                rec.collision(gw.time(), c);
+            }
             if here == was {
                 struck_while_stopped += 1;
             }

@@ -73,6 +73,10 @@ pub struct EpisodeRecord {
     /// Robot positions, m (for pictures; not in `results.csv` or
     /// `results.json`, kept in a shard's `episodes.json`).
     pub trajectory: Vec<[f64; 2]>,
+    /// The episode's recorded timeline (`compare --record`; never in the
+    /// tables or shard files).
+    #[serde(skip)]
+    pub timeline: Option<Box<crate::replay::Timeline>>,
     /// Each contact's start: where the robot was, what it touched and who
     /// closed in ([`Contact`]; the pictures mark them).
     #[serde(default)]
@@ -299,5 +303,6 @@ pub(crate) fn record(e: Episode, o: Outcome) -> EpisodeRecord {
         trajectory: o.trajectory,
         contacts: o.contacts,
         appear_delays: o.appear_delays,
+        timeline: None,
     }
 }

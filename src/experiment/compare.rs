@@ -12,11 +12,12 @@ use super::slice::Shard;
 use super::suite::ScenarioSpec;
 use crate::agent::model::Policy;
 use crate::env::Mode;
-use crate::episode::learned::{run_greedy, run_learned};
-use crate::episode::navigate::{run_navigation, NavConfig};
+use crate::episode::learned::{run_decided, Decider};
+use crate::episode::navigate::{run_navigation_recorded, NavConfig};
 use crate::episode::EpisodeRecord;
 pub use crate::episode::Method;
 use crate::plan::Algorithm;
+use crate::replay::Recorder;
 use crate::scenario::Phases;
 use crate::{Error, Result};
 use rayon::prelude::*;
@@ -117,6 +118,9 @@ pub struct CompareConfig {
     /// Every scenario's phase rule replaced by this one (`--phases`);
     /// `None`: each scenario's own ([`crate::scenario::Phases`]).
     pub phases: Option<Phases>,
+    /// Record the timelines of these seeds' episodes (every scenario,
+    /// method and mode) into the records ([`EpisodeRecord::timeline`]).
+    pub record: Option<SeedRange>,
     /// Set (by a signal handler, say) to stop the run between episodes:
     /// the episodes not yet started are not run, and the run fails.
     pub cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
@@ -136,6 +140,7 @@ impl Default for CompareConfig {
             all_trajectories: false,
             greedy_revisit_penalty: crate::agent::greedy::GREEDY_REVISIT_PENALTY,
             phases: None,
+            record: None,
             cancel: None,
         }
     }
@@ -182,19 +187,18 @@ pub fn run_compare(
             }
             let spec = &specs[si];
             let scenario = spec.scenario_with(seed, cfg.phases)?;
+            let robot = &robots[si];
+            let mut recorder = cfg
+                .record
+                .filter(|r| (r.first..r.end()).contains(&seed))
+                .map(|_| Recorder::new(&scenario, robot, (method.name(), mode, seed)));
+            let rec = recorder.as_mut();
             let mut record = match method {
-                Method::Planner(algo) => run_navigation(&scenario, &robots[si], algo, mode, seed, &cfg.nav)?,
-                Method::GundamQ => {
-                    let policy = cfg.policy.as_ref().expect("checked above");
-                    run_learned(&scenario, &robots[si], policy, (mode, seed), &cfg.nav)?
-                }
-                Method::Greedy => run_greedy(&scenario, &robots[si], None, (mode, seed), &cfg.nav)?,
-                Method::GreedyEscape => {
-                    let escape = Some(cfg.greedy_revisit_penalty);
-                    run_greedy(&scenario, &robots[si], escape, (mode, seed), &cfg.nav)?
-                }
+                Method::Planner(algo) => run_navigation_recorded(&scenario, robot, (algo, mode, seed), &cfg.nav, rec)?,
+                _ => run_decided(&scenario, robot, decider(method, cfg), (mode, seed), &cfg.nav, rec)?,
             };
             record.scenario = spec.name();
+            record.timeline = recorder.map(|r| Box::new(r.finish(&record)));
             if seed != cfg.first_seed && !cfg.all_trajectories {
                 record.trajectory = Vec::new();
             }
@@ -202,6 +206,17 @@ pub fn run_compare(
             Ok(record)
         })
         .collect()
+}
+
+/// What decides a learned kind of method's moves.
+fn decider(method: Method, cfg: &CompareConfig) -> Decider<'_> {
+    match method {
+        Method::GundamQ => Decider::Policy(cfg.policy.as_ref().expect("checked before the run")),
+        Method::GreedyEscape => Decider::Greedy {
+            escape: Some(cfg.greedy_revisit_penalty),
+        },
+        Method::Greedy | Method::Planner(_) => Decider::Greedy { escape: None },
+    }
 }
 
 /// The most worker threads a run may start per core: more only wait for a

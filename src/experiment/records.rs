@@ -109,6 +109,7 @@ mod tests {
             trajectory: vec![],
             contacts: vec![],
             appear_delays: vec![],
+            timeline: None,
             at_fault: 0,
             traffic: Default::default(),
         }

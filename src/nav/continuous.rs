@@ -88,6 +88,8 @@ pub struct ContinuousStack<'a> {
     blocked_ahead: bool,
     /// Why the last plan failed, when it did.
     pub last_failure: Option<PlanFailure>,
+    /// The emergency stop zeroed the last command.
+    pub stopped: bool,
     /// Wall time spent planning, ms.
     pub planning_ms: f64,
 }
@@ -148,6 +150,7 @@ impl<'a> ContinuousStack<'a> {
             stand_at: [scenario.robot.start[0], scenario.robot.start[1]],
             blocked_ahead: false,
             last_failure: None,
+            stopped: false,
             planning_ms: 0.0,
         })
     }
@@ -155,6 +158,11 @@ impl<'a> ContinuousStack<'a> {
     /// Plans made so far.
     pub fn plans(&self) -> usize {
         self.policy.plans()
+    }
+
+    /// The path being followed, m (none after a failed plan that left none).
+    pub fn path(&self) -> Option<&[[f64; 2]]> {
+        self.follower.as_ref().map(|f| f.path())
     }
 
     /// The wheel command for the next control period from the measured
@@ -188,6 +196,7 @@ impl<'a> ContinuousStack<'a> {
             && imminent_collision_with(&seen, period, s, self.robot, self.cfg.stop_margin);
         drop(seen);
         self.last_seen = last;
+        self.stopped = stop;
         if stop {
             WheelSpeeds::default()
         } else {

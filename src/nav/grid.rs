@@ -110,6 +110,11 @@ impl<'a> GridStack<'a> {
         self.policy.plans()
     }
 
+    /// The cells being followed, from the one the robot is on.
+    pub fn path(&self) -> &[Cell] {
+        self.path.get(self.step..).unwrap_or_default()
+    }
+
     /// Where the robot on `here` goes this tick.
     pub fn decide(&mut self, gw: &GridWorld, here: Cell) -> GridMove {
         let timed = self.planner.algo == Algorithm::Sipp;

@@ -2,10 +2,10 @@
 //! and geometry (area, bounding box, point containment). The physics and
 //! the rasterizer turn them into parry shapes.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// A shape in its own frame (centred on the origin).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "kebab-case")]
 pub enum Shape {
     Circle {
@@ -22,7 +22,7 @@ pub enum Shape {
 }
 
 /// A shape placed in the world: centre `(x, y)`, rotation `angle` (rad).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlacedShape {
     pub shape: Shape,
     pub position: [f64; 2],

@@ -371,6 +371,14 @@ impl GridWorld {
             .map(|(o, _)| o.active.then_some((o.state.position, o.radius)))
     }
 
+    /// Each moving obstacle's `[x, y, θ]` now, `None` while it is inactive.
+    pub fn obstacle_poses(&self) -> Vec<Option<[f64; 3]>> {
+        self.obstacles
+            .iter()
+            .map(|o| o.active.then_some([o.state.position[0], o.state.position[1], o.angle]))
+            .collect()
+    }
+
     pub fn obstacle_shapes(&self) -> Vec<crate::scenario::PlacedShape> {
         self.obstacles
             .iter()

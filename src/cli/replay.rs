@@ -1,0 +1,49 @@
+//! `gundamq replay`: recorded timelines as one self-contained HTML page.
+
+use anyhow::{bail, Context};
+use clap::Args;
+use gundamq::io::write_file_atomic;
+use gundamq::replay::{file, html};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct ReplayArgs {
+    /// Timeline files (`compare --record` writes them under OUT/episodes/); several play side by
+    /// side on one clock.
+    #[arg(required = true, value_name = "FILE.timeline")]
+    pub files: Vec<PathBuf>,
+    /// Write the viewer page here: one HTML file that works offline (open `OUT.html#t=12.5` to
+    /// start at 12.5 s).
+    #[arg(long, value_name = "OUT.html")]
+    pub html: Option<PathBuf>,
+    /// The page's title [default: the first timeline's scenario].
+    #[arg(long)]
+    pub title: Option<String>,
+}
+
+pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
+    let Some(out) = &args.html else {
+        bail!("nothing to write: give --html OUT.html");
+    };
+    let timelines = args
+        .files
+        .iter()
+        .map(|f| file::read(f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let title = args.title.clone().unwrap_or_else(|| {
+        let first = &timelines[0].header;
+        format!("gundamq replay · {}", first.scenario)
+    });
+    let refs: Vec<_> = timelines.iter().collect();
+    let page = html::page(&title, &refs);
+    write_file_atomic(out, page.as_bytes()).with_context(|| format!("writing {}", out.display()))?;
+    outln!(
+        "{}: {} timeline{} ({:.1} s), {} KB",
+        out.display(),
+        timelines.len(),
+        if timelines.len() == 1 { "" } else { "s" },
+        timelines.iter().map(|t| t.duration()).fold(0.0, f64::max),
+        page.len() / 1024
+    )?;
+    Ok(())
+}

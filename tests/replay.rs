@@ -1,0 +1,270 @@
+//! Recorded timelines: what they hold against the episode that made them
+//! (its record's trajectory and length, the scripts replayed on their own),
+//! their file format's checks, and their size at the scale of a long crowded
+//! episode.
+
+use gundamq::env::Mode;
+use gundamq::episode::navigate::run_navigation_recorded;
+use gundamq::episode::navigate::NavConfig;
+use gundamq::plan::Algorithm;
+use gundamq::replay::timeline::{Frame, Header, RobotBody};
+use gundamq::replay::{file, html, EventKind, Recorder, Timeline};
+use gundamq::scenario::{Scenario, Shape};
+use gundamq::sim::GridWorld;
+use std::path::{Path, PathBuf};
+
+fn crossing() -> Scenario {
+    Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/crossing.toml")).unwrap()
+}
+
+fn recorded(s: &Scenario, algo: Algorithm, mode: Mode, seed: u64) -> (gundamq::episode::EpisodeRecord, Timeline) {
+    let robot = s.robot.load().unwrap();
+    let mut rec = Recorder::new(s, &robot, (algo.name(), mode, seed));
+    let record = run_navigation_recorded(s, &robot, (algo, mode, seed), &NavConfig::default(), Some(&mut rec)).unwrap();
+    let timeline = rec.finish(&record);
+    (record, timeline)
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gundamq-replay-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn a_continuous_timeline_is_the_episodes_own_trajectory_step_by_step() {
+    let s = crossing();
+    let (record, t) = recorded(&s, Algorithm::Astar, Mode::Continuous, 0);
+    assert!(record.success, "the reference episode succeeds");
+    // One frame per measured state: the start and every control step.
+    let poses: Vec<[f64; 2]> = t.frames.iter().map(|f| [f.pose[0] as f64, f.pose[1] as f64]).collect();
+    assert_eq!(poses.len(), record.trajectory.len());
+    for (p, q) in poses.iter().zip(&record.trajectory) {
+        assert!(
+            (p[0] - q[0]).abs() < 1e-5 && (p[1] - q[1]).abs() < 1e-5,
+            "{p:?} vs {q:?}"
+        );
+    }
+    let period = s.timing.control_period as f32;
+    for w in t.frames.windows(2) {
+        assert!(
+            (w[1].t - w[0].t - period).abs() < 1e-4,
+            "frames one control period apart"
+        );
+    }
+    assert!(
+        t.frames[..t.frames.len() - 1].iter().all(|f| f.wheels.is_some()),
+        "each command is kept"
+    );
+    // Every plan is in the events, and the arrival closes them.
+    let replans = t
+        .events
+        .iter()
+        .filter(|e| matches!(e.kind, EventKind::Replan { .. }))
+        .count();
+    assert_eq!(replans, record.plans);
+    assert!(!t.plans.is_empty() && t.plans.len() <= record.plans);
+    assert!(matches!(t.events.last().unwrap().kind, EventKind::Goal));
+    let m = t.metrics.as_ref().unwrap();
+    assert_eq!(
+        (m.success, m.collisions, m.length),
+        (record.success, record.collisions, record.length)
+    );
+    // Interpolation halfway between two frames lies halfway.
+    let (a, b) = (&t.frames[10], &t.frames[11]);
+    let mid = t.pose_at(f64::from(a.t + b.t) / 2.0).unwrap();
+    assert!((mid[0] - f64::from(a.pose[0] + b.pose[0]) / 2.0).abs() < 1e-5);
+}
+
+#[test]
+fn grid_timeline_movers_are_the_scripts_replayed_alone() {
+    let s = crossing();
+    let (record, t) = recorded(&s, Algorithm::Astar, Mode::Grid, 3);
+    assert_eq!(t.header.movers.len(), s.moving.len());
+    let robot = s.robot.load().unwrap();
+    // The crossing's walkers follow their scripts whatever the robot does:
+    // a world of the same seed, advanced by the recorded ticks, has them
+    // where the timeline does.
+    let mut gw = GridWorld::new(&s, robot.footprint_radius, 3).unwrap();
+    let mut now = 0.0;
+    for f in &t.frames {
+        gw.advance(f64::from(f.t) - now);
+        now = f64::from(f.t);
+        for (i, (got, want)) in f.movers.iter().zip(gw.obstacle_poses()).enumerate() {
+            match (got, want) {
+                (Some(g), Some(w)) => assert!(
+                    (f64::from(g[0]) - w[0]).abs() < 1e-4 && (f64::from(g[1]) - w[1]).abs() < 1e-4,
+                    "mover {i} at t = {}: {g:?} vs {w:?}",
+                    f.t
+                ),
+                (None, None) => {}
+                other => panic!("mover {i} at t = {}: {other:?}", f.t),
+            }
+        }
+    }
+    let walked: f64 = t
+        .frames
+        .windows(2)
+        .map(|w| f64::from(w[1].pose[0] - w[0].pose[0]).hypot(f64::from(w[1].pose[1] - w[0].pose[1])))
+        .sum();
+    assert!((walked - record.length).abs() < 1e-3, "{walked} vs {}", record.length);
+}
+
+#[test]
+fn a_contact_becomes_a_collision_event_where_the_robot_was() {
+    use gundamq::control::parse_controller;
+    use gundamq::episode::run_episode_observed;
+    use gundamq::sim::PhysicsWorld;
+    // Full speed straight into the border wall.
+    let s = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/empty.toml")).unwrap();
+    let robot = s.robot.load().unwrap();
+    let mut world = PhysicsWorld::new(&s, &robot, 0).unwrap();
+    let mut controller = parse_controller("wheels:-8,-8").unwrap();
+    let mut rec = Recorder::new(&s, &robot, ("wheels", Mode::Continuous, 0));
+    let episode = run_episode_observed(&mut world, controller.as_mut(), &mut |w| {
+        rec.physics(w, &w.state(), None)
+    });
+    assert!(episode.summary.collisions > 0, "the robot hits the wall");
+    let hits: Vec<_> = rec
+        .clone()
+        .close(gundamq::replay::timeline::Metrics {
+            success: false,
+            reached: false,
+            collisions: episode.summary.collisions,
+            length: episode.summary.path_length,
+            optimal: None,
+            ratio: None,
+            sim_time: episode.summary.sim_time,
+            plans: 0,
+            planning_ms: 0.0,
+        })
+        .events
+        .into_iter()
+        .filter_map(|e| match e.kind {
+            EventKind::Collision { at, with } => Some((e.t, at, with)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(hits.len(), episode.summary.collisions);
+    let (t, at, with) = &hits[0];
+    assert_eq!(with, "static");
+    // Where the robot was at that moment, per the trace.
+    let state = episode.states.iter().find(|st| (st.t as f32 - t).abs() < 1e-4).unwrap();
+    assert!((f64::from(at[0]) - state.x).abs() < 0.2 && (f64::from(at[1]) - state.y).abs() < 0.2);
+}
+
+#[test]
+fn files_round_trip_and_bad_ones_get_errors_naming_them() {
+    let (_, t) = recorded(&crossing(), Algorithm::Astar, Mode::Grid, 0);
+    let d = dir("files");
+    let path = d.join("a.timeline");
+    file::write(&path, &t).unwrap();
+    assert_eq!(file::read(&path).unwrap(), t);
+    let bytes = std::fs::read(&path).unwrap();
+    // Truncated.
+    let cut = d.join("cut.timeline");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let e = file::read(&cut).unwrap_err().to_string();
+    assert!(e.contains("cut.timeline") && e.contains("truncated"), "{e}");
+    // Another version.
+    let mut other = t.clone();
+    other.version = 99;
+    let newer = d.join("newer.timeline");
+    std::fs::write(&newer, file::to_bytes(&other)).unwrap();
+    let e = file::read(&newer).unwrap_err().to_string();
+    assert!(
+        e.contains("newer.timeline") && e.contains("version 99") && e.contains("version 1"),
+        "{e}"
+    );
+    // Not a timeline at all.
+    let json = d.join("results.json");
+    std::fs::write(&json, b"{\"a\": 1}").unwrap();
+    let e = file::read(&json).unwrap_err().to_string();
+    assert!(e.contains("results.json"), "{e}");
+    // A frame that lost a mover.
+    let mut broken = t.clone();
+    broken.frames[3].movers.pop();
+    let e = file::from_bytes(&file::to_bytes(&broken), Path::new("x.timeline"))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("frame 3") && e.contains("moving obstacles"), "{e}");
+    std::fs::remove_dir_all(d).ok();
+}
+
+/// A 200 s episode at 10 Hz among 100 moving obstacles.
+fn crowded() -> Timeline {
+    let movers = 100;
+    let mut t = Timeline::new(Header {
+        scenario: "crowd".into(),
+        method: "astar".into(),
+        mode: Mode::Continuous,
+        seed: 0,
+        size: [40.0, 40.0],
+        resolution: 0.25,
+        statics: Vec::new(),
+        movers: vec![Shape::Circle { radius: 0.3 }; movers],
+        robot: RobotBody {
+            name: "r".into(),
+            radius: 0.2,
+        },
+        goal: [39.0, 39.0],
+        goal_tolerance: 0.3,
+    });
+    for k in 0..2000 {
+        let s = k as f32 * 0.1;
+        t.frames.push(Frame {
+            t: s,
+            pose: [0.013 * s + 0.5, 0.017 * s + 0.5, 0.3 * s.sin()],
+            v: 0.5,
+            omega: 0.1,
+            wheels: Some([3.1, 3.3]),
+            movers: (0..movers)
+                .map(|i| {
+                    Some([
+                        20.0 + 15.0 * (s * 0.1 + i as f32).cos(),
+                        20.0 + 15.0 * (s * 0.1 + i as f32).sin(),
+                        s,
+                    ])
+                })
+                .collect(),
+            decision: None,
+        });
+    }
+    t
+}
+
+#[test]
+fn a_long_crowded_episode_stays_a_few_megabytes() {
+    let t = crowded();
+    let bytes = file::to_bytes(&t);
+    let page = html::page("crowd", &[&t]);
+    eprintln!(
+        "200 s at 10 Hz, 100 movers: timeline {} KB, page {} KB",
+        bytes.len() / 1024,
+        page.len() / 1024
+    );
+    assert!(bytes.len() < 4 << 20, "timeline {} bytes", bytes.len());
+    assert!(page.len() < 6 << 20, "page {} bytes", page.len());
+}
+
+#[test]
+fn the_page_is_self_contained_and_carries_every_timeline() {
+    let s = crossing();
+    let (_, a) = recorded(&s, Algorithm::Astar, Mode::Grid, 0);
+    let (_, b) = recorded(&s, Algorithm::Astar, Mode::Continuous, 0);
+    let page = html::page("crossing <test>", &[&a, &b]);
+    assert!(page.contains("crossing &lt;test&gt;"), "the title is escaped");
+    for banned in ["http://", "https://", "<link", "src=", "@import", "url("] {
+        assert!(
+            !page.contains(banned),
+            "the page must not load anything: found `{banned}`"
+        );
+    }
+    let start = page.find("type=\"application/json\">").unwrap() + "type=\"application/json\">".len();
+    let end = start + page[start..].find("</script>").unwrap();
+    let data: serde_json::Value = serde_json::from_str(&page[start..end]).unwrap();
+    let tls = data["timelines"].as_array().unwrap();
+    assert_eq!(tls.len(), 2);
+    assert_eq!(tls[1]["t"].as_array().unwrap().len(), b.frames.len());
+    assert_eq!(tls[0]["header"]["mode"], "grid");
+}
