@@ -268,3 +268,44 @@ fn the_page_is_self_contained_and_carries_every_timeline() {
     assert_eq!(tls[1]["t"].as_array().unwrap().len(), b.frames.len());
     assert_eq!(tls[0]["header"]["mode"], "grid");
 }
+
+#[test]
+fn the_gif_shows_the_frames_the_pictures_draw_and_stays_small() {
+    use gundamq::replay::gif::{frame_svg, write_gif, GifOptions};
+    let (_, t) = recorded(&crossing(), Algorithm::Astar, Mode::Continuous, 0);
+    let opts = GifOptions::default();
+    let mut bytes = Vec::new();
+    let count = write_gif(&t, opts, &mut bytes).unwrap();
+    let step = opts.speed / opts.fps;
+    assert_eq!(count, (t.duration() / step).ceil() as usize + 1);
+    assert!(bytes.len() < 400 << 10, "{} KB for the crossing", bytes.len() >> 10);
+    // Decoded and composed as a viewer composes it, frame k is the
+    // picture of k · step within the palette's rounding.
+    let mut options = gif::DecodeOptions::new();
+    options.set_color_output(gif::ColorOutput::RGBA);
+    let mut decoder = options.read_info(&bytes[..]).unwrap();
+    let (w, h) = (decoder.width() as usize, decoder.height() as usize);
+    let mut canvas = vec![0u8; w * h * 3];
+    let mut k = 0;
+    while let Some(f) = decoder.read_next_frame().unwrap() {
+        for y in 0..f.height as usize {
+            for x in 0..f.width as usize {
+                let p = &f.buffer[(y * f.width as usize + x) * 4..][..4];
+                if p[3] > 0 {
+                    let at = ((f.top as usize + y) * w + f.left as usize + x) * 3;
+                    canvas[at..at + 3].copy_from_slice(&p[..3]);
+                }
+            }
+        }
+        if k == 0 || k == count / 3 || k == count - 1 {
+            let now = (k as f64 * step).min(t.duration());
+            let (rw, rh, want) = gundamq::render::png::svg_to_rgb(&frame_svg(&t, now, opts).unwrap(), 1.0).unwrap();
+            assert_eq!((rw as usize, rh as usize), (w, h));
+            let err: f64 = canvas.iter().zip(&want).map(|(a, b)| (*a as f64 - *b as f64).abs()).sum::<f64>()
+                / canvas.len() as f64;
+            assert!(err < 2.0, "frame {k}: mean error {err:.2} per channel");
+        }
+        k += 1;
+    }
+    assert_eq!(k, count);
+}

@@ -160,8 +160,14 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     out!("{}", table(&rows))?;
+    let recorded = records.iter().filter(|r| r.timeline.is_some()).count();
+    let replays = match recorded {
+        0 => String::new(),
+        n => format!(" ({n} recorded timelines in episodes/, watched in replay-SCENARIO.html)"),
+    };
     errln!(
-        "{} episodes in {wall:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario in {}",
+        "{} episodes in {wall:.1} s; results.csv, results.json, timings.csv, summary.md and one SVG per scenario{replays} \
+         in {}",
         records.len(),
         args.out.display()
     );

@@ -3,6 +3,7 @@
 use anyhow::{bail, Context};
 use clap::Args;
 use gundamq::io::write_file_atomic;
+use gundamq::replay::gif::{write_gif, GifOptions};
 use gundamq::replay::{file, html};
 use std::path::PathBuf;
 
@@ -19,17 +20,46 @@ pub struct ReplayArgs {
     /// The page's title [default: the first timeline's scenario].
     #[arg(long)]
     pub title: Option<String>,
+    /// Write an animated GIF of the (one) timeline here, for documents.
+    #[arg(long, value_name = "OUT.gif")]
+    pub gif: Option<PathBuf>,
+    /// The GIF's frames per second.
+    #[arg(long, default_value_t = GifOptions::default().fps)]
+    pub fps: f64,
+    /// Simulated seconds per second of GIF.
+    #[arg(long, default_value_t = GifOptions::default().speed)]
+    pub speed: f64,
+    /// The GIF world's longer side, px.
+    #[arg(long, default_value_t = GifOptions::default().extent)]
+    pub size: f64,
 }
 
 pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
-    let Some(out) = &args.html else {
-        bail!("nothing to write: give --html OUT.html");
-    };
+    if args.html.is_none() && args.gif.is_none() {
+        bail!("nothing to write: give --html OUT.html, --gif OUT.gif or both");
+    }
+    if args.gif.is_some() && args.files.len() > 1 {
+        bail!("--gif draws one timeline; give one file (the HTML page plays several side by side)");
+    }
     let timelines = args
         .files
         .iter()
         .map(|f| file::read(f))
         .collect::<Result<Vec<_>, _>>()?;
+    if let Some(out) = &args.gif {
+        let opts = GifOptions {
+            fps: args.fps,
+            speed: args.speed,
+            extent: args.size,
+        };
+        let mut bytes = Vec::new();
+        let frames = write_gif(&timelines[0], opts, &mut bytes)?;
+        write_file_atomic(out, &bytes).with_context(|| format!("writing {}", out.display()))?;
+        outln!("{}: {frames} frames, {} KB", out.display(), bytes.len() / 1024)?;
+    }
+    let Some(out) = &args.html else {
+        return Ok(());
+    };
     let title = args.title.clone().unwrap_or_else(|| {
         let first = &timelines[0].header;
         format!("gundamq replay · {}", first.scenario)

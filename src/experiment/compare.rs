@@ -164,18 +164,24 @@ pub fn run_compare(
     // The robot and the grid size do not depend on the seed: read each
     // scenario's once, for the robots and the memory estimate.
     let mut robots = Vec::with_capacity(specs.len());
-    let mut largest = 0;
+    let (mut largest, mut timeline) = (0, 0);
     for spec in specs {
         let scenario = spec.scenario(cfg.first_seed)?;
         let robot = scenario.robot.load()?;
         largest = largest.max(super::memory::episode_bytes(&scenario, &robot));
+        timeline = timeline.max(super::memory::timeline_bytes(&scenario));
         robots.push(robot);
     }
     if cfg.algos.contains(&Method::GundamQ) && cfg.policy.is_none() {
         return Err(Error::invalid("policy", "the gundamq method needs a policy to run"));
     }
     let workers = rayon::current_num_threads().min(jobs.len().max(1));
-    super::memory::check_budget(largest, workers, jobs.len() as u64, cfg.memory_budget_gib)?;
+    let recorded = cfg.record.map_or(0, |r| {
+        let seeds = r.first..r.end();
+        jobs.iter().filter(|j| seeds.contains(&j.3)).count() as u64
+    });
+    let episodes = (jobs.len() as u64, recorded.saturating_mul(timeline));
+    super::memory::check_budget_recording(largest, workers, episodes, cfg.memory_budget_gib)?;
     jobs.par_iter()
         .map(|&(si, method, mode, seed)| {
             if cfg

@@ -38,7 +38,28 @@ pub const RECORD_BYTES: u64 = size_of::<EpisodeRecord>() as u64 + 64;
 /// scenario's, each) and `episodes` records would need more than
 /// `budget_gib`.
 pub fn check_budget(largest_episode: u64, workers: usize, episodes: u64, budget_gib: f64) -> Result<()> {
-    let need = largest_episode.saturating_mul(workers as u64) + episodes.saturating_mul(RECORD_BYTES);
+    check_budget_recording(largest_episode, workers, (episodes, 0), budget_gib)
+}
+
+/// Upper estimate of one recorded timeline of `scenario`, bytes: a frame
+/// per control period at the time limit, each with every moving obstacle.
+pub fn timeline_bytes(scenario: &Scenario) -> u64 {
+    let t = &scenario.timing;
+    let periods = (t.time_limit / t.control_period).ceil() as u64 + 1;
+    periods * (96 + 24 * scenario.moving.len() as u64)
+}
+
+/// [`check_budget`], with `timelines` bytes of recorded timelines held
+/// until the run ends.
+pub fn check_budget_recording(
+    largest_episode: u64,
+    workers: usize,
+    (episodes, timelines): (u64, u64),
+    budget_gib: f64,
+) -> Result<()> {
+    let need = largest_episode.saturating_mul(workers as u64)
+        + episodes.saturating_mul(RECORD_BYTES)
+        + timelines;
     let budget = budget_gib * (1u64 << 30) as f64;
     if need as f64 > budget {
         let gib = |b: u64| b as f64 / (1u64 << 30) as f64;
@@ -46,10 +67,12 @@ pub fn check_budget(largest_episode: u64, workers: usize, episodes: u64, budget_
             "memory budget",
             format!(
                 "the run needs about {:.1} GiB ({workers} episode(s) at once of up to {:.1} GiB each, plus \
-                 {episodes} records) and the budget is {budget_gib} GiB; use fewer --jobs, a coarser \
-                 world.resolution or a shorter time_limit, or raise --memory-budget",
+                 {episodes} records and {:.1} GiB of recorded timelines) and the budget is {budget_gib} GiB; use \
+                 fewer --jobs or --record-seeds, a coarser world.resolution or a shorter time_limit, or raise \
+                 --memory-budget",
                 gib(need),
-                gib(largest_episode)
+                gib(largest_episode),
+                gib(timelines)
             ),
         ));
     }

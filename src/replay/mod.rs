@@ -4,6 +4,7 @@
 //! side by side.
 
 pub mod file;
+pub mod gif;
 pub mod html;
 pub mod recorder;
 pub mod timeline;

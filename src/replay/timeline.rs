@@ -2,7 +2,7 @@
 //! (continuous mode), tick (grid mode) or decision (GundamQ and its
 //! baselines) the robot's pose, speed and wheel command, every moving
 //! obstacle's pose, the plans as they were made and the events. The file
-//! format is documented in `docs/src/timelines.md`; [`VERSION`] changes
+//! format is documented in `docs/timelines.md`; [`VERSION`] changes
 //! whenever a field's meaning does.
 
 use crate::env::Mode;

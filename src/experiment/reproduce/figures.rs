@@ -17,6 +17,29 @@ use crate::render::world_svg::PALETTE;
 use crate::Result;
 use std::path::Path;
 
+/// The crossing world's A* episodes of seed 0, watched: an animated GIF
+/// of continuous mode (`figures/crossing.gif`, the README's) and the
+/// replay page of both modes side by side (`replay-crossing.html`).
+fn crossing_replay(run: &mut Run) -> Result<()> {
+    use crate::episode::navigate::{run_navigation_recorded, NavConfig};
+    use crate::replay::{gif, html, Recorder};
+    let scenario = ScenarioSpec::parse("crossing")?.scenario(0)?;
+    let robot = scenario.robot.load()?;
+    let algo = crate::plan::Algorithm::Astar;
+    let mut timelines = Vec::new();
+    for mode in Mode::ALL {
+        let mut rec = Recorder::new(&scenario, &robot, (algo.name(), mode, 0));
+        let record = run_navigation_recorded(&scenario, &robot, (algo, mode, 0), &NavConfig::default(), Some(&mut rec))?;
+        timelines.push(rec.finish(&record));
+    }
+    let continuous = timelines.iter().find(|t| t.header.mode == Mode::Continuous).expect("both modes ran");
+    let mut bytes = Vec::new();
+    gif::write_gif(continuous, gif::GifOptions::default(), &mut bytes)?;
+    run.write_bytes("figures/crossing.gif", &bytes)?;
+    let refs: Vec<_> = timelines.iter().collect();
+    run.write("replay-crossing.html", &html::page("gundamq replay · crossing · A* in both modes", &refs))
+}
+
 /// Writes every figure; returns whether the training curves were drawn
 /// (they need the shipped model's episode log).
 pub fn write_all(run: &mut Run, maps: &[ScenarioSpec], t1: &Table1, t3: &Table3, t4: &Table4) -> Result<bool> {
@@ -38,6 +61,7 @@ pub fn write_all(run: &mut Run, maps: &[ScenarioSpec], t1: &Table1, t3: &Table3,
     let svg = scenario_svg((&spec, None), &t3.records, &table3::METHODS, &Mode::ALL, 0)?;
     let name = format!("figures/trajectories-dynamic-{:.0}.svg", TABLE3_DENSITY * 100.0);
     run.figure(&name, &svg)?;
+    crossing_replay(run)?;
     let Some(curve) = training_curve(&run.cfg.models.join("gundamq-default.episodes.csv")) else {
         return Ok(false);
     };

@@ -138,7 +138,7 @@ impl Run<'_> {
         self.write_bytes(name, text.as_bytes())
     }
 
-    fn write_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
+    pub fn write_bytes(&mut self, name: &str, bytes: &[u8]) -> Result<()> {
         self.set.write(name, bytes)?;
         self.report.files.push(self.set.final_path(name));
         Ok(())

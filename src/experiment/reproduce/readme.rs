@@ -67,6 +67,10 @@ pub fn text(run: &Run, policy: &Policy, claims: &[String], curve: bool, wall: f6
     } else {
         "; each with a PNG beside it.\n\n"
     });
+    s.push_str(
+        "The crossing world's A* episodes of seed 0, watched: `figures/crossing.gif` (continuous mode) and \
+         `replay-crossing.html` (both modes side by side; open it in a browser, offline).\n\n",
+    );
     s.push_str("## The paper's claims against our measurements\n\n");
     for claim in claims {
         let _ = writeln!(s, "- {claim}");
