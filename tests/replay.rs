@@ -301,7 +301,11 @@ fn the_gif_shows_the_frames_the_pictures_draw_and_stays_small() {
             let now = (k as f64 * step).min(t.duration());
             let (rw, rh, want) = gundamq::render::png::svg_to_rgb(&frame_svg(&t, now, opts).unwrap(), 1.0).unwrap();
             assert_eq!((rw as usize, rh as usize), (w, h));
-            let err: f64 = canvas.iter().zip(&want).map(|(a, b)| (*a as f64 - *b as f64).abs()).sum::<f64>()
+            let err: f64 = canvas
+                .iter()
+                .zip(&want)
+                .map(|(a, b)| (*a as f64 - *b as f64).abs())
+                .sum::<f64>()
                 / canvas.len() as f64;
             assert!(err < 2.0, "frame {k}: mean error {err:.2} per channel");
         }

@@ -117,7 +117,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
         phases: Some(args.phases),
-        record: args.record.seeds(args.seeds),
+        record: args.record.recording(args.seeds),
         ..Default::default()
     };
     if cfg.algos.contains(&Method::GundamQ) {

@@ -143,7 +143,7 @@ pub fn run(args: EvalArgs) -> anyhow::Result<()> {
         shard: args.shard,
         memory_budget_gib: args.memory_budget,
         phases: Some(args.phases),
-        record: args.record.seeds(args.seeds),
+        record: args.record.recording(args.seeds),
         ..Default::default()
     };
     if cfg.record.is_some() && args.out.is_none() {

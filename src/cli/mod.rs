@@ -81,7 +81,9 @@ pub enum Command {
     Observe(observe::ObserveArgs),
 }
 
-/// `--record` and `--record-seeds`, shared by `compare` and `eval`.
+use gundamq::experiment::compare::{Recording, SeedRange};
+
+/// `--record`, `--record-seeds` and `--mcap`, shared by `compare` and `eval`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct RecordArgs {
     /// Record the timelines of the first seed's episodes (every scenario, method and mode) under
@@ -92,20 +94,28 @@ pub struct RecordArgs {
     /// Record these seeds' episodes instead of the first seed's (A..B or a count N meaning 0..N;
     /// implies --record).
     #[arg(long, value_name = "A..B")]
-    pub record_seeds: Option<gundamq::experiment::compare::SeedRange>,
+    pub record_seeds: Option<SeedRange>,
+    /// Also write each recorded episode as MCAP beside its timeline (Foxglove's schemas; implies
+    /// --record).
+    #[arg(long)]
+    pub mcap: bool,
 }
 
 impl RecordArgs {
-    /// The seeds to record in a run of `seeds`, if any.
-    pub fn seeds(
-        &self,
-        seeds: gundamq::experiment::compare::SeedRange,
-    ) -> Option<gundamq::experiment::compare::SeedRange> {
-        match (self.record_seeds, self.record) {
-            (Some(r), _) => Some(r),
-            (None, true) => Some(gundamq::experiment::compare::SeedRange {
-                first: seeds.first,
-                count: 1,
+    /// What a run of `seeds` records, if anything.
+    pub fn recording(&self, seeds: SeedRange) -> Option<Recording> {
+        let first = SeedRange {
+            first: seeds.first,
+            count: 1,
+        };
+        match (self.record_seeds, self.record || self.mcap) {
+            (Some(r), _) => Some(Recording {
+                seeds: r,
+                mcap: self.mcap,
+            }),
+            (None, true) => Some(Recording {
+                seeds: first,
+                mcap: self.mcap,
             }),
             (None, false) => None,
         }

@@ -23,6 +23,10 @@ pub struct ReplayArgs {
     /// Write an animated GIF of the (one) timeline here, for documents.
     #[arg(long, value_name = "OUT.gif")]
     pub gif: Option<PathBuf>,
+    /// Write the (one) timeline as MCAP here, with Foxglove's schemas (opens in Foxglove, beside ROS 2
+    /// bags).
+    #[arg(long, value_name = "OUT.mcap")]
+    pub mcap: Option<PathBuf>,
     /// The GIF's frames per second.
     #[arg(long, default_value_t = GifOptions::default().fps)]
     pub fps: f64,
@@ -35,11 +39,11 @@ pub struct ReplayArgs {
 }
 
 pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
-    if args.html.is_none() && args.gif.is_none() {
-        bail!("nothing to write: give --html OUT.html, --gif OUT.gif or both");
+    if args.html.is_none() && args.gif.is_none() && args.mcap.is_none() {
+        bail!("nothing to write: give --html OUT.html, --gif OUT.gif or --mcap OUT.mcap");
     }
-    if args.gif.is_some() && args.files.len() > 1 {
-        bail!("--gif draws one timeline; give one file (the HTML page plays several side by side)");
+    if (args.gif.is_some() || args.mcap.is_some()) && args.files.len() > 1 {
+        bail!("--gif and --mcap take one timeline; give one file (the HTML page plays several side by side)");
     }
     let timelines = args
         .files
@@ -56,6 +60,11 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
         let frames = write_gif(&timelines[0], opts, &mut bytes)?;
         write_file_atomic(out, &bytes).with_context(|| format!("writing {}", out.display()))?;
         outln!("{}: {frames} frames, {} KB", out.display(), bytes.len() / 1024)?;
+    }
+    if let Some(out) = &args.mcap {
+        let bytes = gundamq::replay::mcap::to_mcap(&timelines[0])?;
+        write_file_atomic(out, &bytes).with_context(|| format!("writing {}", out.display()))?;
+        outln!("{}: {} KB", out.display(), bytes.len() / 1024)?;
     }
     let Some(out) = &args.html else {
         return Ok(());

@@ -43,6 +43,9 @@ pub struct RunArgs {
     /// Record the episode's timeline (`gundamq replay` plays it).
     #[arg(long, value_name = "FILE.timeline")]
     pub record: Option<PathBuf>,
+    /// Write the episode's timeline as MCAP (Foxglove's schemas) here.
+    #[arg(long, value_name = "FILE.mcap")]
+    pub mcap: Option<PathBuf>,
     /// Print exactly one JSON object with the summary.
     #[arg(long)]
     pub json: bool,
@@ -63,13 +66,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         true => Lidar::of_robot(&robot, seed)?,
         false => None,
     };
-    let mut recorder = args
-        .record
-        .as_ref()
-        .map(|_| Recorder::new(&scenario, &robot, (&controller.name(), Mode::Continuous, seed)));
+    let mut recorder = (args.record.is_some() || args.mcap.is_some())
+        .then(|| Recorder::new(&scenario, &robot, (&controller.name(), Mode::Continuous, seed)));
     let (episode, scans) = run_scanned(&mut world, controller.as_mut(), lidar, recorder.as_mut());
     check_finite(&episode)?;
-    if let (Some(path), Some(rec)) = (&args.record, recorder) {
+    if let Some(rec) = recorder {
         let s = &episode.summary;
         let metrics = Metrics {
             success: s.success,
@@ -82,7 +83,14 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             plans: 0,
             planning_ms: 0.0,
         };
-        file::write(path, &rec.close(metrics)).context("writing the timeline")?;
+        let timeline = rec.close(metrics);
+        if let Some(path) = &args.record {
+            file::write(path, &timeline).context("writing the timeline")?;
+        }
+        if let Some(path) = &args.mcap {
+            let bytes = gundamq::replay::mcap::to_mcap(&timeline)?;
+            write_file_atomic(path, &bytes).context("writing the MCAP file")?;
+        }
     }
     if let Some(path) = &args.trace {
         write_file_atomic(path, trace_csv(&episode.states).as_bytes()).context("writing the trace")?;

@@ -95,6 +95,15 @@ impl std::str::FromStr for SeedRange {
     }
 }
 
+/// Which episodes a run records, and how it writes them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Recording {
+    /// Every scenario, method and mode of these seeds.
+    pub seeds: SeedRange,
+    /// Each timeline also as MCAP beside it ([`crate::replay::mcap`]).
+    pub mcap: bool,
+}
+
 /// What to run.
 #[derive(Clone, Debug)]
 pub struct CompareConfig {
@@ -118,9 +127,8 @@ pub struct CompareConfig {
     /// Every scenario's phase rule replaced by this one (`--phases`);
     /// `None`: each scenario's own ([`crate::scenario::Phases`]).
     pub phases: Option<Phases>,
-    /// Record the timelines of these seeds' episodes (every scenario,
-    /// method and mode) into the records ([`EpisodeRecord::timeline`]).
-    pub record: Option<SeedRange>,
+    /// Record timelines into the records ([`EpisodeRecord::timeline`]).
+    pub record: Option<Recording>,
     /// Set (by a signal handler, say) to stop the run between episodes:
     /// the episodes not yet started are not run, and the run fails.
     pub cancel: Option<Arc<std::sync::atomic::AtomicBool>>,
@@ -177,7 +185,7 @@ pub fn run_compare(
     }
     let workers = rayon::current_num_threads().min(jobs.len().max(1));
     let recorded = cfg.record.map_or(0, |r| {
-        let seeds = r.first..r.end();
+        let seeds = r.seeds.first..r.seeds.end();
         jobs.iter().filter(|j| seeds.contains(&j.3)).count() as u64
     });
     let episodes = (jobs.len() as u64, recorded.saturating_mul(timeline));
@@ -196,7 +204,7 @@ pub fn run_compare(
             let robot = &robots[si];
             let mut recorder = cfg
                 .record
-                .filter(|r| (r.first..r.end()).contains(&seed))
+                .filter(|r| (r.seeds.first..r.seeds.end()).contains(&seed))
                 .map(|_| Recorder::new(&scenario, robot, (method.name(), mode, seed)));
             let rec = recorder.as_mut();
             let mut record = match method {

@@ -57,9 +57,7 @@ pub fn check_budget_recording(
     (episodes, timelines): (u64, u64),
     budget_gib: f64,
 ) -> Result<()> {
-    let need = largest_episode.saturating_mul(workers as u64)
-        + episodes.saturating_mul(RECORD_BYTES)
-        + timelines;
+    let need = largest_episode.saturating_mul(workers as u64) + episodes.saturating_mul(RECORD_BYTES) + timelines;
     let budget = budget_gib * (1u64 << 30) as f64;
     if need as f64 > budget {
         let gib = |b: u64| b as f64 / (1u64 << 30) as f64;

@@ -264,29 +264,26 @@ pub fn write_outputs(
         md += &format!("### {name}\n\n{}\n", deterministic_table(&summarize(&mine, cfg)));
         let svg = scenario_svg((spec, cfg.phases), &mine, &cfg.algos, &cfg.modes, cfg.first_seed)?;
         set.write(&format!("{}.svg", file_safe(&name)), svg.as_bytes())?;
-        write_timelines(set, &name, &mine)?;
+        write_timelines(set, &name, &mine, cfg.record.is_some_and(|r| r.mcap))?;
     }
     set.write("summary.md", md.as_bytes())
 }
 
 /// The recorded timelines of scenario `name`'s episodes under
 /// `episodes/`, and the page that plays them all (`replay-NAME.html`).
-fn write_timelines(set: &mut OutputSet, name: &str, records: &[EpisodeRecord]) -> Result<()> {
+fn write_timelines(set: &mut OutputSet, name: &str, records: &[EpisodeRecord], mcap: bool) -> Result<()> {
     let timelines: Vec<&crate::replay::Timeline> = records.iter().filter_map(|r| r.timeline.as_deref()).collect();
     if timelines.is_empty() {
         return Ok(());
     }
     for t in &timelines {
         let h = &t.header;
-        let file = format!(
-            "episodes/{}-{}-{}-s{}.{}",
-            file_safe(name),
-            h.method,
-            h.mode,
-            h.seed,
-            crate::replay::file::EXTENSION
-        );
+        let stem = format!("episodes/{}-{}-{}-s{}", file_safe(name), h.method, h.mode, h.seed);
+        let file = format!("{stem}.{}", crate::replay::file::EXTENSION);
         set.write(&file, &crate::replay::file::to_bytes(t))?;
+        if mcap {
+            set.write(&format!("{stem}.mcap"), &crate::replay::mcap::to_mcap(t)?)?;
+        }
     }
     let page = crate::replay::html::page(&format!("gundamq replay · {name}"), &timelines);
     set.write(&format!("replay-{}.html", file_safe(name)), page.as_bytes())

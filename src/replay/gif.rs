@@ -71,8 +71,8 @@ pub fn write_gif(timeline: &Timeline, opts: GifOptions, out: impl Write) -> Resu
     let samples = [render(0)?, render(count / 2)?, render(count - 1)?];
     let (w, h) = (samples[0].0, samples[0].1);
     let palette = Palette::of(&samples.iter().map(|s| &s.2[..]).collect::<Vec<_>>());
-    let mut encoder = gif::Encoder::new(out, w as u16, h as u16, &palette.rgb)
-        .map_err(|e| Error::invalid("gif", e.to_string()))?;
+    let mut encoder =
+        gif::Encoder::new(out, w as u16, h as u16, &palette.rgb).map_err(|e| Error::invalid("gif", e.to_string()))?;
     encoder
         .set_repeat(gif::Repeat::Infinite)
         .map_err(|e| Error::invalid("gif", e.to_string()))?;
@@ -84,7 +84,10 @@ pub fn write_gif(timeline: &Timeline, opts: GifOptions, out: impl Write) -> Resu
         if (fw, fh) != (w, h) {
             return Err(Error::invalid("gif", "frames of different sizes"));
         }
-        let indexed: Vec<u8> = rgb.chunks_exact(3).map(|p| palette.nearest([p[0], p[1], p[2]], &mut cache)).collect();
+        let indexed: Vec<u8> = rgb
+            .chunks_exact(3)
+            .map(|p| palette.nearest([p[0], p[1], p[2]], &mut cache))
+            .collect();
         let frame = match &shown {
             None => full_frame(w, h, indexed.clone()),
             Some(before) => changed_frame(w, before, &indexed),

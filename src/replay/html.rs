@@ -27,8 +27,11 @@ struct ViewerTimeline<'a> {
     events: &'a [Event],
     /// Per frame: the action and its values, when a learned method decided there.
     #[serde(skip_serializing_if = "Option::is_none")]
-    decisions: Option<Vec<Option<(u8, Vec<f64>)>>>,
+    decisions: Option<Vec<Option<ViewerDecision>>>,
 }
+
+/// A decision as the viewer reads it: `[action, [q, …]]`.
+type ViewerDecision = (u8, Vec<f64>);
 
 #[derive(Serialize)]
 struct ViewerPlan {

@@ -6,6 +6,7 @@
 pub mod file;
 pub mod gif;
 pub mod html;
+pub mod mcap;
 pub mod recorder;
 pub mod timeline;
 

@@ -29,15 +29,27 @@ fn crossing_replay(run: &mut Run) -> Result<()> {
     let mut timelines = Vec::new();
     for mode in Mode::ALL {
         let mut rec = Recorder::new(&scenario, &robot, (algo.name(), mode, 0));
-        let record = run_navigation_recorded(&scenario, &robot, (algo, mode, 0), &NavConfig::default(), Some(&mut rec))?;
+        let record = run_navigation_recorded(
+            &scenario,
+            &robot,
+            (algo, mode, 0),
+            &NavConfig::default(),
+            Some(&mut rec),
+        )?;
         timelines.push(rec.finish(&record));
     }
-    let continuous = timelines.iter().find(|t| t.header.mode == Mode::Continuous).expect("both modes ran");
+    let continuous = timelines
+        .iter()
+        .find(|t| t.header.mode == Mode::Continuous)
+        .expect("both modes ran");
     let mut bytes = Vec::new();
     gif::write_gif(continuous, gif::GifOptions::default(), &mut bytes)?;
     run.write_bytes("figures/crossing.gif", &bytes)?;
     let refs: Vec<_> = timelines.iter().collect();
-    run.write("replay-crossing.html", &html::page("gundamq replay · crossing · A* in both modes", &refs))
+    run.write(
+        "replay-crossing.html",
+        &html::page("gundamq replay · crossing · A* in both modes", &refs),
+    )
 }
 
 /// Writes every figure; returns whether the training curves were drawn

@@ -1,0 +1,74 @@
+"""Recorded episodes as MCAP, read back with the `mcap` reader from PyPI:
+the channels carry Foxglove's schemas, one message per frame, plan and
+event of the timeline (read independently with `cbor2`), and a decoded
+pose is the timeline's."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+cbor2 = pytest.importorskip("cbor2")
+reader = pytest.importorskip("mcap.reader")
+
+ROOT = Path(__file__).resolve().parents[2]
+TOPICS = {
+    "/map": "foxglove.Grid",
+    "/world": "foxglove.SceneUpdate",
+    "/movers": "foxglove.SceneUpdate",
+    "/robot/pose": "foxglove.PoseInFrame",
+    "/tf": "foxglove.FrameTransform",
+    "/robot/plan": "foxglove.PosesInFrame",
+    "/events": "foxglove.Log",
+}
+
+
+def messages(path: Path):
+    with open(path, "rb") as f:
+        r = reader.make_reader(f)
+        summary = r.get_summary()
+        out = {topic: [] for topic in TOPICS}
+        for _, channel, message in r.iter_messages():
+            out[channel.topic].append((message.log_time, json.loads(message.data)))
+    return summary, out
+
+
+def test_a_recorded_comparison_opens_as_foxglove_channels(cli, tmp_path):
+    out = tmp_path / "run"
+    cli("compare", str(ROOT / "worlds/crossing.toml"), "--algos", "astar", "--modes", "continuous",
+        "--seeds", "1", "--mcap", "--out", str(out))
+    stem = out / "episodes" / "crossing-astar-continuous-s0"
+    timeline = cbor2.loads((stem.with_suffix(".timeline")).read_bytes())
+    assert timeline["format"] == "gundamq-timeline" and timeline["version"] == 1
+    summary, got = messages(stem.with_suffix(".mcap"))
+    topics = {c.topic: (summary.schemas[c.schema_id].name, c.message_encoding) for c in summary.channels.values()}
+    assert topics == {t: (s, "json") for t, s in TOPICS.items()}
+    frames = timeline["frames"]
+    assert len(got["/robot/pose"]) == len(got["/movers"]) == len(got["/tf"]) == len(frames)
+    assert len(got["/robot/plan"]) == len(timeline["plans"])
+    assert len(got["/events"]) == len(timeline["events"])
+    assert len(got["/map"]) == len(got["/world"]) == 1
+    # Frame 40's pose, at its time, as the timeline holds it.
+    k = 40
+    log_time, pose = got["/robot/pose"][k]
+    assert log_time == round(frames[k]["t"] * 1e9)
+    x, y, theta = frames[k]["pose"]
+    p, q = pose["pose"]["position"], pose["pose"]["orientation"]
+    assert (p["x"], p["y"]) == pytest.approx((x, y), abs=1e-6)
+    assert 2 * math.atan2(q["z"], q["w"]) == pytest.approx(theta, abs=1e-6)
+    # Every moving obstacle is in the scene at each frame where it is active.
+    active = sum(m is not None for m in frames[k]["movers"])
+    assert len(got["/movers"][k][1]["entities"]) == active == len(timeline["header"]["movers"])
+    grid = got["/map"][0][1]
+    assert grid["column_count"] * grid["cell_size"]["x"] == pytest.approx(timeline["header"]["size"][0], abs=0.26)
+
+
+def test_a_collision_is_an_event_on_the_log_channel(cli, tmp_path):
+    mcap = tmp_path / "wall.mcap"
+    cli("run", str(ROOT / "worlds/empty.toml"), "--controller", "wheels:-8,-8", "--mcap", str(mcap))
+    _, got = messages(mcap)
+    collisions = [m for _, m in got["/events"] if m["message"].startswith("collision with static")]
+    assert collisions and all(m["level"] == 4 for m in collisions)
