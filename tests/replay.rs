@@ -3,13 +3,14 @@
 //! their file format's checks, and their size at the scale of a long crowded
 //! episode.
 
+mod common;
+
 use gundamq::env::Mode;
 use gundamq::episode::navigate::run_navigation_recorded;
 use gundamq::episode::navigate::NavConfig;
 use gundamq::plan::Algorithm;
-use gundamq::replay::timeline::{Frame, Header, RobotBody};
 use gundamq::replay::{file, html, EventKind, Recorder, Timeline};
-use gundamq::scenario::{Scenario, Shape};
+use gundamq::scenario::Scenario;
 use gundamq::sim::GridWorld;
 use std::path::{Path, PathBuf};
 
@@ -191,51 +192,9 @@ fn files_round_trip_and_bad_ones_get_errors_naming_them() {
     std::fs::remove_dir_all(d).ok();
 }
 
-/// A 200 s episode at 10 Hz among 100 moving obstacles.
-fn crowded() -> Timeline {
-    let movers = 100;
-    let mut t = Timeline::new(Header {
-        scenario: "crowd".into(),
-        method: "astar".into(),
-        mode: Mode::Continuous,
-        seed: 0,
-        size: [40.0, 40.0],
-        resolution: 0.25,
-        statics: Vec::new(),
-        movers: vec![Shape::Circle { radius: 0.3 }; movers],
-        robot: RobotBody {
-            name: "r".into(),
-            radius: 0.2,
-        },
-        goal: [39.0, 39.0],
-        goal_tolerance: 0.3,
-    });
-    for k in 0..2000 {
-        let s = k as f32 * 0.1;
-        t.frames.push(Frame {
-            t: s,
-            pose: [0.013 * s + 0.5, 0.017 * s + 0.5, 0.3 * s.sin()],
-            v: 0.5,
-            omega: 0.1,
-            wheels: Some([3.1, 3.3]),
-            movers: (0..movers)
-                .map(|i| {
-                    Some([
-                        20.0 + 15.0 * (s * 0.1 + i as f32).cos(),
-                        20.0 + 15.0 * (s * 0.1 + i as f32).sin(),
-                        s,
-                    ])
-                })
-                .collect(),
-            decision: None,
-        });
-    }
-    t
-}
-
 #[test]
 fn a_long_crowded_episode_stays_a_few_megabytes() {
-    let t = crowded();
+    let t = common::timelines::crowded();
     let bytes = file::to_bytes(&t);
     let page = html::page("crowd", &[&t]);
     eprintln!(

@@ -4,6 +4,8 @@
 //! screenshots at two times differ; a collision is listed. `.ci/run`
 //! installs Chromium; elsewhere a missing one skips with a message.
 
+mod common;
+
 use gundamq::env::Mode;
 use gundamq::episode::navigate::{run_navigation_recorded, NavConfig};
 use gundamq::plan::Algorithm;
@@ -188,4 +190,23 @@ fn screenshots_at_two_times_differ_and_collisions_are_listed() {
     for p in [page, page2] {
         std::fs::remove_dir_all(p.parent().unwrap()).ok();
     }
+}
+
+#[test]
+fn a_long_crowded_page_draws_every_mover_and_reports_its_frame_time() {
+    let Some(chromium) = chromium("a_long_crowded_page_draws_every_mover_and_reports_its_frame_time") else {
+        return;
+    };
+    let t = common::timelines::crowded();
+    let page = page_file("crowd", &[&t]);
+    let dom = browse(&chromium, &page, "t=150&bench", &["--dump-dom"]);
+    let movers = view_attr(&dom, "data-movers-px");
+    assert_eq!(movers[0].split(';').filter(|m| *m != "-").count(), 100);
+    let at = dom.find("data-frame-ms=\"").expect("the bench ran") + "data-frame-ms=\"".len();
+    let ms: f64 = dom[at..at + dom[at..].find('"').unwrap()].parse().unwrap();
+    eprintln!(
+        "crowded page ({} KB): {ms:.2} ms per drawn frame in headless Chromium",
+        std::fs::metadata(&page).unwrap().len() / 1024
+    );
+    std::fs::remove_dir_all(page.parent().unwrap()).ok();
 }

@@ -16,6 +16,7 @@ reader = pytest.importorskip("mcap.reader")
 
 ROOT = Path(__file__).resolve().parents[2]
 TOPICS = {
+    "/scan": "foxglove.LaserScan",
     "/map": "foxglove.Grid",
     "/world": "foxglove.SceneUpdate",
     "/movers": "foxglove.SceneUpdate",
@@ -45,7 +46,7 @@ def test_a_recorded_comparison_opens_as_foxglove_channels(cli, tmp_path):
     assert timeline["format"] == "gundamq-timeline" and timeline["version"] == 1
     summary, got = messages(stem.with_suffix(".mcap"))
     topics = {c.topic: (summary.schemas[c.schema_id].name, c.message_encoding) for c in summary.channels.values()}
-    assert topics == {t: (s, "json") for t, s in TOPICS.items()}
+    assert topics == {t: (s, "json") for t, s in TOPICS.items() if t != "/scan"}, "no lidar, no scans"
     frames = timeline["frames"]
     assert len(got["/robot/pose"]) == len(got["/movers"]) == len(got["/tf"]) == len(frames)
     assert len(got["/robot/plan"]) == len(timeline["plans"])
@@ -72,3 +73,26 @@ def test_a_collision_is_an_event_on_the_log_channel(cli, tmp_path):
     _, got = messages(mcap)
     collisions = [m for _, m in got["/events"] if m["message"].startswith("collision with static")]
     assert collisions and all(m["level"] == 4 for m in collisions)
+
+
+def test_a_lidar_robot_s_scans_become_laser_scans(cli, tmp_path):
+    world = tmp_path / "room.toml"
+    world.write_text(
+        "[world]\nsize = [12.0, 8.0]\nresolution = 0.05\n[timing]\ntime_limit = 3.0\n[robot]\n"
+        f"urdf = {json.dumps(str(ROOT / 'robots/turtlebot3_burger.urdf'))}\nstart = [2.0, 4.0, 0.0]\n"
+        "[robot.lidar]\nbeams = 90\nnoise_std = 0.0\n[goal]\nposition = [10.0, 1.0]\n"
+        "[[obstacles]]\nkind = \"box\"\ncenter = [5.5, 4.0]\nsize = [1.0, 1.0]\n"
+    )
+    mcap, timeline = tmp_path / "room.mcap", tmp_path / "room.timeline"
+    cli("run", str(world), "--mcap", str(mcap), "--record", str(timeline))
+    scans = cbor2.loads(timeline.read_bytes())["scans"]
+    summary, got = messages(mcap)
+    laser = [c for c in summary.channels.values() if c.topic == "/scan"]
+    assert laser and summary.schemas[laser[0].schema_id].name == "foxglove.LaserScan"
+    assert len(got["/scan"]) == len(scans) > 0
+    first = got["/scan"][0][1]
+    assert len(first["ranges"]) == len(scans[0]["ranges"]) == 90
+    # The beam straight ahead meets the box's face, 3 m away less the scanner's mount.
+    ahead = min(range(90), key=lambda i: abs(scans[0]["angle_min"] + i * scans[0]["angle_increment"]))
+    assert first["ranges"][ahead] == pytest.approx(scans[0]["ranges"][ahead], rel=1e-6)
+    assert 2.5 < first["ranges"][ahead] < 3.05

@@ -62,7 +62,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let seed = args.seed.unwrap_or(scenario.seed);
     let mut world = PhysicsWorld::new(&scenario, &robot, seed)?;
     // Scans are cast only when something records them.
-    let lidar = match args.trace.is_some() || args.svg.is_some() {
+    let lidar = match args.trace.is_some() || args.svg.is_some() || args.record.is_some() || args.mcap.is_some() {
         true => Lidar::of_robot(&robot, seed)?,
         false => None,
     };
@@ -71,26 +71,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let (episode, scans) = run_scanned(&mut world, controller.as_mut(), lidar, recorder.as_mut());
     check_finite(&episode)?;
     if let Some(rec) = recorder {
-        let s = &episode.summary;
-        let metrics = Metrics {
-            success: s.success,
-            reached: s.reached,
-            collisions: s.collisions,
-            length: s.path_length,
-            optimal: None,
-            ratio: None,
-            sim_time: s.sim_time,
-            plans: 0,
-            planning_ms: 0.0,
-        };
-        let timeline = rec.close(metrics);
-        if let Some(path) = &args.record {
-            file::write(path, &timeline).context("writing the timeline")?;
-        }
-        if let Some(path) = &args.mcap {
-            let bytes = gundamq::replay::mcap::to_mcap(&timeline)?;
-            write_file_atomic(path, &bytes).context("writing the MCAP file")?;
-        }
+        write_recording(&args, rec, &episode)?;
     }
     if let Some(path) = &args.trace {
         write_file_atomic(path, trace_csv(&episode.states).as_bytes()).context("writing the trace")?;
@@ -148,6 +129,32 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         s.wall_ms,
         s.real_time_factor
     )?;
+    Ok(())
+}
+
+/// The recorded timeline, closed with the episode's summary, where
+/// `--record` and `--mcap` ask.
+fn write_recording(args: &RunArgs, rec: Recorder, episode: &Episode) -> anyhow::Result<()> {
+    let s = &episode.summary;
+    let metrics = Metrics {
+        success: s.success,
+        reached: s.reached,
+        collisions: s.collisions,
+        length: s.path_length,
+        optimal: None,
+        ratio: None,
+        sim_time: s.sim_time,
+        plans: 0,
+        planning_ms: 0.0,
+    };
+    let timeline = rec.close(metrics);
+    if let Some(path) = &args.record {
+        file::write(path, &timeline).context("writing the timeline")?;
+    }
+    if let Some(path) = &args.mcap {
+        let bytes = gundamq::replay::mcap::to_mcap(&timeline)?;
+        write_file_atomic(path, &bytes).context("writing the MCAP file")?;
+    }
     Ok(())
 }
 
@@ -210,7 +217,11 @@ fn run_scanned(
             rec.physics(w, &w.state(), None);
         }
         if let Some(lidar) = lidar.as_mut().filter(|_| w.time() >= next_scan - 1e-9) {
-            scans.push(lidar.scan(w));
+            let scan = lidar.scan(w);
+            if let Some(rec) = recorder.as_deref_mut() {
+                rec.scan(&scan, &lidar.config);
+            }
+            scans.push(scan);
             next_scan += lidar.period();
         }
     });

@@ -153,6 +153,29 @@ fn record_decision(
     rec.stop(s.t, stack.stopped);
 }
 
+/// The grid robot's move from `was` to `to` over `dt` s, the world
+/// advanced with it; returns its speed.
+fn move_robot(
+    gw: &mut GridWorld,
+    robot: &DiffDrive,
+    (was, to): (crate::grid::Cell, crate::grid::Cell),
+    dt: f64,
+) -> f64 {
+    let speed = if to == was { 0.0 } else { robot.limits.max_linear_speed };
+    gw.set_robot(
+        centre(gw, to),
+        stopping_distance(speed, robot.limits.max_linear_acceleration),
+    );
+    gw.advance(dt);
+    speed
+}
+
+/// The plan the grid stack just made (none when it failed).
+fn record_grid_plan(rec: &mut Recorder, gw: &GridWorld, stack: &GridStack) {
+    let path: Vec<[f64; 2]> = stack.path().iter().map(|&c| centre(gw, c)).collect();
+    rec.plan(gw.time(), stack.last_failure.is_none().then_some(&path[..]));
+}
+
 fn grid(
     scenario: &Scenario,
     robot: &DiffDrive,
@@ -198,21 +221,10 @@ fn grid(
         let plans = stack.plans();
         let mv = stack.decide(&gw, here);
         if let Some(rec) = rec.as_deref_mut().filter(|_| stack.plans() > plans) {
-            let path: Vec<[f64; 2]> = stack.path().iter().map(|&c| centre(&gw, c)).collect();
-            rec.plan(gw.time(), stack.last_failure.is_none().then_some(&path[..]));
+            record_grid_plan(rec, &gw, &stack);
         }
         here = mv.to;
-        let speed = if here == was {
-            0.0
-        } else {
-            robot.limits.max_linear_speed
-        };
-        let at = gw.static_grid.cell_center(here);
-        gw.set_robot(
-            [at.0, at.1],
-            stopping_distance(speed, robot.limits.max_linear_acceleration),
-        );
-        gw.advance(mv.dt);
+        let speed = move_robot(&mut gw, robot, (was, here), mv.dt);
         cells.push(here);
         if let Some(rec) = rec.as_deref_mut() {
             rec.grid(&gw, centre(&gw, here), speed);

@@ -11,10 +11,10 @@
 //! | `/tf` | `foxglove.FrameTransform` | every frame: `world` → `base_link` |
 //! | `/robot/plan` | `foxglove.PosesInFrame` | every plan |
 //! | `/events` | `foxglove.Log` | every event (replan, stop, collision, goal) |
+//! | `/scan` | `foxglove.LaserScan` | every scan, when the timeline has them (`run` with a lidar robot) |
 //!
 //! Every pose lies in frame `world` (metres, the world's lower-left corner
-//! at the origin, z up). Timelines hold no scans, so there is no
-//! `LaserScan` channel.
+//! at the origin, z up).
 
 use super::timeline::{EventKind, Frame, Timeline};
 use crate::scenario::{PlacedShape, Shape};
@@ -30,86 +30,116 @@ fn err(e: impl std::fmt::Display) -> Error {
     Error::invalid("mcap", e.to_string())
 }
 
-/// The timeline as the bytes of an MCAP file.
-pub fn to_mcap(t: &Timeline) -> Result<Vec<u8>> {
-    let mut w = mcap::Writer::with_options(
-        Cursor::new(Vec::new()),
-        mcap::WriteOptions::new()
-            .profile("")
-            .library(concat!("gundamq ", env!("CARGO_PKG_VERSION"))),
-    )
-    .map_err(err)?;
-    let channel = |w: &mut mcap::Writer<_>, topic: &str, schema: &str| -> Result<u16> {
-        let id = w
+/// An MCAP file being written: its channels and the message count.
+struct Out {
+    w: mcap::Writer<Cursor<Vec<u8>>>,
+    sequence: u32,
+}
+
+impl Out {
+    /// A JSON channel `topic` of Foxglove's schema `schema`.
+    fn channel(&mut self, topic: &str, schema: &str) -> Result<u16> {
+        let id = self
+            .w
             .add_schema(schema, "jsonschema", schema_of(schema).to_string().as_bytes())
             .map_err(err)?;
-        w.add_channel(id, topic, "json", &BTreeMap::new()).map_err(err)
-    };
-    let map = channel(&mut w, "/map", "foxglove.Grid")?;
-    let world = channel(&mut w, "/world", "foxglove.SceneUpdate")?;
-    let movers = channel(&mut w, "/movers", "foxglove.SceneUpdate")?;
-    let pose = channel(&mut w, "/robot/pose", "foxglove.PoseInFrame")?;
-    let tf = channel(&mut w, "/tf", "foxglove.FrameTransform")?;
-    let plan = channel(&mut w, "/robot/plan", "foxglove.PosesInFrame")?;
-    let events = channel(&mut w, "/events", "foxglove.Log")?;
-    let mut sequence = 0u32;
-    let mut put = |w: &mut mcap::Writer<_>, channel_id: u16, t: f64, msg: Value| -> Result<()> {
-        sequence += 1;
+        self.w.add_channel(id, topic, "json", &BTreeMap::new()).map_err(err)
+    }
+
+    /// `msg` on `channel_id`, logged and published at `t` s.
+    fn put(&mut self, channel_id: u16, t: f64, msg: Value) -> Result<()> {
+        self.sequence += 1;
         let ns = (t.max(0.0) * 1e9).round() as u64;
         let header = mcap::records::MessageHeader {
             channel_id,
-            sequence,
+            sequence: self.sequence,
             log_time: ns,
             publish_time: ns,
         };
-        w.write_to_known_channel(&header, msg.to_string().as_bytes())
+        self.w
+            .write_to_known_channel(&header, msg.to_string().as_bytes())
             .map_err(err)
+    }
+}
+
+/// The timeline as the bytes of an MCAP file.
+pub fn to_mcap(t: &Timeline) -> Result<Vec<u8>> {
+    let options = mcap::WriteOptions::new()
+        .profile("")
+        .library(concat!("gundamq ", env!("CARGO_PKG_VERSION")));
+    let mut out = Out {
+        w: mcap::Writer::with_options(Cursor::new(Vec::new()), options).map_err(err)?,
+        sequence: 0,
     };
-    put(&mut w, map, 0.0, grid(t))?;
-    put(&mut w, world, 0.0, world_scene(t))?;
+    let map = out.channel("/map", "foxglove.Grid")?;
+    let world = out.channel("/world", "foxglove.SceneUpdate")?;
+    let movers = out.channel("/movers", "foxglove.SceneUpdate")?;
+    let pose = out.channel("/robot/pose", "foxglove.PoseInFrame")?;
+    let tf = out.channel("/tf", "foxglove.FrameTransform")?;
+    let plan = out.channel("/robot/plan", "foxglove.PosesInFrame")?;
+    let events = out.channel("/events", "foxglove.Log")?;
+    let scan = match t.scans.is_empty() {
+        true => None,
+        false => Some(out.channel("/scan", "foxglove.LaserScan")?),
+    };
+    out.put(map, 0.0, grid(t))?;
+    out.put(world, 0.0, world_scene(t))?;
     for f in &t.frames {
         let at = f64::from(f.t);
-        put(&mut w, movers, at, movers_scene(t, f))?;
-        put(
-            &mut w,
+        let p = pose_of(f.pose);
+        out.put(movers, at, movers_scene(t, f))?;
+        out.put(
             pose,
             at,
-            json!({"timestamp": stamp(at), "frame_id": WORLD_FRAME, "pose": pose_of(f.pose)}),
+            json!({"timestamp": stamp(at), "frame_id": WORLD_FRAME, "pose": p}),
         )?;
-        let p = pose_of(f.pose);
-        put(
-            &mut w,
-            tf,
-            at,
-            json!({"timestamp": stamp(at), "parent_frame_id": WORLD_FRAME, "child_frame_id": "base_link",
-                   "translation": p["position"], "rotation": p["orientation"]}),
-        )?;
+        let transform = json!({"timestamp": stamp(at), "parent_frame_id": WORLD_FRAME,
+            "child_frame_id": "base_link", "translation": p["position"], "rotation": p["orientation"]});
+        out.put(tf, at, transform)?;
     }
     for p in &t.plans {
         let at = f64::from(p.t);
         let poses: Vec<Value> = p.points.iter().map(|q| pose_of([q[0], q[1], 0.0])).collect();
-        put(
-            &mut w,
+        out.put(
             plan,
             at,
             json!({"timestamp": stamp(at), "frame_id": WORLD_FRAME, "poses": poses}),
         )?;
     }
     for e in &t.events {
-        let at = f64::from(e.t);
-        let (level, message) = match &e.kind {
-            EventKind::Replan { found: true } => (2, "replan".to_string()),
-            EventKind::Replan { found: false } => (3, "replan: no path".to_string()),
-            EventKind::EmergencyStop => (3, "emergency stop".to_string()),
-            EventKind::Collision { at: p, with } => (4, format!("collision with {with} at ({:.2}, {:.2})", p[0], p[1])),
-            EventKind::Goal => (2, "goal reached".to_string()),
-        };
-        let log = json!({"timestamp": stamp(at), "level": level, "message": message, "name": "gundamq",
-                         "file": "", "line": 0});
-        put(&mut w, events, at, log)?;
+        out.put(events, f64::from(e.t), log_of(e))?;
     }
-    w.finish().map_err(err)?;
-    Ok(w.into_inner().into_inner())
+    if let Some(scan) = scan {
+        for s in &t.scans {
+            out.put(scan, f64::from(s.t), laser_scan(s))?;
+        }
+    }
+    out.w.finish().map_err(err)?;
+    Ok(out.w.into_inner().into_inner())
+}
+
+/// An event as Foxglove's `Log` line (level 2 info, 3 warning, 4 error).
+fn log_of(e: &super::timeline::Event) -> Value {
+    let (level, message) = match &e.kind {
+        EventKind::Replan { found: true } => (2, "replan".to_string()),
+        EventKind::Replan { found: false } => (3, "replan: no path".to_string()),
+        EventKind::EmergencyStop => (3, "emergency stop".to_string()),
+        EventKind::Collision { at: p, with } => (4, format!("collision with {with} at ({:.2}, {:.2})", p[0], p[1])),
+        EventKind::Goal => (2, "goal reached".to_string()),
+    };
+    json!({"timestamp": stamp(f64::from(e.t)), "level": level, "message": message, "name": "gundamq",
+           "file": "", "line": 0})
+}
+
+/// A scan as Foxglove's `LaserScan` in the world frame, posed at the
+/// scanner. JSON has no infinity: a beam that hit nothing is written 0,
+/// below the range minimum, the ROS convention for "no return".
+fn laser_scan(s: &super::timeline::ScanRecord) -> Value {
+    let n = s.ranges.len().max(1) as f32;
+    let ranges: Vec<f32> = s.ranges.iter().map(|&r| if r.is_finite() { r } else { 0.0 }).collect();
+    json!({"timestamp": stamp(f64::from(s.t)), "frame_id": WORLD_FRAME, "pose": pose_of(s.origin),
+           "start_angle": s.angle_min, "end_angle": s.angle_min + (n - 1.0) * s.angle_increment,
+           "ranges": ranges, "intensities": []})
 }
 
 /// A time as Foxglove's JSON `Time`.
@@ -257,6 +287,8 @@ fn schema_of(name: &str) -> Value {
             json!({"timestamp": time, "level": {"type": "integer"}, "message": string,
             "name": string, "file": string, "line": {"type": "integer"}}),
         ),
+        "foxglove.LaserScan" => object(json!({"timestamp": time, "frame_id": string, "pose": pose,
+            "start_angle": num, "end_angle": num, "ranges": array(num.clone()), "intensities": array(num.clone())})),
         "foxglove.Grid" => object(json!({"timestamp": time, "frame_id": string, "pose": pose,
             "column_count": {"type": "integer"}, "cell_size": {"type": "object"}, "row_stride": {"type": "integer"},
             "cell_stride": {"type": "integer"}, "fields": array(json!({"type": "object"})),

@@ -2,11 +2,13 @@
 //! recorder each frame's world, and the plans, stops and decisions as they
 //! happen; contacts become collision events as the world reports them.
 
-use super::timeline::{Decision, Event, EventKind, Frame, Header, Metrics, Plan, RobotBody, Timeline};
+use super::timeline::{Decision, Event, EventKind, Frame, Header, Metrics, Plan, RobotBody, ScanRecord, Timeline};
 use crate::env::Mode;
 use crate::episode::EpisodeRecord;
+use crate::robot::lidar::LidarConfig;
 use crate::robot::{DiffDrive, WheelSpeeds};
 use crate::scenario::Scenario;
+use crate::sim::lidar::Scan;
 use crate::sim::{Contact, GridWorld, PhysicsWorld, RobotState};
 
 /// A timeline being recorded.
@@ -97,6 +99,19 @@ impl Recorder {
 
     fn push_frame(&mut self, frame: Frame) {
         self.timeline.frames.push(frame);
+    }
+
+    /// A laser scan taken by a scanner of `config`.
+    pub fn scan(&mut self, scan: &Scan, config: &LidarConfig) {
+        self.timeline.scans.push(ScanRecord {
+            t: scan.time as f32,
+            origin: pose32(scan.origin),
+            angle_min: scan.angle_min as f32,
+            angle_increment: scan.angle_increment as f32,
+            range_min: config.range_min as f32,
+            range_max: config.range_max as f32,
+            ranges: scan.ranges.clone(),
+        });
     }
 
     /// A contact that started at `t`.

@@ -29,6 +29,10 @@ pub struct Timeline {
     pub plans: Vec<Plan>,
     /// In time order.
     pub events: Vec<Event>,
+    /// The robot's laser scans, when it has a lidar and something scanned
+    /// (`run`), in time order.
+    #[serde(default)]
+    pub scans: Vec<ScanRecord>,
     /// The episode's numbers, once it ended.
     pub metrics: Option<Metrics>,
 }
@@ -99,6 +103,20 @@ pub struct Plan {
     pub points: Vec<[f32; 2]>,
 }
 
+/// One laser scan: beam `i` points `angle_min + i · angle_increment` off
+/// the scanner's heading; an infinite range is a beam that hit nothing.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScanRecord {
+    pub t: f32,
+    /// The scanner's `[x, y, θ]` in the world.
+    pub origin: [f32; 3],
+    pub angle_min: f32,
+    pub angle_increment: f32,
+    pub range_min: f32,
+    pub range_max: f32,
+    pub ranges: Vec<f32>,
+}
+
 /// Something that happened at `t`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Event {
@@ -160,6 +178,7 @@ impl Timeline {
             frames: Vec::new(),
             plans: Vec::new(),
             events: Vec::new(),
+            scans: Vec::new(),
             metrics: None,
         }
     }

@@ -9,6 +9,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::path::PathBuf;
 
+pub mod timelines;
 pub mod worlds;
 
 /// Every allowed move of the grid as an explicit edge list, written from the
