@@ -272,3 +272,26 @@ fn the_gif_shows_the_frames_the_pictures_draw_and_stays_small() {
     }
     assert_eq!(k, count);
 }
+
+#[test]
+fn with_lidar_perception_the_stacks_scans_are_recorded_from_the_robot() {
+    let s = crossing();
+    let robot = s.robot.load().unwrap();
+    let cfg = NavConfig {
+        perception: gundamq::nav::Perception::Lidar,
+        ..Default::default()
+    };
+    let mut rec = Recorder::new(&s, &robot, ("astar", Mode::Continuous, 0));
+    let algo = (Algorithm::Astar, Mode::Continuous, 0);
+    let record = run_navigation_recorded(&s, &robot, algo, &cfg, Some(&mut rec)).unwrap();
+    let t = rec.finish(&record);
+    assert!(t.scans.len() > 10, "{} scans", t.scans.len());
+    assert!(t.scans.windows(2).all(|w| w[0].t < w[1].t), "each scan once, in order");
+    // Each scan was taken where the robot stood then (the scanner's mount
+    // is a few centimetres off its centre).
+    for scan in &t.scans {
+        let p = t.pose_at(f64::from(scan.t)).unwrap();
+        let off = (f64::from(scan.origin[0]) - p[0]).hypot(f64::from(scan.origin[1]) - p[1]);
+        assert!(off < 0.2, "scan at {} s taken {off:.3} m from the robot", scan.t);
+    }
+}

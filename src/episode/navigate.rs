@@ -151,6 +151,9 @@ fn record_decision(
         rec.plan(s.t, stack.last_failure.is_none().then(|| stack.path()).flatten());
     }
     rec.stop(s.t, stack.stopped);
+    if let Some((scan, lidar)) = stack.latest_scan() {
+        rec.scan(scan, lidar);
+    }
 }
 
 /// The grid robot's move from `was` to `to` over `dt` s, the world

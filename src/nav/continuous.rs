@@ -160,6 +160,11 @@ impl<'a> ContinuousStack<'a> {
         self.policy.plans()
     }
 
+    /// The lidar's last scan and its scanner, with `--perception lidar`.
+    pub fn latest_scan(&self) -> Option<(&crate::sim::lidar::Scan, &crate::robot::lidar::LidarConfig)> {
+        self.perception.as_ref().and_then(|p| p.latest_scan())
+    }
+
     /// The path being followed, m (none after a failed plan that left none).
     pub fn path(&self) -> Option<&[[f64; 2]]> {
         self.follower.as_ref().map(|f| f.path())

@@ -29,7 +29,7 @@ use crate::control::tracker::{Sighting, Tracker};
 use crate::robot::lidar::LidarConfig;
 use crate::robot::DiffDrive;
 use crate::scenario::Shape;
-use crate::sim::lidar::Lidar;
+use crate::sim::lidar::{Lidar, Scan};
 use crate::sim::physics::ObstacleView;
 use crate::sim::PhysicsWorld;
 use crate::{Error, Result};
@@ -121,6 +121,8 @@ pub struct ScanPerception {
     next_scan: f64,
     scan_time: f64,
     tracks: Vec<Track>,
+    /// The last scan taken.
+    latest: Option<Scan>,
 }
 
 impl ScanPerception {
@@ -151,11 +153,17 @@ impl ScanPerception {
             next_scan: 0.0,
             scan_time: 0.0,
             tracks: Vec::new(),
+            latest: None,
         })
     }
 
     /// The tracks now: from a fresh scan when one falls due, else the last
     /// scan's carried forward to the present.
+    /// The last scan taken, and the scanner that took it.
+    pub fn latest_scan(&self) -> Option<(&Scan, &LidarConfig)> {
+        self.latest.as_ref().map(|s| (s, &self.lidar.config))
+    }
+
     pub fn perceive(&mut self, world: &PhysicsWorld) -> Vec<Track> {
         let now = world.time();
         if now >= self.next_scan - 1e-9 {
@@ -167,6 +175,7 @@ impl ScanPerception {
             let sightings = self.associate(&blobs, scan.time);
             self.tracks = self.tracker.observe_sightings(scan.time, sightings.into_iter());
             self.scan_time = scan.time;
+            self.latest = Some(scan);
         }
         let dt = now - self.scan_time;
         self.tracks.iter().map(|t| t.advanced(dt)).collect()

@@ -101,8 +101,12 @@ impl Recorder {
         self.timeline.frames.push(frame);
     }
 
-    /// A laser scan taken by a scanner of `config`.
+    /// A laser scan taken by a scanner of `config` (once: the same scan
+    /// handed again is ignored).
     pub fn scan(&mut self, scan: &Scan, config: &LidarConfig) {
+        if self.timeline.scans.last().is_some_and(|s| s.t >= scan.time as f32) {
+            return;
+        }
         self.timeline.scans.push(ScanRecord {
             t: scan.time as f32,
             origin: pose32(scan.origin),
