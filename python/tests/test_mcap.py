@@ -19,7 +19,7 @@ TOPICS = {
     "/scan": "foxglove.LaserScan",
     "/map": "foxglove.Grid",
     "/world": "foxglove.SceneUpdate",
-    "/movers": "foxglove.SceneUpdate",
+    "/scene": "foxglove.SceneUpdate",
     "/robot/pose": "foxglove.PoseInFrame",
     "/tf": "foxglove.FrameTransform",
     "/robot/plan": "foxglove.PosesInFrame",
@@ -48,7 +48,7 @@ def test_a_recorded_comparison_opens_as_foxglove_channels(cli, tmp_path):
     topics = {c.topic: (summary.schemas[c.schema_id].name, c.message_encoding) for c in summary.channels.values()}
     assert topics == {t: (s, "json") for t, s in TOPICS.items() if t != "/scan"}, "no lidar, no scans"
     frames = timeline["frames"]
-    assert len(got["/robot/pose"]) == len(got["/movers"]) == len(got["/tf"]) == len(frames)
+    assert len(got["/robot/pose"]) == len(got["/scene"]) == len(got["/tf"]) == len(frames)
     assert len(got["/robot/plan"]) == len(timeline["plans"])
     assert len(got["/events"]) == len(timeline["events"])
     assert len(got["/map"]) == len(got["/world"]) == 1
@@ -60,9 +60,13 @@ def test_a_recorded_comparison_opens_as_foxglove_channels(cli, tmp_path):
     p, q = pose["pose"]["position"], pose["pose"]["orientation"]
     assert (p["x"], p["y"]) == pytest.approx((x, y), abs=1e-6)
     assert 2 * math.atan2(q["z"], q["w"]) == pytest.approx(theta, abs=1e-6)
-    # Every moving obstacle is in the scene at each frame where it is active.
+    # The robot, and every moving obstacle where it is active, is in the scene.
     active = sum(m is not None for m in frames[k]["movers"])
-    assert len(got["/movers"][k][1]["entities"]) == active == len(timeline["header"]["movers"])
+    entities = {e["id"]: e for e in got["/scene"][k][1]["entities"]}
+    assert len(entities) == 1 + active and active == len(timeline["header"]["movers"])
+    body = entities["robot"]["cylinders"][0]
+    assert body["pose"]["position"]["x"] == pytest.approx(x, abs=1e-6)
+    assert body["size"]["x"] == pytest.approx(2 * timeline["header"]["robot"]["radius"])
     grid = got["/map"][0][1]
     assert grid["column_count"] * grid["cell_size"]["x"] == pytest.approx(timeline["header"]["size"][0], abs=0.26)
 

@@ -6,7 +6,7 @@
 //! |---|---|---|
 //! | `/map` | `foxglove.Grid` | once: the static obstacles rasterized at the world's cell, 0 free / 100 blocked |
 //! | `/world` | `foxglove.SceneUpdate` | once: static obstacles and the goal |
-//! | `/movers` | `foxglove.SceneUpdate` | every frame: the moving obstacles |
+//! | `/scene` | `foxglove.SceneUpdate` | every frame: the robot's footprint and the moving obstacles |
 //! | `/robot/pose` | `foxglove.PoseInFrame` | every frame |
 //! | `/tf` | `foxglove.FrameTransform` | every frame: `world` → `base_link` |
 //! | `/robot/plan` | `foxglove.PosesInFrame` | every plan |
@@ -73,7 +73,7 @@ pub fn to_mcap(t: &Timeline) -> Result<Vec<u8>> {
     };
     let map = out.channel("/map", "foxglove.Grid")?;
     let world = out.channel("/world", "foxglove.SceneUpdate")?;
-    let movers = out.channel("/movers", "foxglove.SceneUpdate")?;
+    let scene = out.channel("/scene", "foxglove.SceneUpdate")?;
     let pose = out.channel("/robot/pose", "foxglove.PoseInFrame")?;
     let tf = out.channel("/tf", "foxglove.FrameTransform")?;
     let plan = out.channel("/robot/plan", "foxglove.PosesInFrame")?;
@@ -87,7 +87,7 @@ pub fn to_mcap(t: &Timeline) -> Result<Vec<u8>> {
     for f in &t.frames {
         let at = f64::from(f.t);
         let p = pose_of(f.pose);
-        out.put(movers, at, movers_scene(t, f))?;
+        out.put(scene, at, frame_scene(t, f))?;
         out.put(
             pose,
             at,
@@ -181,6 +181,7 @@ fn grid(t: &Timeline) -> Value {
 
 const STATIC_COLOUR: [f64; 4] = [0.27, 0.27, 0.27, 1.0];
 const MOVER_COLOUR: [f64; 4] = [1.0, 0.5, 0.05, 0.8];
+const ROBOT_COLOUR: [f64; 4] = [0.12, 0.47, 0.71, 0.8];
 
 fn colour(c: [f64; 4]) -> Value {
     json!({"r": c[0], "g": c[1], "b": c[2], "a": c[3]})
@@ -244,11 +245,18 @@ fn world_scene(t: &Timeline) -> Value {
     ]})
 }
 
-/// The moving obstacles of frame `f`: an entity each, replaced every
-/// frame; an inactive one is deleted.
-fn movers_scene(t: &Timeline, f: &Frame) -> Value {
+/// Frame `f`'s robot and moving obstacles: an entity each, replaced
+/// every frame; an inactive obstacle is deleted.
+fn frame_scene(t: &Timeline, f: &Frame) -> Value {
     let at = f64::from(f.t);
-    let mut entities = Vec::new();
+    let body = PlacedShape {
+        shape: Shape::Circle {
+            radius: t.header.robot.radius,
+        },
+        position: [f64::from(f.pose[0]), f64::from(f.pose[1])],
+        angle: f64::from(f.pose[2]),
+    };
+    let mut entities = vec![entity("robot".into(), at, &[(body, ROBOT_COLOUR)])];
     let mut deletions = Vec::new();
     for (i, (shape, pose)) in t.header.movers.iter().zip(&f.movers).enumerate() {
         let id = format!("mover-{i}");
