@@ -46,7 +46,16 @@ use clap::{Parser, Subcommand};
 #[command(
     name = "gundamq",
     version,
-    about = "Navigation simulator and planner suite for mobile robots"
+    about = "Navigation simulator and planner suite for mobile robots",
+    after_help = "Examples:
+  gundamq compare                                    every planner and GundamQ, both modes, the default suite
+  gundamq compare worlds/crossing.toml --algos astar,sipp --seeds 10 --record --out out/crossing
+  gundamq replay out/crossing/episodes/crossing-astar-continuous-s0.timeline --html crossing.html
+  gundamq plan --map maze --algo dstar-lite --svg maze.svg
+  gundamq eval --map random --density 0.15 --seeds 0..100 --baselines
+  gundamq robot turtlebot3_burger
+
+Every command's options: docs/cli.md (or `gundamq help COMMAND`). The guide: docs/ (mdBook)."
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -65,7 +74,7 @@ pub enum Command {
     Robot(robot::RobotArgs),
     /// Run one episode in a physics world (no planner): goal-seek or constant wheels.
     Run(run::RunArgs),
-    /// Play recorded timelines (`--record`) side by side in one self-contained HTML page.
+    /// Watch recorded timelines (`--record`): an offline HTML player, an animated GIF, or MCAP for Foxglove.
     Replay(replay::ReplayArgs),
     /// The paper's Tables I–IV and figures, ours beside the paper's, into report/.
     Reproduce(reproduce::ReproduceArgs),
