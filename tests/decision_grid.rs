@@ -245,3 +245,45 @@ fn a_model_refuses_another_decision_cell() {
         assert!(run_learned(&s, &r, &p, mode, &nav).is_ok());
     }
 }
+
+/// With no moving obstacle the sweep excludes nothing: in both modes the
+/// action mask with the sweep is the static one, the moves whose decision
+/// cell is free by the map grid's rule. (A sweep that counted the static
+/// C-space as moving masked every cell near a wall in continuous mode.)
+#[test]
+fn without_movers_the_sweep_masks_nothing_in_either_mode() {
+    use gundamq::env::observation::{free_moves, free_moves_in};
+    use gundamq::env::ActionMeaning;
+    let r = robot("kobuki.urdf");
+    for seed in 0..4 {
+        let s = generated(MapFamily::Random, 20, 0.15, seed, "robots/kobuki.urdf").unwrap();
+        let mut grid = env(&s, &r);
+        let mut cont = ContinuousEnv::new(&s, &r, ObservationConfig::default(), RewardConfig::default()).unwrap();
+        cont.actions = ActionMeaning::CellMove;
+        grid.set_sweep_mask(1.0);
+        cont.set_sweep_mask(1.0);
+        grid.reset(seed);
+        cont.reset(seed);
+        for _ in 0..6 {
+            let (g, c) = (grid.observation(), cont.observation());
+            let w = g.window;
+            let alone = |o: &gundamq::env::Observation| free_moves_in(o.latest(), w);
+            assert_eq!(cont.decision_cell(), grid.decision_cell(), "seed {seed}: the same walk");
+            assert_eq!(free_moves(g), alone(g), "seed {seed}: grid");
+            assert_eq!(
+                free_moves(c),
+                alone(c),
+                "seed {seed}: continuous at {:?}",
+                cont.decision_cell()
+            );
+            assert_eq!(
+                g.sweep_free, c.sweep_free,
+                "seed {seed}: the sweep is the same in both modes"
+            );
+            // The greedy move: the free one nearest the goal, the same in both.
+            let a = gundamq::agent::greedy::Greedy::for_env(&grid, None).act(g, grid.decision_cell());
+            grid.step(a);
+            cont.step(a);
+        }
+    }
+}

@@ -277,10 +277,14 @@ impl ContinuousEnv {
         });
         self.obs.sweep_free = (self.sweep_mask > 0.0).then(|| {
             let predicted = self.raster.full_grid_predicted(&self.world, self.sweep_mask);
+            let bare = self.raster.static_grid();
+            // The sweep is the moving layer's: a decision cell that holds some
+            // static C-space is not in it (its waypoint and walk keep clear of that).
+            let swept = |f: Cell| predicted.is_blocked(f) && bare.is_free(f);
             let d = &dg.occupancy;
             moves_clear_of(here, |x, y| {
                 d.checked_cell(x, y)
-                    .is_none_or(|c| d.is_blocked(c) || dg.any_fine(c, &predicted, |f| predicted.is_blocked(f)))
+                    .is_none_or(|c| d.is_blocked(c) || dg.any_fine(c, &predicted, swept))
             })
         });
     }
