@@ -550,21 +550,25 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
          [goal]\nposition = [18.0, 10.0]\n",
     );
     let r = DiffDrive::from_urdf(&s.robot.urdf).unwrap();
-    let stop_only = NavConfig {
-        local: Follower::PurePursuit,
+    // Without the sweep mask on either side: the shield alone is compared.
+    let shield = NavConfig {
+        prediction: 0.0,
         ..NavConfig::default()
     };
-    greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Continuous), &stop_only, "the shield");
+    let stop_only = NavConfig {
+        local: Follower::PurePursuit,
+        ..shield.clone()
+    };
+    greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Continuous), (&stop_only, &shield), "the shield");
 }
 
 /// At seeds 0–2 the greedy rule (`escape`, in `mode`) is met under `bare`
-/// and arrives with no contact under the default configuration, which
-/// adds `what`.
+/// and arrives with no contact under `full`, which adds `what`.
 fn greedy_is_met_without_and_arrives_with(
     s: &Scenario,
     r: &DiffDrive,
     (escape, mode): (Option<f32>, Mode),
-    bare: &NavConfig,
+    (bare, full): (&NavConfig, &NavConfig),
     what: &str,
 ) {
     use gundamq::episode::learned::run_greedy;
@@ -574,7 +578,7 @@ fn greedy_is_met_without_and_arrives_with(
             met.collisions > 0,
             "seed {seed}: without {what} a moving obstacle was expected to meet the robot"
         );
-        let with = run_greedy(s, r, escape, (mode, seed), &NavConfig::default()).unwrap();
+        let with = run_greedy(s, r, escape, (mode, seed), full).unwrap();
         assert!(
             with.success && with.collisions == 0,
             "seed {seed}, with {what}: success {} collisions {} t {:.1}",
@@ -597,7 +601,8 @@ fn a_policys_moves_stay_out_of_the_predicted_sweep_in_grid_mode() {
         prediction: 0.0,
         ..NavConfig::default()
     };
-    greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Grid), &present_only, "the sweep mask");
+    let full = NavConfig::default();
+    greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Grid), (&present_only, &full), "the sweep mask");
 }
 
 /// Where nothing moves, the sweep is the static map the frame already

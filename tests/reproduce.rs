@@ -69,7 +69,12 @@ fn quick_reproduction_writes_every_table_row_and_figure() {
             assert!(t2.iter().any(|r| r[0] == v && r[1] == mode), "table2 lacks {v} {mode}");
         }
     }
-    assert_eq!(t2.len(), 1 + 12);
+    // With models/fine-grid/ beside them, the model shipped before the
+    // decision grid keeps a row per mode.
+    let reference = models.join("fine-grid/gundamq-fine-grid.bpk");
+    let fine = 2 * usize::from(reference.exists());
+    assert_eq!(t2.iter().filter(|r| r[0] == "full (fine grid)").count(), fine);
+    assert_eq!(t2.len(), 1 + 12 + fine);
     numeric(&t2, 2..8, "table2");
 
     let t3 = csv(&out.join("table3.csv"));

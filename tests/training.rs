@@ -699,8 +699,8 @@ fn the_loop_escape_turns_the_policy_from_a_worn_cell() {
 /// at its card's tuned constant)
 /// drives the paper's maze map to the goal without a collision: in grid
 /// mode at every one of seeds 0–4, in continuous mode (each move a cell
-/// move) at four of them or more. Without the escape the same network
-/// reaches the goal at one seed at most.
+/// move) at four of them or more; without the escape, at four or more in
+/// grid mode.
 #[test]
 fn the_shipped_model_solves_the_maze_in_both_modes() {
     let policy = Policy::shipped().unwrap();
@@ -723,10 +723,13 @@ fn the_shipped_model_solves_the_maze_in_both_modes() {
     assert_eq!(successes(&policy, Mode::Grid), 5, "grid mode, seeds 0–4");
     let continuous = successes(&policy, Mode::Continuous);
     assert!(continuous >= 4, "continuous mode: {continuous} of 5 seeds");
+    // On 1 m decision cells the network alone solves the maze too (on the
+    // 0.25 m raster it reached the goal at one seed at most).
+    assert_eq!(policy.card.decision_cell, Some(1.0));
     let mut alone = policy.clone();
     alone.revisit_penalty = 0.0;
     let without = successes(&alone, Mode::Grid);
-    assert!(without <= 1, "without the loop escape: {without} of 5 seeds");
+    assert!(without >= 4, "without the loop escape: {without} of 5 seeds");
 }
 
 /// `tune_escape` scores each constant by exactly the episodes a plain loop

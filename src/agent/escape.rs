@@ -31,7 +31,7 @@ use crate::grid::{Cell, MOVES_8};
 /// ([`ModelCard::loop_escape`](super::model::ModelCard::loop_escape),
 /// written by `gundamq tune-escape`), and for the greedy baseline (whose
 /// values are cells of distance). Chosen on tuning maps that no report
-/// uses, before any test seed was scored (`models/README.md` has the
+/// uses, before any test seed was scored (`docs/model-log.md` has the
 /// tuning sets and their numbers).
 pub const REVISIT_PENALTY: f32 = 1.0;
 

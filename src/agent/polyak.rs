@@ -4,10 +4,10 @@
 //! step `θ̄ ← (1 − τ) θ̄ + τ θ`, so `θ̄` weighs the last ~1/τ steps.
 //!
 //! Not in the paper. A run's snapshots swing between 0 % and 44 % success
-//! within a few hundred learning steps (models/README, the 100-map
+//! within a few hundred learning steps (docs/model-log.md, the 100-map
 //! validations); the average was meant to follow the weights' trend
 //! without the swing. Measured over three seeds at τ = 0.001 it does not
-//! (models/README, "What was tried"), so it is off by default. It is only
+//! (docs/model-log.md, "What was tried"), so it is off by default. It is only
 //! read, never trained: the behaviour policy and the targets keep the
 //! online network, so training itself is unchanged.
 //!

@@ -15,7 +15,7 @@
 //! same input size. They are static map and goal only — no search result.
 //! With `trail` on, layers 5 and 6 are the robot's own trail this episode
 //! at both scales ([`super::trail`]); it is off by default, because it
-//! did not help at our training budget (models/README.md).
+//! did not help at our training budget (docs/model-log.md).
 //!
 //! Storage is flat and reused: `frames[t][c][y][x]`, oldest frame first;
 //! pushing a frame shifts the history in place (no allocation per step).

@@ -175,7 +175,12 @@ pub fn reproduce(cfg: &ReproduceConfig, log: &mut dyn FnMut(&str)) -> Result<Rep
     let maps: Vec<ScenarioSpec> = MAPS.iter().map(|m| ScenarioSpec::parse(m)).collect::<Result<_>>()?;
 
     let t1 = table1::Table1::run(&mut run, &maps, &policy)?;
-    let t2 = table2::Table2::run(&mut run, &maps, &variants, &policy)?;
+    let fine = cfg.models.join(table2::REFERENCE_MODEL);
+    let reference = match fine.exists() {
+        true => Some(Arc::new(Policy::load(&fine)?)),
+        false => None,
+    };
+    let t2 = table2::Table2::run(&mut run, &maps, &variants, (&policy, reference))?;
     let dynamic = table4::Table4::run(&mut run, &policy)?;
     let t3 = table3::Table3::of(&dynamic, run.seeds.dynamic)?;
     let tables = [t1.markdown(), t2.markdown(), t3.markdown(), dynamic.markdown()];

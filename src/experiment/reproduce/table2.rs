@@ -20,6 +20,13 @@ use std::path::Path;
 use std::sync::Arc;
 use std::time::Instant;
 
+/// The reference row's name: the model shipped before the decision grid
+/// (`models/fine-grid/`), deciding on the 0.25 m raster.
+pub const REFERENCE: &str = "full (fine grid)";
+
+/// The reference model's file under the models folder.
+pub const REFERENCE_MODEL: &str = "fine-grid/gundamq-fine-grid.bpk";
+
 /// The held-out random maps: 20×20 m at 15 %.
 const RANDOM: ScenarioSpec = ScenarioSpec::RandomMap {
     density: 0.15,
@@ -95,6 +102,8 @@ fn train_missing(run: &mut Run, v: Variant) -> Result<std::path::PathBuf> {
 /// One (variant, mode) row.
 pub struct Row {
     pub variant: Variant,
+    /// The row's name: the variant's, or the reference model's.
+    pub label: String,
     pub mode: Mode,
     pub episodes: usize,
     /// Decisions per successful episode: moves of the model's decision
@@ -137,10 +146,15 @@ impl Table2 {
         run: &mut Run,
         maps: &[ScenarioSpec],
         variants: &[(Variant, Vec<Arc<Policy>>)],
-        shipped: &Policy,
+        (shipped, reference): (&Policy, Option<Arc<Policy>>),
     ) -> Result<Table2> {
         let (mut rows, mut episodes) = (Vec::new(), 0);
-        for (v, policies) in variants {
+        let reference = reference.map(|p| (Variant::Full, vec![p]));
+        let labelled = variants
+            .iter()
+            .map(|(v, p)| (v.name().to_string(), v, p))
+            .chain(reference.iter().map(|(v, p)| (REFERENCE.to_string(), v, p)));
+        for (label, v, policies) in labelled {
             let mut all: Vec<EpisodeRecord> = Vec::new();
             let mut per_seed: Vec<Vec<EpisodeRecord>> = Vec::new();
             for p in policies {
@@ -149,7 +163,7 @@ impl Table2 {
                 } else {
                     String::new()
                 };
-                let records = variant_episodes(run, maps, &format!("{}{seed}", v.name()), p)?;
+                let records = variant_episodes(run, maps, &format!("{label}{seed}"), p)?;
                 all.extend(records.iter().cloned());
                 per_seed.push(records);
             }
@@ -160,6 +174,7 @@ impl Table2 {
                 let rates: Vec<f64> = per_seed.iter().map(|s| Records::new(s).success(g, mode)).collect();
                 rows.push(Row {
                     variant: *v,
+                    label: label.clone(),
                     mode,
                     episodes: r.episodes(g, mode),
                     steps: r.mean_of_successes(g, mode, |e| Some(e.plans as f64)),
@@ -186,7 +201,9 @@ impl Table2 {
             episodes,
             models: variants
                 .iter()
-                .flat_map(|(v, ps)| ps.iter().map(|p| describe(*v, p)))
+                .map(|(v, ps)| (v.name(), ps))
+                .chain(reference.iter().map(|(_, ps)| (REFERENCE, ps)))
+                .flat_map(|(label, ps)| ps.iter().map(move |p| describe(label, p)))
                 .collect(),
             lottery: match full {
                 Some(full) => lottery(run, full, shipped)?,
@@ -199,7 +216,10 @@ impl Table2 {
     }
 
     fn success(&self, variant: Variant, mode: Mode) -> f64 {
-        let row = self.rows.iter().find(|r| r.variant == variant && r.mode == mode);
+        let row = self
+            .rows
+            .iter()
+            .find(|r| r.variant == variant && r.label == variant.name() && r.mode == mode);
         row.map_or(0.0, |r| r.success)
     }
 
@@ -210,11 +230,11 @@ impl Table2 {
              |---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n",
         );
         for r in &self.rows {
-            let pv = |i: usize| paper_cell(paper::row(&paper::TABLE2, r.variant.name()), i);
+            let pv = |i: usize| paper_cell(paper::row(&paper::TABLE2, &r.label), i);
             let _ = writeln!(
                 md,
                 "| {} | {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} |",
-                r.variant.name(),
+                r.label,
                 r.mode,
                 r.episodes,
                 fmt(r.steps, 1),
@@ -278,14 +298,14 @@ impl Table2 {
             let _ = write!(
                 csv,
                 "{},{},{},{},{:.4},{:.4},{:.4},{}",
-                r.variant.name(),
+                r.label,
                 r.mode,
                 r.episodes,
                 fmt(r.steps, 2),
                 r.time_ms,
                 r.success,
                 r.paper_sr,
-                paper_cell(paper::row(&paper::TABLE2, r.variant.name()), 2)
+                paper_cell(paper::row(&paper::TABLE2, &r.label), 2)
             );
             if seeds {
                 csv += &format!(",{}", fmt(r.success_std, 4));
@@ -346,17 +366,14 @@ fn episodes_of(
 }
 
 /// A model's card in words: variant, budget, which snapshot.
-fn describe(v: Variant, p: &Policy) -> String {
+fn describe(label: &str, p: &Policy) -> String {
     let chosen = p.card.selected.as_ref().map_or(String::from("last snapshot"), |s| {
         format!("snapshot of step {} (validation {} %)", s.step, pct(s.success_rate))
     });
     let cell = p.card.decision_cell.unwrap_or(p.card.resolution);
     format!(
-        "{} ({} steps, {:.0} s, {chosen}, loop escape {}, decides on {cell} m cells)",
-        v.name(),
-        p.card.steps,
-        p.card.wall_s,
-        p.revisit_penalty
+        "{label} ({} steps, {:.0} s, {chosen}, loop escape {}, decides on {cell} m cells)",
+        p.card.steps, p.card.wall_s, p.revisit_penalty
     )
 }
 
