@@ -81,7 +81,9 @@ pub fn text(run: &Run, policy: &Policy, claims: &[String], curve: bool, wall: f6
 /// What the paper does not say and what we do differently.
 fn why_ours_differ(policy: &Policy, resolution: f64) -> String {
     let (card, obs) = (&policy.card, &policy.card.observation);
-    let view = obs.window as f64 * resolution;
+    // The window counts decision cells (a card without one decides on its raster).
+    let cell = card.decision_cell.unwrap_or(resolution);
+    let view = obs.window as f64 * cell;
     let coarse = view * obs.coarse as f64;
     format!(
         "\n## Why ours differ\n\n\
@@ -92,9 +94,9 @@ fn why_ours_differ(policy: &Policy, resolution: f64) -> String {
          - Its SR formula read literally (distance travelled over optimal) rewards wandering; we report the honest \
          success rate and the formula read as valid progress side by side.\n\
          - GundamQ here is trained by `gundamq train` on {} in {:.0} min; the paper's training budget and \
-         hardware are not stated. Its decisions see a {w}×{w} window ({view} m at {resolution} m cells, plus a \
-         {coarse} m coarse view and the goal's straight-line direction), not the map, so it can loop or corner itself \
-         where a planner sees the whole map. It acts only over the moves its own window shows free (invalid-action \
+         hardware are not stated. It decides on {cell} m cells (one move per cell, as the paper counts steps) and \
+         sees a {w}×{w} window of them ({view} m, plus a {coarse} m coarse view and the goal's straight-line \
+         direction), so on a larger map it can loop or corner itself where a planner sees the whole map. It acts only over the moves its own window shows free (invalid-action \
          masking, in training and evaluation; the paper does not say), so in grid mode it does not drive into static \
          obstacles.\n\
          - Every GundamQ row decides with a loop escape the paper does not have: each move's Q-value is lowered by \
