@@ -72,12 +72,16 @@ impl Decider<'_> {
     }
 
     /// The decision cell it decides on in `world` at its own resolution
-    /// `own_resolution`, m: a policy's card's (a card without one: its
-    /// raster), refused where the world fixes another; the baselines take
-    /// the world's.
+    /// `own_resolution`, m. Where the world fixes one (its field, or a map
+    /// on the lattice), that one, and a policy trained on another refuses
+    /// it. Where it fixes none (drawn geometry), every decider takes the
+    /// robot's footprint cell, as the baselines do: a policy's window and
+    /// moves count cells, and the lattice of its training maps need not fit
+    /// a drawn world's aisles and doorways. A card
+    /// without a decision cell decides on its raster.
     fn decision_cell(&self, world: &Scenario, own_resolution: f64, robot: &DiffDrive) -> Result<f64> {
+        let footprint = || crate::scenario::world_file::footprint_cell(robot.footprint_radius, own_resolution);
         let Decider::Policy(p) = self else {
-            let footprint = || crate::scenario::world_file::footprint_cell(robot.footprint_radius, own_resolution);
             return Ok(world.decision_cell.unwrap_or_else(footprint));
         };
         match (p.card.decision_cell, world.decision_cell) {
@@ -90,7 +94,8 @@ impl Decider<'_> {
                     world.path.display()
                 ),
             )),
-            (Some(d), _) => Ok(d),
+            (Some(_), None) => Ok(footprint()),
+            (Some(d), Some(_)) => Ok(d),
         }
     }
 
