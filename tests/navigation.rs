@@ -557,7 +557,7 @@ fn the_shield_steps_a_policys_moves_aside_from_a_head_on_walker() {
     };
     let stop_only = NavConfig {
         local: Follower::PurePursuit,
-        ..shield.clone()
+        ..shield
     };
     greedy_is_met_without_and_arrives_with(&s, &r, (None, Mode::Continuous), (&stop_only, &shield), "the shield");
 }
