@@ -69,7 +69,10 @@ fn the_readme_command_lines_run_as_written() {
         );
         // What it says it writes is there.
         let words: Vec<&str> = line.split_whitespace().collect();
-        for pair in words.windows(2).filter(|w| ["--out", "--html", "--gif", "--mcap"].contains(&w[0])) {
+        for pair in words
+            .windows(2)
+            .filter(|w| ["--out", "--html", "--gif", "--mcap"].contains(&w[0]))
+        {
             assert!(dir.join(pair[1]).exists(), "README: `{line}` wrote no {}", pair[1]);
         }
     }

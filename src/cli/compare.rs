@@ -163,6 +163,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let recorded = records.iter().filter(|r| r.timeline.is_some()).count();
     let replays = match recorded {
         0 => String::new(),
+        1 => " (1 recorded timeline in episodes/, watched in replay-SCENARIO.html)".to_string(),
         n => format!(" ({n} recorded timelines in episodes/, watched in replay-SCENARIO.html)"),
     };
     errln!(
