@@ -6,10 +6,10 @@
 mod common;
 
 use gundamq::env::Mode;
-use gundamq::episode::navigate::run_navigation_recorded;
+use gundamq::episode::navigate::run_navigation_timeline;
 use gundamq::episode::navigate::NavConfig;
 use gundamq::plan::Algorithm;
-use gundamq::replay::{file, html, EventKind, Recorder, Timeline};
+use gundamq::replay::{file, html, EventKind, Timeline};
 use gundamq::scenario::Scenario;
 use gundamq::sim::GridWorld;
 use std::path::{Path, PathBuf};
@@ -20,10 +20,7 @@ fn crossing() -> Scenario {
 
 fn recorded(s: &Scenario, algo: Algorithm, mode: Mode, seed: u64) -> (gundamq::episode::EpisodeRecord, Timeline) {
     let robot = s.robot.load().unwrap();
-    let mut rec = Recorder::new(s, &robot, (algo.name(), mode, seed));
-    let record = run_navigation_recorded(s, &robot, (algo, mode, seed), &NavConfig::default(), Some(&mut rec)).unwrap();
-    let timeline = rec.finish(&record);
-    (record, timeline)
+    run_navigation_timeline(s, &robot, (algo, mode, seed), &NavConfig::default()).unwrap()
 }
 
 fn dir(name: &str) -> PathBuf {
@@ -113,32 +110,10 @@ fn grid_timeline_movers_are_the_scripts_replayed_alone() {
 
 #[test]
 fn a_contact_becomes_a_collision_event_where_the_robot_was() {
-    use gundamq::control::parse_controller;
-    use gundamq::episode::run_episode_observed;
-    use gundamq::sim::PhysicsWorld;
     // Full speed straight into the border wall.
-    let s = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/empty.toml")).unwrap();
-    let robot = s.robot.load().unwrap();
-    let mut world = PhysicsWorld::new(&s, &robot, 0).unwrap();
-    let mut controller = parse_controller("wheels:-8,-8").unwrap();
-    let mut rec = Recorder::new(&s, &robot, ("wheels", Mode::Continuous, 0));
-    let episode = run_episode_observed(&mut world, controller.as_mut(), &mut |w| {
-        rec.physics(w, &w.state(), None)
-    });
+    let (episode, timeline) = common::timelines::wall_hit();
     assert!(episode.summary.collisions > 0, "the robot hits the wall");
-    let hits: Vec<_> = rec
-        .clone()
-        .close(gundamq::replay::timeline::Metrics {
-            success: false,
-            reached: false,
-            collisions: episode.summary.collisions,
-            length: episode.summary.path_length,
-            optimal: None,
-            ratio: None,
-            sim_time: episode.summary.sim_time,
-            plans: 0,
-            planning_ms: 0.0,
-        })
+    let hits: Vec<_> = timeline
         .events
         .into_iter()
         .filter_map(|e| match e.kind {
@@ -281,10 +256,7 @@ fn with_lidar_perception_the_stacks_scans_are_recorded_from_the_robot() {
         perception: gundamq::nav::Perception::Lidar,
         ..Default::default()
     };
-    let mut rec = Recorder::new(&s, &robot, ("astar", Mode::Continuous, 0));
-    let algo = (Algorithm::Astar, Mode::Continuous, 0);
-    let record = run_navigation_recorded(&s, &robot, algo, &cfg, Some(&mut rec)).unwrap();
-    let t = rec.finish(&record);
+    let (_, t) = run_navigation_timeline(&s, &robot, (Algorithm::Astar, Mode::Continuous, 0), &cfg).unwrap();
     assert!(t.scans.len() > 10, "{} scans", t.scans.len());
     assert!(t.scans.windows(2).all(|w| w[0].t < w[1].t), "each scan once, in order");
     // Each scan was taken where the robot stood then (the scanner's mount

@@ -7,9 +7,9 @@
 mod common;
 
 use gundamq::env::Mode;
-use gundamq::episode::navigate::{run_navigation_recorded, NavConfig};
+use gundamq::episode::navigate::{run_navigation_timeline, NavConfig};
 use gundamq::plan::Algorithm;
-use gundamq::replay::{html, Recorder, Timeline};
+use gundamq::replay::{html, Timeline};
 use gundamq::scenario::Scenario;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -66,9 +66,9 @@ fn browse(chromium: &Path, page: &Path, fragment: &str, extra: &[&str]) -> Strin
 fn recorded(world: &str, algo: Algorithm, mode: Mode) -> Timeline {
     let s = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(world)).unwrap();
     let robot = s.robot.load().unwrap();
-    let mut rec = Recorder::new(&s, &robot, (algo.name(), mode, 0));
-    let record = run_navigation_recorded(&s, &robot, (algo, mode, 0), &NavConfig::default(), Some(&mut rec)).unwrap();
-    rec.finish(&record)
+    run_navigation_timeline(&s, &robot, (algo, mode, 0), &NavConfig::default())
+        .unwrap()
+        .1
 }
 
 fn page_file(name: &str, timelines: &[&Timeline]) -> PathBuf {
@@ -162,26 +162,7 @@ fn screenshots_at_two_times_differ_and_collisions_are_listed() {
     assert_ne!(early, late, "the robot and the walkers moved between 2 s and 12 s");
 
     // A robot driven backwards into the border wall: its contacts are listed.
-    let s = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/empty.toml")).unwrap();
-    let robot = s.robot.load().unwrap();
-    let mut world = gundamq::sim::PhysicsWorld::new(&s, &robot, 0).unwrap();
-    let mut controller = gundamq::control::parse_controller("wheels:-8,-8").unwrap();
-    let mut rec = Recorder::new(&s, &robot, ("wheels", Mode::Continuous, 0));
-    let e = gundamq::episode::run_episode_observed(&mut world, controller.as_mut(), &mut |w| {
-        rec.physics(w, &w.state(), None)
-    });
-    let metrics = gundamq::replay::timeline::Metrics {
-        success: false,
-        reached: false,
-        collisions: e.summary.collisions,
-        length: e.summary.path_length,
-        optimal: None,
-        ratio: None,
-        sim_time: e.summary.sim_time,
-        plans: 0,
-        planning_ms: 0.0,
-    };
-    let hit = rec.close(metrics);
+    let (e, hit) = common::timelines::wall_hit();
     let page2 = page_file("hit", &[&hit]);
     let dom = browse(&chromium, &page2, "t=1", &["--dump-dom"]);
     let listed = dom.matches("<li class=\"collision\"").count();

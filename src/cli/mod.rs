@@ -117,17 +117,8 @@ impl RecordArgs {
             first: seeds.first,
             count: 1,
         };
-        match (self.record_seeds, self.record || self.mcap) {
-            (Some(r), _) => Some(Recording {
-                seeds: r,
-                mcap: self.mcap,
-            }),
-            (None, true) => Some(Recording {
-                seeds: first,
-                mcap: self.mcap,
-            }),
-            (None, false) => None,
-        }
+        let seeds = self.record_seeds.or((self.record || self.mcap).then_some(first))?;
+        Some(Recording { seeds, mcap: self.mcap })
     }
 }
 

@@ -135,19 +135,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
 /// The recorded timeline, closed with the episode's summary, where
 /// `--record` and `--mcap` ask.
 fn write_recording(args: &RunArgs, rec: Recorder, episode: &Episode) -> anyhow::Result<()> {
-    let s = &episode.summary;
-    let metrics = Metrics {
-        success: s.success,
-        reached: s.reached,
-        collisions: s.collisions,
-        length: s.path_length,
-        optimal: None,
-        ratio: None,
-        sim_time: s.sim_time,
-        plans: 0,
-        planning_ms: 0.0,
-    };
-    let timeline = rec.close(metrics);
+    let timeline = rec.close(Metrics::of_summary(&episode.summary));
     if let Some(path) = &args.record {
         file::write(path, &timeline).context("writing the timeline")?;
     }

@@ -64,6 +64,19 @@ pub fn run_navigation(
     run_navigation_recorded(scenario, robot, (algo, mode, seed), cfg, None)
 }
 
+/// [`run_navigation`] and the episode's recorded timeline.
+pub fn run_navigation_timeline(
+    scenario: &Scenario,
+    robot: &DiffDrive,
+    (algo, mode, seed): (Algorithm, Mode, u64),
+    cfg: &NavConfig,
+) -> Result<(EpisodeRecord, crate::replay::Timeline)> {
+    let mut rec = Recorder::new(scenario, robot, (algo.name(), mode, seed));
+    let record = run_navigation_recorded(scenario, robot, (algo, mode, seed), cfg, Some(&mut rec))?;
+    let timeline = rec.finish(&record);
+    Ok((record, timeline))
+}
+
 /// [`run_navigation`], recording its timeline into `rec` when given.
 pub fn run_navigation_recorded(
     scenario: &Scenario,

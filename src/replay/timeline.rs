@@ -153,6 +153,21 @@ pub struct Metrics {
 }
 
 impl Metrics {
+    /// A controller episode's numbers (`run`: no plans, no optimum).
+    pub fn of_summary(s: &crate::episode::EpisodeSummary) -> Self {
+        Metrics {
+            success: s.success,
+            reached: s.reached,
+            collisions: s.collisions,
+            length: s.path_length,
+            optimal: None,
+            ratio: None,
+            sim_time: s.sim_time,
+            plans: 0,
+            planning_ms: 0.0,
+        }
+    }
+
     pub fn of(r: &EpisodeRecord) -> Self {
         Metrics {
             success: r.success,

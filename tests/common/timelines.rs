@@ -1,9 +1,26 @@
 //! A timeline at the scale of a long crowded episode, built directly.
 
 use gundamq::env::Mode;
-use gundamq::replay::timeline::{Frame, Header, RobotBody};
-use gundamq::replay::Timeline;
-use gundamq::scenario::Shape;
+use gundamq::episode::{run_episode_observed, Episode};
+use gundamq::replay::timeline::{Frame, Header, Metrics, RobotBody};
+use gundamq::replay::{Recorder, Timeline};
+use gundamq::scenario::{Scenario, Shape};
+use gundamq::sim::PhysicsWorld;
+
+/// The Kobuki in `worlds/empty.toml` driven backwards at full wheel speed
+/// into the border wall, recorded: its contacts are collision events.
+pub fn wall_hit() -> (Episode, Timeline) {
+    let s = Scenario::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/empty.toml")).unwrap();
+    let robot = s.robot.load().unwrap();
+    let mut world = PhysicsWorld::new(&s, &robot, 0).unwrap();
+    let mut controller = gundamq::control::parse_controller("wheels:-8,-8").unwrap();
+    let mut rec = Recorder::new(&s, &robot, ("wheels", Mode::Continuous, 0));
+    let episode = run_episode_observed(&mut world, controller.as_mut(), &mut |w| {
+        rec.physics(w, &w.state(), None)
+    });
+    let timeline = rec.close(Metrics::of_summary(&episode.summary));
+    (episode, timeline)
+}
 
 /// A 200 s episode at 10 Hz among 100 moving obstacles circling a 40 m world.
 pub fn crowded() -> Timeline {

@@ -21,23 +21,15 @@ use std::path::Path;
 /// of continuous mode (`figures/crossing.gif`, the README's) and the
 /// replay page of both modes side by side (`replay-crossing.html`).
 fn crossing_replay(run: &mut Run) -> Result<()> {
-    use crate::episode::navigate::{run_navigation_recorded, NavConfig};
-    use crate::replay::{gif, html, Recorder};
+    use crate::episode::navigate::{run_navigation_timeline, NavConfig};
+    use crate::replay::{gif, html};
     let scenario = ScenarioSpec::parse("crossing")?.scenario(0)?;
     let robot = scenario.robot.load()?;
     let algo = crate::plan::Algorithm::Astar;
-    let mut timelines = Vec::new();
-    for mode in Mode::ALL {
-        let mut rec = Recorder::new(&scenario, &robot, (algo.name(), mode, 0));
-        let record = run_navigation_recorded(
-            &scenario,
-            &robot,
-            (algo, mode, 0),
-            &NavConfig::default(),
-            Some(&mut rec),
-        )?;
-        timelines.push(rec.finish(&record));
-    }
+    let timelines = Mode::ALL
+        .iter()
+        .map(|&mode| run_navigation_timeline(&scenario, &robot, (algo, mode, 0), &NavConfig::default()).map(|r| r.1))
+        .collect::<Result<Vec<_>>>()?;
     let continuous = timelines
         .iter()
         .find(|t| t.header.mode == Mode::Continuous)
