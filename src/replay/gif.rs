@@ -47,7 +47,11 @@ pub fn write_gif(timeline: &Timeline, opts: GifOptions, out: impl Write) -> Resu
     if !(ok(opts.fps) && ok(opts.speed) && (16.0..=4096.0).contains(&opts.extent)) {
         return Err(Error::invalid(
             "gif",
-            format!("fps and speed must be positive and the size 16–4096 px, got {opts:?}"),
+            format!(
+                "the frame rate (--fps) and speed (--speed) must be positive and the size (--size) 16–4096 px; got \
+                 {} fps, {}× speed, {} px",
+                opts.fps, opts.speed, opts.extent
+            ),
         ));
     }
     let world = stage(timeline)?;
@@ -57,7 +61,8 @@ pub fn write_gif(timeline: &Timeline, opts: GifOptions, out: impl Write) -> Resu
         return Err(Error::invalid(
             "gif",
             format!(
-                "{count} frames for {:.0} s at {} fps and {}× speed; the most is {MAX_FRAMES}: raise the speed or                  lower the frame rate",
+                "{count} frames for {:.0} s at {} fps and {}× speed; the most is {MAX_FRAMES}: raise the speed (--speed) \
+                 or lower the frame rate (--fps)",
                 timeline.duration(),
                 opts.fps,
                 opts.speed
