@@ -160,7 +160,7 @@ impl GridPlanner for AdaptiveAStar {
                 // Learn: h(s) = g(goal) − g(s) for every closed cell.
                 for &i in &buffers.closed_list {
                     let i = i as usize;
-                    let learned = outcome.cost - buffers.nodes[i].g;
+                    let learned = outcome.cost - buffers.g[i];
                     if learned > self.h(i, goal) {
                         self.set_h(i, learned);
                     }

@@ -2,45 +2,60 @@
 //!
 //! Flat arrays indexed by cell, no hashing, and buffers reused between
 //! queries: a generation stamp marks which entries belong to the current
-//! search, so starting a query costs O(1) instead of clearing O(cells).
-//! Costs are fixed-point integers ([`super::fixed_cost`]) so that equal
-//! lengths tie exactly.
+//! search, so starting a query costs O(1) instead of clearing O(cells)
+//! (the stamps are cleared once every [`GENERATIONS`] searches). Costs are
+//! fixed-point integers ([`super::fixed_cost`]) so that equal lengths tie
+//! exactly.
+//!
+//! A cell's whole search state besides `g` is one byte (the search's
+//! generation, closed or open, and the move that reached it). On a large
+//! map a search's state spreads over megabytes, and a corridor maze
+//! touches a new row at every vertical step, so wider per-cell records
+//! cost a cache miss per neighbour just to learn that it is closed. `g` is
+//! read only where a cell is open (to compare), a popped cell's `g` is
+//! `f − h`, and the path is walked back through the bytes alone.
 
 use super::fixed_cost::{path_cost, Fixed, DIAGONAL, STRAIGHT};
-use super::radix_heap::RadixHeap;
+use super::open_list::OpenList;
 use super::{check_endpoints, Plan, PlanError};
 use crate::grid::Cell;
 use crate::grid::{Connectivity, OccupancyGrid};
 use std::time::Instant;
 
-/// Per-cell search state, kept together so one cache line serves a visit.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct NodeState {
-    pub g: Fixed,
-    pub parent: u32,
-    /// Generation in which `g` and `parent` were last written.
-    seen: u32,
-    /// Generation in which the cell was closed.
-    closed: u32,
-}
+/// Searches between two clearings of the stamps (four bits of a byte).
+const GENERATIONS: u8 = 15;
+/// The stamp's low bits: the move that reached the cell, an index into
+/// [`MOVES`].
+const MOVE_BITS: u8 = 0b111;
+/// The stamp's closed flag.
+const CLOSED: u8 = 0b1000;
 
-const UNSEEN: NodeState = NodeState {
-    g: Fixed::MAX,
-    parent: u32::MAX,
-    seen: 0,
-    closed: 0,
-};
+/// The eight moves `(dx, dy)` in the order neighbours are generated (E, NE,
+/// N, NW, W, SW, S, SE, as `OccupancyGrid::for_each_neighbour_xy`).
+const MOVES: [(isize, isize); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
+
+/// A queued cell: its coordinates travel with it, so expanding it needs no
+/// division to recover them from the index.
+type Queued = (u32, u32);
 
 /// Reusable search state.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct SearchBuffers {
-    pub nodes: Vec<NodeState>,
-    generation: u32,
-    heap: RadixHeap<u32>,
+    /// The best known cost of each cell; valid where its stamp is this
+    /// search's.
+    pub g: Vec<Fixed>,
+    /// Per cell: `generation << 4`, plus [`CLOSED`] once closed, plus the
+    /// index of the move that reached it (the start's is unused).
+    stamps: Vec<u8>,
+    generation: u8,
+    /// The last search's start and the grid width, to walk paths back.
+    start: usize,
+    width: usize,
+    heap: OpenList<Queued>,
     /// Open entries whose `f` equals the `f` being expanded: popped before
     /// the heap (they are minimal), which saves heap operations along the
     /// long runs of equal-`f` cells of open grids.
-    ties: Vec<(Fixed, u32)>,
+    ties: Vec<(Fixed, Queued)>,
     /// Indices closed by the last search, in expansion order.
     pub closed_list: Vec<u32>,
 }
@@ -53,8 +68,13 @@ pub(crate) struct SearchOutcome {
 
 impl SearchBuffers {
     fn begin(&mut self, cells: usize) {
-        if self.nodes.len() != cells || self.generation == u32::MAX {
-            self.nodes = vec![UNSEEN; cells];
+        if self.g.len() != cells {
+            self.g = vec![Fixed::MAX; cells];
+            self.stamps = vec![0; cells];
+            self.generation = 0;
+        }
+        if self.generation == GENERATIONS {
+            self.stamps.fill(0);
             self.generation = 0;
         }
         self.generation += 1;
@@ -70,7 +90,7 @@ impl SearchBuffers {
     ///
     /// Expansion order: smallest `f`; among equal `f`, cells generated while
     /// expanding at that same `f` first, most recent first (deepest), then
-    /// the radix heap's order (most recently pushed first). Deterministic.
+    /// the open list's order (most recently pushed first). Deterministic.
     pub fn search(
         &mut self,
         grid: &OccupancyGrid,
@@ -80,52 +100,94 @@ impl SearchBuffers {
         h: impl Fn(usize, usize, usize) -> Fixed,
     ) -> Option<SearchOutcome> {
         self.begin(grid.len());
-        let generation = self.generation;
-        let w = grid.width();
-        self.nodes[start] = NodeState {
-            g: 0,
-            parent: u32::MAX,
-            seen: generation,
-            closed: 0,
-        };
-        self.heap.push(h(start, start % w, start / w), start as u32);
+        let (w, h_cells) = (grid.width(), grid.height());
+        (self.start, self.width) = (start, w);
+        let open = self.generation << 4;
+        let closed = open | CLOSED;
+        // The stamp without its move: `open` or `closed` in this search.
+        let state = |stamp: u8| stamp & !MOVE_BITS;
+        let blocked = grid.blocked_flags();
+        let free = |i: usize| !blocked[i];
+        self.g[start] = 0;
+        self.stamps[start] = open;
+        let (sx, sy) = (start % w, start / w);
+        self.heap.push(h(start, sx, sy), (sx as u32, sy as u32));
         let mut expansions = 0;
         loop {
-            let (f, index) = self.ties.pop().or_else(|| self.heap.pop())?;
-            let u = index as usize;
-            let node = &mut self.nodes[u];
+            let (f, (x, y)) = self.ties.pop().or_else(|| self.heap.pop())?;
+            let (x, y) = (x as usize, y as usize);
+            let u = y * w + x;
             // An improved cell was queued again with a lower f, which pops
             // first and closes it (consistent h), so any later entry of a
-            // closed cell is stale.
-            if node.closed == generation {
+            // closed cell is stale, and an entry that is not stale holds the
+            // cell's g as f − h.
+            if state(self.stamps[u]) == closed {
                 continue;
             }
-            let g = node.g;
-            node.closed = generation;
-            self.closed_list.push(index);
+            self.stamps[u] |= CLOSED;
+            let g = f - h(u, x, y);
+            self.closed_list.push(u as u32);
             expansions += 1;
             if u == goal {
                 return Some(SearchOutcome { cost: g, expansions });
             }
-            let (nodes, heap, ties) = (&mut self.nodes, &mut self.heap, &mut self.ties);
-            grid.for_each_neighbour_xy(u % w, u / w, connectivity, |v, vx, vy, diagonal| {
-                let n = &mut nodes[v];
-                if n.closed == generation {
-                    return;
-                }
-                let tentative = g + if diagonal { DIAGONAL } else { STRAIGHT };
-                if n.seen != generation || tentative < n.g {
-                    n.seen = generation;
-                    n.g = tentative;
-                    n.parent = index;
-                    let fv = tentative + h(v, vx, vy);
-                    if fv == f {
-                        ties.push((fv, v as u32));
-                    } else {
-                        heap.push(fv, v as u32);
+            // Relaxes the neighbour reached by move `$k` of `MOVES`.
+            macro_rules! relax {
+                ($k:expr, $step:expr) => {{
+                    let (vx, vy) = (
+                        x.wrapping_add_signed(MOVES[$k].0),
+                        y.wrapping_add_signed(MOVES[$k].1),
+                    );
+                    let v = vy * w + vx;
+                    let stamp = &mut self.stamps[v];
+                    if state(*stamp) != closed {
+                        let tentative = g + $step;
+                        if state(*stamp) != open || tentative < self.g[v] {
+                            *stamp = open | $k;
+                            self.g[v] = tentative;
+                            let fv = tentative + h(v, vx, vy);
+                            let queued = (vx as u32, vy as u32);
+                            if fv == f {
+                                self.ties.push((fv, queued));
+                            } else {
+                                self.heap.push(fv, queued);
+                            }
+                        }
                     }
-                }
-            });
+                }};
+            }
+            // The same neighbours in the same order as
+            // `OccupancyGrid::for_each_neighbour_xy` (E, NE, N, NW, W, SW, S,
+            // SE): a diagonal only where both side cells are free.
+            let e = x + 1 < w && free(u + 1);
+            let n = y + 1 < h_cells && free(u + w);
+            let west = x > 0 && free(u - 1);
+            let s = y > 0 && free(u - w);
+            let eight = connectivity == Connectivity::Eight;
+            if e {
+                relax!(0, STRAIGHT);
+            }
+            if eight && e && n && free(u + w + 1) {
+                relax!(1, DIAGONAL);
+            }
+            if n {
+                relax!(2, STRAIGHT);
+            }
+            if eight && west && n && free(u + w - 1) {
+                relax!(3, DIAGONAL);
+            }
+            if west {
+                relax!(4, STRAIGHT);
+            }
+            if eight && west && s && free(u - w - 1) {
+                relax!(5, DIAGONAL);
+            }
+            if s {
+                relax!(6, STRAIGHT);
+            }
+            if eight && e && s && free(u - w + 1) {
+                relax!(7, DIAGONAL);
+            }
         }
     }
 
@@ -164,12 +226,14 @@ impl SearchBuffers {
         }
     }
 
-    /// The cell indices from the last search's start to `goal`.
+    /// The cell indices from the last search's start to `goal` (a cell the
+    /// search reached), walked back through the moves that reached them.
     pub fn path_to(&self, goal: usize) -> Vec<usize> {
         let mut path = vec![goal];
         let mut u = goal;
-        while self.nodes[u].parent != u32::MAX {
-            u = self.nodes[u].parent as usize;
+        while u != self.start {
+            let (dx, dy) = MOVES[(self.stamps[u] & MOVE_BITS) as usize];
+            u = u.wrapping_add_signed(-(dy * self.width as isize + dx));
             path.push(u);
         }
         path.reverse();

@@ -25,6 +25,7 @@ pub mod informed;
 pub mod jps;
 mod jps_lines;
 mod nearest;
+mod open_list;
 mod radix_heap;
 pub mod rrt;
 pub mod rrt_star;

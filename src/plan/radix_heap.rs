@@ -8,15 +8,21 @@
 //! differing from `last` is bit `i − 1`. A pop that finds bucket 0 empty
 //! takes the lowest non-empty bucket, makes its minimum the new `last` and
 //! redistributes it into lower buckets; each item moves down at most 64
-//! times, so operations cost O(1) amortized plus the 64-bucket scan. Among
-//! equal keys the most recently pushed pops first.
+//! times, so operations cost O(1) amortized. A bit mask of the non-empty
+//! buckets finds the lowest one in one instruction instead of a scan of 65
+//! vectors (a maze's open list is a handful of corridor heads, so nearly
+//! every pop redistributes). Among equal keys the most recently pushed pops
+//! first.
 
 /// A monotone min-queue of `(key, value)` pairs.
 #[derive(Clone, Debug)]
 pub(crate) struct RadixHeap<T> {
     last: u64,
     len: usize,
-    buckets: Vec<Vec<(u64, T)>>,
+    /// Bit `i` is set iff bucket `i ≥ 1` is non-empty (bucket 0 is checked
+    /// directly; bucket 64 maps to bit 0, which bucket 0 never uses).
+    occupied: u64,
+    buckets: [Vec<(u64, T)>; 65],
 }
 
 impl<T> Default for RadixHeap<T> {
@@ -24,7 +30,8 @@ impl<T> Default for RadixHeap<T> {
         RadixHeap {
             last: 0,
             len: 0,
-            buckets: (0..65).map(|_| Vec::new()).collect(),
+            occupied: 0,
+            buckets: std::array::from_fn(|_| Vec::new()),
         }
     }
 }
@@ -35,6 +42,12 @@ impl<T: Copy> RadixHeap<T> {
         (64 - (key ^ last).leading_zeros()) as usize
     }
 
+    /// The bit of bucket `i ≥ 1` in `occupied`.
+    #[inline]
+    fn bit(i: usize) -> u64 {
+        1u64.rotate_left(i as u32)
+    }
+
     /// Empties the queue and resets `last` to 0, keeping the allocations.
     pub fn clear(&mut self) {
         for b in &mut self.buckets {
@@ -42,35 +55,57 @@ impl<T: Copy> RadixHeap<T> {
         }
         self.last = 0;
         self.len = 0;
+        self.occupied = 0;
     }
 
     /// Adds an item. `key` must be ≥ the last popped key.
     #[inline]
     pub fn push(&mut self, key: u64, value: T) {
         debug_assert!(key >= self.last, "radix heap keys must be monotone");
-        self.buckets[Self::bucket(self.last, key)].push((key, value));
+        let i = Self::bucket(self.last, key);
+        self.buckets[i].push((key, value));
+        if i > 0 {
+            self.occupied |= Self::bit(i);
+        }
         self.len += 1;
     }
 
     /// Removes an item with the smallest key.
     #[inline]
     pub fn pop(&mut self) -> Option<(u64, T)> {
-        if self.buckets[0].is_empty() {
-            if self.len == 0 {
-                return None;
-            }
-            let i = self.buckets.iter().position(|b| !b.is_empty()).expect("len > 0");
-            let items = std::mem::take(&mut self.buckets[i]);
-            self.last = items.iter().map(|&(k, _)| k).min().expect("non-empty");
-            for &(k, v) in &items {
-                self.buckets[Self::bucket(self.last, k)].push((k, v));
-            }
-            // Give the emptied bucket its allocation back for reuse.
-            let mut items = items;
-            items.clear();
-            self.buckets[i] = items;
+        if let Some(item) = self.buckets[0].pop() {
+            self.len -= 1;
+            return Some(item);
+        }
+        if self.len == 0 {
+            return None;
         }
         self.len -= 1;
+        // Bucket 64's bit is bit 0, so the lowest set bit is the lowest
+        // bucket except when only bucket 64 holds items.
+        let low = self.occupied & !1;
+        let i = if low != 0 { low.trailing_zeros() as usize } else { 64 };
+        let mut items = std::mem::take(&mut self.buckets[i]);
+        self.occupied &= !Self::bit(i);
+        // A lone item is the minimum: no need to pass it through bucket 0.
+        if items.len() == 1 {
+            let item = items[0];
+            self.last = item.0;
+            items.clear();
+            self.buckets[i] = items;
+            return Some(item);
+        }
+        self.last = items.iter().map(|&(k, _)| k).min().expect("non-empty");
+        for &(k, v) in &items {
+            let j = Self::bucket(self.last, k);
+            self.buckets[j].push((k, v));
+            if j > 0 {
+                self.occupied |= Self::bit(j);
+            }
+        }
+        // Give the emptied bucket its allocation back for reuse.
+        items.clear();
+        self.buckets[i] = items;
         self.buckets[0].pop()
     }
 }
@@ -102,6 +137,19 @@ mod tests {
             }
         }
         radix.clear();
+        assert_eq!(radix.pop(), None);
+    }
+
+    #[test]
+    fn keys_whose_top_bit_differs_use_the_last_bucket() {
+        let mut radix = RadixHeap::default();
+        for (i, key) in [u64::MAX, 1 << 63, 3, 0, u64::MAX - 1, 1 << 40].into_iter().enumerate() {
+            radix.push(key, i);
+        }
+        let popped: Vec<u64> = std::iter::from_fn(|| radix.pop().map(|(k, _)| k)).collect();
+        assert_eq!(popped, [0, 3, 1 << 40, 1 << 63, u64::MAX - 1, u64::MAX]);
+        radix.push(u64::MAX, 9);
+        assert_eq!(radix.pop(), Some((u64::MAX, 9)));
         assert_eq!(radix.pop(), None);
     }
 }
