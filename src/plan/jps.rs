@@ -36,7 +36,7 @@
 
 use super::fixed_cost::{heuristic, path_cost, Fixed, DIAGONAL, STRAIGHT};
 use super::jps_lines::Lines;
-use super::radix_heap::RadixHeap;
+use super::open_list::OpenList;
 use super::{check_endpoints, GridPlanner, Plan, PlanError};
 use crate::grid::{Cell, Connectivity, OccupancyGrid};
 use std::time::Instant;
@@ -49,7 +49,7 @@ pub struct Jps {
     pub connectivity: Connectivity,
     nodes: Vec<Node>,
     generation: u32,
-    heap: RadixHeap<u32>,
+    heap: OpenList<u32>,
     lines: Lines,
 }
 
