@@ -5,7 +5,8 @@
 //!
 //! `cargo bench --bench grid_planners` (add a filter such as `512` to run
 //! one map). Each benchmark plans a whole batch of queries; the reference's
-//! costs are checked equal to ours before timing. The 512² map is read from
+//! costs are checked equal to ours before timing, and a line per map gives
+//! A*'s and JPS's speed-up over `pathfinding::astar` (best of five runs). The 512² map is read from
 //! `../shared/data/movingai/` (its published queries, every 20th); without
 //! it a seeded random 512² map at 10 % stands in, with a message.
 
@@ -186,9 +187,50 @@ fn run_batch(planner: &mut dyn GridPlanner, b: &Bench) -> f64 {
         .sum()
 }
 
+/// The fastest of `runs` wall times of `f`, in seconds.
+fn best_of(runs: usize, mut f: impl FnMut()) -> f64 {
+    (0..runs)
+        .map(|_| {
+            let t = std::time::Instant::now();
+            f();
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Prints how many times faster our A* and JPS plan the batch than
+/// `pathfinding::astar`, interleaved so that both see the same machine load.
+fn print_ratios(b: &Bench) {
+    let (mut astar, mut jps) = (AStar::new(Connectivity::Eight), Jps::new(Connectivity::Eight));
+    let reference = best_of(5, || {
+        black_box(
+            b.queries
+                .iter()
+                .filter_map(|&(s, g)| reference_astar(&b.grid, s, g))
+                .sum::<u64>(),
+        );
+    });
+    let ours = best_of(5, || {
+        black_box(run_batch(&mut astar, b));
+    });
+    let jumps = best_of(5, || {
+        black_box(run_batch(&mut jps, b));
+    });
+    eprintln!(
+        "{}: pathfinding::astar {:.1} ms, A* {:.1} ms ({:.2}x), JPS {:.1} ms ({:.2}x)",
+        b.name,
+        reference * 1e3,
+        ours * 1e3,
+        reference / ours,
+        jumps * 1e3,
+        reference / jumps
+    );
+}
+
 fn grid_planners(c: &mut Criterion) {
     for b in benches() {
         check_identical_costs(&b);
+        print_ratios(&b);
         let mut group = c.benchmark_group(format!("{} ({} queries)", b.name, b.queries.len()));
         group.sample_size(10);
         let mut astar = AStar::new(Connectivity::Eight);
