@@ -59,3 +59,34 @@ fn dstar_lite_matches_published_optima() {
 fn jps_matches_published_optima() {
     check(Algorithm::Jps);
 }
+
+/// The tutorial's `yard.map.scen` (shipped, so this runs everywhere): its
+/// lengths were computed by a separate Dijkstra when the file was made,
+/// and every optimal planner must find them.
+#[test]
+fn the_tutorial_benchmark_lengths_hold_for_every_optimal_planner() {
+    let scen = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tutorial/yard.map.scen");
+    for algo in [
+        Algorithm::Astar,
+        Algorithm::Dijkstra,
+        Algorithm::AdaptiveAstar,
+        Algorithm::DstarLite,
+        Algorithm::Jps,
+    ] {
+        let config = ScenConfig {
+            algorithm: algo,
+            ..Default::default()
+        };
+        let results = run_scen(&scen, &config, |_, _| {}).unwrap();
+        assert_eq!(results.len(), 12);
+        for r in &results {
+            let cost = r.cost.unwrap();
+            assert!(
+                (cost - r.optimal).abs() < 1e-6,
+                "{algo} line {}: {cost} vs {}",
+                r.line,
+                r.optimal
+            );
+        }
+    }
+}
