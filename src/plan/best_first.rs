@@ -32,6 +32,12 @@ const CLOSED: u8 = 0b1000;
 
 /// The eight moves `(dx, dy)` in the order neighbours are generated (E, NE,
 /// N, NW, W, SW, S, SE, as `OccupancyGrid::for_each_neighbour_xy`).
+/// A stamp without its move: `open` or `closed` in the search that wrote it.
+#[inline]
+fn state(stamp: u8) -> u8 {
+    stamp & !MOVE_BITS
+}
+
 const MOVES: [(isize, isize); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
 
 /// A queued cell: its coordinates travel with it, so expanding it needs no
@@ -100,14 +106,10 @@ impl SearchBuffers {
         h: impl Fn(usize, usize, usize) -> Fixed,
     ) -> Option<SearchOutcome> {
         self.begin(grid.len());
-        let (w, h_cells) = (grid.width(), grid.height());
+        let w = grid.width();
         (self.start, self.width) = (start, w);
         let open = self.generation << 4;
         let closed = open | CLOSED;
-        // The stamp without its move: `open` or `closed` in this search.
-        let state = |stamp: u8| stamp & !MOVE_BITS;
-        let blocked = grid.blocked_flags();
-        let free = |i: usize| !blocked[i];
         self.g[start] = 0;
         self.stamps[start] = open;
         let (sx, sy) = (start % w, start / w);
@@ -131,63 +133,84 @@ impl SearchBuffers {
             if u == goal {
                 return Some(SearchOutcome { cost: g, expansions });
             }
-            // Relaxes the neighbour reached by move `$k` of `MOVES`.
-            macro_rules! relax {
-                ($k:expr, $step:expr) => {{
-                    let (vx, vy) = (
-                        x.wrapping_add_signed(MOVES[$k].0),
-                        y.wrapping_add_signed(MOVES[$k].1),
-                    );
-                    let v = vy * w + vx;
-                    let stamp = &mut self.stamps[v];
-                    if state(*stamp) != closed {
-                        let tentative = g + $step;
-                        if state(*stamp) != open || tentative < self.g[v] {
-                            *stamp = open | $k;
-                            self.g[v] = tentative;
-                            let fv = tentative + h(v, vx, vy);
-                            let queued = (vx as u32, vy as u32);
-                            if fv == f {
-                                self.ties.push((fv, queued));
-                            } else {
-                                self.heap.push(fv, queued);
-                            }
+            self.expand(grid, connectivity, &h, (x, y), g, f);
+        }
+    }
+
+    /// Relaxes the neighbours of the cell `(x, y)` just closed with cost `g`
+    /// at `f`, queueing each improved one.
+    #[inline(always)]
+    fn expand(
+        &mut self,
+        grid: &OccupancyGrid,
+        connectivity: Connectivity,
+        h: &impl Fn(usize, usize, usize) -> Fixed,
+        (x, y): (usize, usize),
+        g: Fixed,
+        f: Fixed,
+    ) {
+        let (w, h_cells) = (grid.width(), grid.height());
+        let u = y * w + x;
+        let open = self.generation << 4;
+        let closed = open | CLOSED;
+        let blocked = grid.blocked_flags();
+        let free = |i: usize| !blocked[i];
+        // Relaxes the neighbour reached by move `$k` of `MOVES`.
+        macro_rules! relax {
+            ($k:expr, $step:expr) => {{
+                let (vx, vy) = (
+                    x.wrapping_add_signed(MOVES[$k].0),
+                    y.wrapping_add_signed(MOVES[$k].1),
+                );
+                let v = vy * w + vx;
+                let stamp = &mut self.stamps[v];
+                if state(*stamp) != closed {
+                    let tentative = g + $step;
+                    if state(*stamp) != open || tentative < self.g[v] {
+                        *stamp = open | $k;
+                        self.g[v] = tentative;
+                        let fv = tentative + h(v, vx, vy);
+                        let queued = (vx as u32, vy as u32);
+                        if fv == f {
+                            self.ties.push((fv, queued));
+                        } else {
+                            self.heap.push(fv, queued);
                         }
                     }
-                }};
-            }
-            // The same neighbours in the same order as
-            // `OccupancyGrid::for_each_neighbour_xy` (E, NE, N, NW, W, SW, S,
-            // SE): a diagonal only where both side cells are free.
-            let e = x + 1 < w && free(u + 1);
-            let n = y + 1 < h_cells && free(u + w);
-            let west = x > 0 && free(u - 1);
-            let s = y > 0 && free(u - w);
-            let eight = connectivity == Connectivity::Eight;
-            if e {
-                relax!(0, STRAIGHT);
-            }
-            if eight && e && n && free(u + w + 1) {
-                relax!(1, DIAGONAL);
-            }
-            if n {
-                relax!(2, STRAIGHT);
-            }
-            if eight && west && n && free(u + w - 1) {
-                relax!(3, DIAGONAL);
-            }
-            if west {
-                relax!(4, STRAIGHT);
-            }
-            if eight && west && s && free(u - w - 1) {
-                relax!(5, DIAGONAL);
-            }
-            if s {
-                relax!(6, STRAIGHT);
-            }
-            if eight && e && s && free(u - w + 1) {
-                relax!(7, DIAGONAL);
-            }
+                }
+            }};
+        }
+        // The same neighbours in the same order as
+        // `OccupancyGrid::for_each_neighbour_xy` (E, NE, N, NW, W, SW, S,
+        // SE): a diagonal only where both side cells are free.
+        let e = x + 1 < w && free(u + 1);
+        let n = y + 1 < h_cells && free(u + w);
+        let west = x > 0 && free(u - 1);
+        let s = y > 0 && free(u - w);
+        let eight = connectivity == Connectivity::Eight;
+        if e {
+            relax!(0, STRAIGHT);
+        }
+        if eight && e && n && free(u + w + 1) {
+            relax!(1, DIAGONAL);
+        }
+        if n {
+            relax!(2, STRAIGHT);
+        }
+        if eight && west && n && free(u + w - 1) {
+            relax!(3, DIAGONAL);
+        }
+        if west {
+            relax!(4, STRAIGHT);
+        }
+        if eight && west && s && free(u - w - 1) {
+            relax!(5, DIAGONAL);
+        }
+        if s {
+            relax!(6, STRAIGHT);
+        }
+        if eight && e && s && free(u - w + 1) {
+            relax!(7, DIAGONAL);
         }
     }
 
