@@ -35,12 +35,14 @@ pub fn names() -> String {
 }
 
 /// Why `urdf` cannot be loaded, when it is neither a file nor a shipped
-/// robot's name: the resolved path and the shipped names.
+/// robot's name: the resolved path (absolute, so a world in the working
+/// folder says where it looked too) and the shipped names.
 pub fn missing(urdf: &Path) -> Option<String> {
     (!urdf.exists() && shipped(urdf).is_none()).then(|| {
+        let resolved = std::path::absolute(urdf).unwrap_or_else(|_| urdf.to_path_buf());
         format!(
             "{} is not a file, nor the name of a shipped robot ({}); give a path relative to the world file, or a shipped robot's name",
-            urdf.display(),
+            resolved.display(),
             names()
         )
     })
