@@ -1,9 +1,9 @@
 """Steps per second from Python: one gundamq environment and the native
-vector environment (N = 8) in both modes, beside MiniGrid's
-MiniGrid-Empty-16x16-v0 on the same machine when the `minigrid` package
-is installed (`pip install minigrid`).
+vector environment (N = 1, 2, 4, 8, 16 by default) in both modes, beside
+MiniGrid's MiniGrid-Empty-16x16-v0 on the same machine when the `minigrid`
+package is installed (`pip install minigrid`).
 
-    python python/bench.py [--seconds S] [--scenario NAME] [--json]
+    python python/bench.py [--seconds S] [--scenario NAME] [--num-envs 1,2,4,8,16] [--json]
 
 Every environment is driven by uniformly random actions drawn beforehand
 (so the figure is the environment's, not the sampler's), through
@@ -62,20 +62,30 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--seconds", type=float, default=5.0, help="per measurement (default 5)")
     p.add_argument("--scenario", default="empty", help="gundamq scenario (default: empty)")
+    p.add_argument(
+        "--num-envs", default="1,2,4,8,16", help="the vector environment's sizes, comma-separated (default 1,2,4,8,16)"
+    )
     p.add_argument("--json", action="store_true", help="print one JSON object")
     args = p.parse_args()
     if not args.seconds > 0:
         p.error("--seconds must be above 0")
+    try:
+        sizes = [int(n) for n in args.num_envs.split(",")]
+    except ValueError:
+        p.error(f"--num-envs takes comma-separated integers, got {args.num_envs!r}")
+    if not all(1 <= n <= 1024 for n in sizes):
+        p.error(f"--num-envs: each size must be in 1..=1024, got {args.num_envs!r}")
     rng = np.random.default_rng(0)
     one = [int(a) for a in rng.integers(0, 8, 1000)]
-    eight = [rng.integers(0, 8, 8) for _ in range(200)]
     results = {}
     for mode in ("grid", "continuous"):
         env = gymnasium.make("gundamq/Nav-v0", scenario=args.scenario, mode=mode)
         results[f"gundamq {mode}, 1 env"] = single(env, args.seconds, one)
-        results[f"gundamq {mode}, NavVectorEnv(8)"] = vector(
-            NavVectorEnv(8, scenario=args.scenario, mode=mode), args.seconds, eight
-        )
+        for n in sizes:
+            actions = [rng.integers(0, 8, n) for _ in range(max(1, 1600 // n))]
+            results[f"gundamq {mode}, NavVectorEnv({n})"] = vector(
+                NavVectorEnv(n, scenario=args.scenario, mode=mode), args.seconds, actions
+            )
     box = [rng.uniform(-1, 1, 2).astype(np.float32) for _ in range(1000)]
     env = gymnasium.make("gundamq/NavContinuous-v0", scenario=args.scenario)
     results["gundamq NavContinuous-v0 (Box), 1 env"] = single(env, args.seconds, box)

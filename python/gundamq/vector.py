@@ -72,6 +72,10 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         self.action_space = batch_space(self.single_action_space, n)
         self._rngs: list = [None] * n
         self._autoreset = np.zeros(n, dtype=bool)
+        # Every info key is present for every environment: one read-only
+        # mask, shared by every step's infos instead of made anew for each key.
+        self._present = np.ones(n, dtype=bool)
+        self._present.flags.writeable = False
         self._started = False
         self.render_mode = None
 
@@ -84,10 +88,10 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         raw, rewards, terminated, truncated, info = out
         obs = to_observation(raw, self.single_observation_space, (self.num_envs,))
         infos = {}
+        present = self._present
         for key, values in info.items():
-            dtype = np.uint64 if key == "seed" else None
-            infos[key] = np.asarray(values, dtype=dtype)
-            infos["_" + key] = np.ones(self.num_envs, dtype=bool)
+            infos[key] = np.asarray(values, dtype=np.uint64 if key == "seed" else None)
+            infos["_" + key] = present
         return (
             obs,
             np.asarray(rewards, dtype=np.float64),
@@ -128,7 +132,10 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
     def step(self, actions):
         if not self._started:
             raise gymnasium.error.ResetNeeded("call reset() before step()")
-        resets = [self._draw(i) if done else None for i, done in enumerate(self._autoreset)]
+        if self._autoreset.any():
+            resets = [self._draw(i) if done else None for i, done in enumerate(self._autoreset)]
+        else:
+            resets = [None] * self.num_envs
         if self.continuous_actions:
             a = np.asarray(actions, dtype=np.float64)
             if a.shape != (self.num_envs, 2):
@@ -139,9 +146,9 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
             out = self._native.step_velocity(np.nan_to_num(a).clip(-1, 1).tolist(), resets)
         else:
             a = np.asarray(actions)
-            if a.shape != (self.num_envs,) or not np.issubdtype(a.dtype, np.integer):
+            if a.shape != (self.num_envs,) or a.dtype.kind not in "iu":
                 raise ValueError(f"actions must be {self.num_envs} integers in 0..8, got {actions!r}")
-            if np.any((a < 0) | (a >= 8)):
+            if a.min() < 0 or a.max() >= 8:
                 raise ValueError(f"actions must be in 0..8 (E, NE, N, NW, W, SW, S, SE), got {a.tolist()}")
             out = self._native.step(a.tolist(), resets)
         obs, rewards, terminated, truncated, infos = self._result(out)
