@@ -25,6 +25,10 @@ from . import _native
 from .env import check_max_steps, check_observation, episode_seed, observation_space, to_observation
 
 
+# The native side's info buffers: float64 but for these (lib.rs, info_buffer).
+_INFO_DTYPES = {"reached": np.bool_, "collision": np.bool_, "steps": np.int64, "seed": np.uint64}
+
+
 class NavVectorEnv(gymnasium.vector.VectorEnv):
     """N environments of one configuration.
 
@@ -89,8 +93,8 @@ class NavVectorEnv(gymnasium.vector.VectorEnv):
         obs = to_observation(raw, self.single_observation_space, (self.num_envs,))
         infos = {}
         present = self._present
-        for key, values in info.items():
-            infos[key] = np.asarray(values, dtype=np.uint64 if key == "seed" else None)
+        for key, buffer in info.items():
+            infos[key] = np.frombuffer(buffer, dtype=_INFO_DTYPES.get(key, np.float64))
             infos["_" + key] = present
         return (
             obs,

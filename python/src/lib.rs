@@ -17,7 +17,7 @@ use gundamq::gym::{Action, ActionKind, GymConfig, GymEnv, GymInfo, ObservationKi
 use gundamq::plan::Algorithm;
 use pyo3::exceptions::{PyOSError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::{PyByteArray, PyDict, PyList};
+use pyo3::types::{PyByteArray, PyDict};
 
 /// A library error as the Python exception a user expects.
 fn py_err(e: gundamq::Error) -> PyErr {
@@ -96,6 +96,41 @@ fn info_dict<'py>(py: Python<'py>, i: &GymInfo) -> PyResult<Bound<'py, PyDict>> 
         d.set_item(name, info_value(py, i, k)?)?;
     }
     Ok(d)
+}
+
+/// One info value of every environment as a little-endian buffer:
+/// float64, except `reached` and `collision` (bool, a byte each), `steps`
+/// (int64) and `seed` (uint64), the dtypes `vector.py` reads them as.
+/// Buffers instead of lists of Python objects: a vector step's infos are
+/// 13 × N values.
+fn info_buffer<'py>(py: Python<'py>, infos: &[GymInfo], key: usize) -> Bound<'py, PyByteArray> {
+    let mut bytes: Vec<u8> = Vec::with_capacity(infos.len() * 8);
+    for i in infos {
+        let s: &StepInfo = &i.step;
+        let float = match key {
+            0 => s.terms.progress,
+            1 => s.terms.collision,
+            2 => s.terms.smoothness,
+            3 => s.terms.terminal,
+            6 => s.distance,
+            7 => s.time,
+            9..=11 => i.pose[key - 9],
+            4 | 5 => {
+                bytes.push(u8::from(if key == 4 { s.reached } else { s.collision }));
+                continue;
+            }
+            8 => {
+                bytes.extend((s.steps as i64).to_le_bytes());
+                continue;
+            }
+            _ => {
+                bytes.extend(i.seed.to_le_bytes());
+                continue;
+            }
+        };
+        bytes.extend(float.to_le_bytes());
+    }
+    PyByteArray::new(py, &bytes)
 }
 
 /// The fields' buffers in [`FieldsMut`]'s order (`window`, `coarse`,
@@ -326,11 +361,7 @@ impl NativeVectorEnv {
         let (raw, infos) = filled(py, lens, |out| venv.run(&commands, out))?;
         let d = PyDict::new(py);
         for (k, name) in INFO_KEYS.iter().enumerate() {
-            let values = infos
-                .iter()
-                .map(|i| info_value(py, i, k))
-                .collect::<PyResult<Vec<_>>>()?;
-            d.set_item(name, PyList::new(py, values)?)?;
+            d.set_item(name, info_buffer(py, &infos, k))?;
         }
         Ok((
             raw,
