@@ -30,14 +30,14 @@ const MOVE_BITS: u8 = 0b111;
 /// The stamp's closed flag.
 const CLOSED: u8 = 0b1000;
 
-/// The eight moves `(dx, dy)` in the order neighbours are generated (E, NE,
-/// N, NW, W, SW, S, SE, as `OccupancyGrid::for_each_neighbour_xy`).
 /// A stamp without its move: `open` or `closed` in the search that wrote it.
 #[inline]
 fn state(stamp: u8) -> u8 {
     stamp & !MOVE_BITS
 }
 
+/// The eight moves `(dx, dy)` in the order neighbours are generated (E, NE,
+/// N, NW, W, SW, S, SE, as `OccupancyGrid::for_each_neighbour_xy`).
 const MOVES: [(isize, isize); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
 
 /// A queued cell: its coordinates travel with it, so expanding it needs no

@@ -19,8 +19,8 @@
 pub(crate) struct RadixHeap<T> {
     last: u64,
     len: usize,
-    /// Bit `i` is set iff bucket `i ≥ 1` is non-empty (bucket 0 is checked
-    /// directly; bucket 64 maps to bit 0, which bucket 0 never uses).
+    /// Bit `i − 1` is set iff bucket `i ≥ 1` is non-empty (bucket 0 is
+    /// checked directly).
     occupied: u64,
     buckets: [Vec<(u64, T)>; 65],
 }
@@ -45,7 +45,17 @@ impl<T: Copy> RadixHeap<T> {
     /// The bit of bucket `i ≥ 1` in `occupied`.
     #[inline]
     fn bit(i: usize) -> u64 {
-        1u64.rotate_left(i as u32)
+        1 << (i - 1)
+    }
+
+    /// Files an item into the bucket its key selects against `last`.
+    #[inline]
+    fn put(&mut self, key: u64, value: T) {
+        let i = Self::bucket(self.last, key);
+        self.buckets[i].push((key, value));
+        if i > 0 {
+            self.occupied |= Self::bit(i);
+        }
     }
 
     /// Empties the queue and resets `last` to 0, keeping the allocations.
@@ -62,11 +72,7 @@ impl<T: Copy> RadixHeap<T> {
     #[inline]
     pub fn push(&mut self, key: u64, value: T) {
         debug_assert!(key >= self.last, "radix heap keys must be monotone");
-        let i = Self::bucket(self.last, key);
-        self.buckets[i].push((key, value));
-        if i > 0 {
-            self.occupied |= Self::bit(i);
-        }
+        self.put(key, value);
         self.len += 1;
     }
 
@@ -81,10 +87,8 @@ impl<T: Copy> RadixHeap<T> {
             return None;
         }
         self.len -= 1;
-        // Bucket 64's bit is bit 0, so the lowest set bit is the lowest
-        // bucket except when only bucket 64 holds items.
-        let low = self.occupied & !1;
-        let i = if low != 0 { low.trailing_zeros() as usize } else { 64 };
+        // Bucket 0 is empty and the heap is not, so some bit is set.
+        let i = self.occupied.trailing_zeros() as usize + 1;
         let mut items = std::mem::take(&mut self.buckets[i]);
         self.occupied &= !Self::bit(i);
         // A lone item is the minimum: no need to pass it through bucket 0.
@@ -97,11 +101,7 @@ impl<T: Copy> RadixHeap<T> {
         }
         self.last = items.iter().map(|&(k, _)| k).min().expect("non-empty");
         for &(k, v) in &items {
-            let j = Self::bucket(self.last, k);
-            self.buckets[j].push((k, v));
-            if j > 0 {
-                self.occupied |= Self::bit(j);
-            }
+            self.put(k, v);
         }
         // Give the emptied bucket its allocation back for reuse.
         items.clear();
