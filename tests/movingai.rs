@@ -13,25 +13,32 @@ const SCENARIOS: [(&str, usize); 3] = [
     ("random512-10-0.map.scen", 1780),
 ];
 
+/// `algo` solves all `count` problems of `scen`, each within `tolerance`
+/// of the file's optimal length.
+fn assert_optimal(algo: Algorithm, scen: &std::path::Path, count: usize, tolerance: f64) {
+    let config = ScenConfig {
+        algorithm: algo,
+        ..Default::default()
+    };
+    let results = run_scen(scen, &config, |_, _| {}).unwrap();
+    let summary = ScenSummary::of(&results);
+    let name = scen.display();
+    assert_eq!((summary.problems, summary.solved), (count, count), "{algo} on {name}");
+    for r in &results {
+        let cost = r.cost.unwrap();
+        assert!(
+            (cost - r.optimal).abs() < tolerance,
+            "{algo} {name} line {}: {cost} vs {}",
+            r.line,
+            r.optimal
+        );
+    }
+}
+
 fn check(algo: Algorithm) {
     let Some(dir) = common::movingai_dir() else { return };
     for (file, count) in SCENARIOS {
-        let config = ScenConfig {
-            algorithm: algo,
-            ..Default::default()
-        };
-        let results = run_scen(&dir.join(file), &config, |_, _| {}).unwrap();
-        let summary = ScenSummary::of(&results);
-        assert_eq!((summary.problems, summary.solved), (count, count), "{algo} on {file}");
-        for r in &results {
-            let cost = r.cost.unwrap();
-            assert!(
-                (cost - r.optimal).abs() < 1e-4,
-                "{algo} {file} line {}: {cost} vs {}",
-                r.line,
-                r.optimal
-            );
-        }
+        assert_optimal(algo, &dir.join(file), count, 1e-4);
     }
 }
 
@@ -73,20 +80,6 @@ fn the_tutorial_benchmark_lengths_hold_for_every_optimal_planner() {
         Algorithm::DstarLite,
         Algorithm::Jps,
     ] {
-        let config = ScenConfig {
-            algorithm: algo,
-            ..Default::default()
-        };
-        let results = run_scen(&scen, &config, |_, _| {}).unwrap();
-        assert_eq!(results.len(), 12);
-        for r in &results {
-            let cost = r.cost.unwrap();
-            assert!(
-                (cost - r.optimal).abs() < 1e-6,
-                "{algo} line {}: {cost} vs {}",
-                r.line,
-                r.optimal
-            );
-        }
+        assert_optimal(algo, &scen, 12, 1e-6);
     }
 }

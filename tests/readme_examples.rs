@@ -137,60 +137,64 @@ fn the_guides_command_lines_run_as_written() {
     assert!(total >= 20, "the guide shows gundamq commands ({total} found)");
 }
 
+/// Every fenced `lang` block right after a `<!-- KIND: LABEL -->` comment
+/// on a guide page: `(page, label, block)`.
+fn marked_blocks(kind: &str, lang: &str) -> Vec<(PathBuf, String, String)> {
+    let (open, fence) = (format!("<!-- {kind}: "), format!("```{lang}\n"));
+    let mut found = Vec::new();
+    for page in guide_pages() {
+        let text = std::fs::read_to_string(&page).unwrap();
+        let mut rest = text.as_str();
+        while let Some(at) = rest.find(&open) {
+            let after = &rest[at + open.len()..];
+            let label = after.split(" -->").next().unwrap().trim().to_string();
+            let body = after.split_once(fence.as_str()).unwrap().1;
+            let (block, tail) = body.split_once("```").unwrap();
+            found.push((page.clone(), label, block.to_string()));
+            rest = tail;
+        }
+    }
+    found
+}
+
 /// A `text` block marked `<!-- output of: COMMAND -->` is what the command
 /// prints (the guide shows output only where it is deterministic).
 #[test]
 fn the_guides_outputs_are_what_the_commands_print() {
-    let mut checked = 0;
-    for page in guide_pages() {
-        let text = std::fs::read_to_string(&page).unwrap();
-        let mut rest = text.as_str();
-        while let Some(at) = rest.find("<!-- output of: ") {
-            let after = &rest[at + "<!-- output of: ".len()..];
-            let command = after.split(" -->").next().unwrap().trim().to_string();
-            let body = after.split_once("```text\n").unwrap().1;
-            let (shown, tail) = body.split_once("```").unwrap();
-            let dir = scratch();
-            let bin = Path::new(env!("CARGO_BIN_EXE_gundamq"));
-            let args: Vec<&str> = command.split_whitespace().skip(1).collect();
-            let out = Command::new(bin).args(&args).current_dir(&dir).output().unwrap();
-            std::fs::remove_dir_all(dir).ok();
-            assert!(out.status.success(), "{}: `{command}` failed", page.display());
-            assert_eq!(
-                String::from_utf8_lossy(&out.stdout),
-                shown,
-                "{}: `{command}` prints other than the page shows",
-                page.display()
-            );
-            checked += 1;
-            rest = tail;
-        }
+    let shown = marked_blocks("output of", "text");
+    assert!(!shown.is_empty(), "the guide shows a command's output");
+    let bin = Path::new(env!("CARGO_BIN_EXE_gundamq"));
+    for (page, command, block) in shown {
+        let dir = scratch();
+        let args: Vec<&str> = command.split_whitespace().skip(1).collect();
+        let out = Command::new(bin).args(&args).current_dir(&dir).output().unwrap();
+        std::fs::remove_dir_all(dir).ok();
+        assert!(out.status.success(), "{}: `{command}` failed", page.display());
+        assert_eq!(
+            String::from_utf8_lossy(&out.stdout),
+            block,
+            "{}: `{command}` prints other than the page shows",
+            page.display()
+        );
     }
-    assert!(checked >= 1, "the guide shows a command's output ({checked} found)");
 }
 
 /// A `toml` block marked `<!-- file: PATH -->` is that file, byte for byte.
 #[test]
 fn the_guides_file_blocks_are_the_shipped_files() {
-    let mut checked = 0;
-    for page in guide_pages() {
-        let text = std::fs::read_to_string(&page).unwrap();
-        let mut rest = text.as_str();
-        while let Some(at) = rest.find("<!-- file: ") {
-            let after = &rest[at + "<!-- file: ".len()..];
-            let name = after.split(" -->").next().unwrap().trim();
-            let body = after.split_once("```toml\n").unwrap().1;
-            let (block, tail) = body.split_once("```").unwrap();
-            let shipped = std::fs::read_to_string(repo().join(name)).unwrap();
-            assert_eq!(
-                block,
-                shipped,
-                "{}: the block marked {name} differs from the file",
-                page.display()
-            );
-            checked += 1;
-            rest = tail;
-        }
+    let shown = marked_blocks("file", "toml");
+    assert!(
+        shown.len() >= 2,
+        "the tutorial shows its world files ({} found)",
+        shown.len()
+    );
+    for (page, name, block) in shown {
+        let shipped = std::fs::read_to_string(repo().join(&name)).unwrap();
+        assert_eq!(
+            block,
+            shipped,
+            "{}: the block marked {name} differs from the file",
+            page.display()
+        );
     }
-    assert!(checked >= 2, "the tutorial shows its world files ({checked} found)");
 }
